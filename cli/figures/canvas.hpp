@@ -1,0 +1,119 @@
+// A small charting layer over Cairo shared by every figure smear draws.
+//
+// The output format follows the file extension: .png, .svg or .pdf. Drawing happens in
+// "data" coordinates of a Panel (an axes box with linear scales, ticks and labels) or in
+// device points on the Canvas. Figures are written through smear::cli::AtomicOutput so a
+// failed drawing never leaves a half-written file.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+struct _cairo;
+struct _cairo_surface;
+
+namespace smear::cli::figures {
+
+struct Color {
+  double r = 0, g = 0, b = 0, a = 1;
+};
+
+/// Named colours used across figures so that sand/clay look the same everywhere.
+namespace palette {
+inline constexpr Color black{0, 0, 0, 1};
+inline constexpr Color grey{0.55, 0.55, 0.55, 1};
+inline constexpr Color sand{0.96, 0.83, 0.35, 1};
+inline constexpr Color clay{0.80, 0.20, 0.15, 1};
+inline constexpr Color blue{0.12, 0.35, 0.70, 1};
+inline constexpr Color green{0.15, 0.55, 0.25, 1};
+inline constexpr Color orange{0.90, 0.50, 0.10, 1};
+inline constexpr Color purple{0.45, 0.25, 0.60, 1};
+}  // namespace palette
+
+/// Perceptually ordered colour map (viridis-like), t in [0, 1].
+Color colormap_viridis(double t);
+
+/// "Nice" tick positions covering [lo, hi] (about `target` of them).
+std::vector<double> nice_ticks(double lo, double hi, int target = 6);
+
+class Canvas;
+
+/// An axes box inside a canvas with linear x and y scales.
+class Panel {
+ public:
+  Panel(Canvas& canvas, double x, double y, double w, double h);
+  /// Data limits. An inverted y (e.g. depth down) is set with y_lo > y_hi.
+  void set_limits(double x_lo, double x_hi, double y_lo, double y_hi);
+  void set_labels(const std::string& x_label, const std::string& y_label);
+  void set_title(const std::string& title);
+  /// Frame, grid, ticks, tick labels, axis labels and title.
+  void draw_axes(bool grid = true);
+
+  double px(double x) const;  // data -> device
+  double py(double y) const;
+
+  void line(const std::vector<double>& x, const std::vector<double>& y, Color c,
+            double width = 1.5, bool dashed = false);
+  void markers(const std::vector<double>& x, const std::vector<double>& y, Color c,
+               double radius = 3.0, bool open = true);
+  void rect(double x0, double y0, double x1, double y1, Color fill);
+  void polygon(const std::vector<double>& x, const std::vector<double>& y, Color fill,
+               bool outline = false);
+  void text(double x, double y, const std::string& s, double size = 10, Color c = palette::black);
+  /// Legend entries drawn in the top-right (or top-left) corner inside the panel.
+  void legend(const std::vector<std::pair<std::string, Color>>& entries, bool left = false,
+              bool as_boxes = false);
+  /// Clip subsequent drawing to the panel box (call unclip() after).
+  void clip();
+  void unclip();
+
+  double x_lo() const { return x_lo_; }
+  double x_hi() const { return x_hi_; }
+  double y_lo() const { return y_lo_; }
+  double y_hi() const { return y_hi_; }
+
+ private:
+  Canvas& canvas_;
+  double x_, y_, w_, h_;
+  double x_lo_ = 0, x_hi_ = 1, y_lo_ = 0, y_hi_ = 1;
+  std::string x_label_, y_label_, title_;
+};
+
+/// A drawing surface whose format follows the extension of `path` (.png/.svg/.pdf).
+class Canvas {
+ public:
+  /// Throws std::invalid_argument for an unsupported extension.
+  Canvas(std::string path, double width_pt, double height_pt);
+  ~Canvas();
+  Canvas(const Canvas&) = delete;
+  Canvas& operator=(const Canvas&) = delete;
+
+  _cairo* cr() { return cr_; }
+  double width() const { return width_; }
+  double height() const { return height_; }
+
+  void text(double x, double y, const std::string& s, double size = 11, Color c = palette::black,
+            double align_x = 0.0, double rotate_deg = 0.0, bool bold = false);
+  /// A horizontal colour bar with min/max labels (for particle-field snapshots).
+  void colorbar(double x, double y, double w, double h, double lo, double hi,
+                const std::string& label);
+
+  /// Finishes the drawing and moves the file into place atomically.
+  void save();
+
+  /// True if `path` has a supported extension.
+  static bool supported(const std::string& path);
+
+ private:
+  std::string path_;
+  std::string tmp_;
+  std::string format_;
+  double width_, height_;
+  _cairo_surface* surface_ = nullptr;
+  _cairo* cr_ = nullptr;
+  bool saved_ = false;
+};
+
+}  // namespace smear::cli::figures

@@ -1,0 +1,46 @@
+// smear: the command-line front end. It parses, validates, calls the libraries and writes;
+// it owns the mapping of errors to exit codes (0 done, 2 bad input or usage, 1 internal).
+#include <algorithm>
+#include <exception>
+#include <iostream>
+
+#include "commands.hpp"
+#include "support/json_input.hpp"
+
+namespace smear::cli {
+std::vector<CommandEntry>& command_registry() {
+  static std::vector<CommandEntry> registry;
+  return registry;
+}
+const char* version_string() { return SMEAR_VERSION; }
+}  // namespace smear::cli
+
+int main(int argc, char** argv) {
+  using namespace smear::cli;
+  CLI::App app{"smear: clay smear prediction along faults (Egholm et al., Mohr-Coulomb model)",
+               "smear"};
+  app.set_version_flag("--version", std::string(SMEAR_VERSION));
+  app.require_subcommand(1);
+  auto& registry = command_registry();
+  std::sort(registry.begin(), registry.end(),
+            [](const CommandEntry& a, const CommandEntry& b) { return a.order < b.order; });
+  for (const auto& entry : registry) entry.add(app);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    app.exit(e);
+    return 2;
+  } catch (const InputError& e) {
+    std::cerr << "smear: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "smear: internal error: out of memory\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "smear: internal error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,258 @@
+#include "json_input.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace smear::cli {
+namespace {
+
+std::string format_number(double v) {
+  if (v >= 1e307) return "inf";
+  if (v <= -1e307) return "-inf";
+  std::ostringstream os;
+  os.precision(12);
+  os << v;
+  return os.str();
+}
+
+std::string type_name(const nlohmann::json& j) {
+  switch (j.type()) {
+    case nlohmann::json::value_t::null: return "null";
+    case nlohmann::json::value_t::object: return "an object";
+    case nlohmann::json::value_t::array: return "an array";
+    case nlohmann::json::value_t::string: return "a string";
+    case nlohmann::json::value_t::boolean: return "a boolean";
+    case nlohmann::json::value_t::number_integer:
+    case nlohmann::json::value_t::number_unsigned:
+    case nlohmann::json::value_t::number_float: return "a number";
+    default: return "an unsupported value";
+  }
+}
+
+std::string short_dump(const nlohmann::json& j) {
+  std::string s = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  if (s.size() > 40) s = s.substr(0, 37) + "...";
+  return s;
+}
+
+}  // namespace
+
+bool Range::contains(double v) const {
+  if (!std::isfinite(v)) return false;
+  if (lo_open ? !(v > lo) : !(v >= lo)) return false;
+  if (hi_open ? !(v < hi) : !(v <= hi)) return false;
+  return true;
+}
+
+std::string Range::describe() const {
+  return std::string(lo_open ? "(" : "[") + format_number(lo) + ", " + format_number(hi) +
+         (hi_open ? ")" : "]");
+}
+
+JsonNode JsonNode::load_file(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file + ": cannot open file for reading");
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  if (in.bad()) throw InputError(file + ": cannot read file");
+  return parse(buf.str(), file);
+}
+
+JsonNode JsonNode::parse(std::string_view text, const std::string& file) {
+  auto root = std::make_shared<nlohmann::json>();
+  try {
+    *root = nlohmann::json::parse(text.begin(), text.end(), nullptr, true, false);
+  } catch (const nlohmann::json::parse_error& e) {
+    std::string what = e.what();
+    auto pos = what.find("parse error");
+    throw InputError(file + ": not valid JSON: " +
+                     (pos == std::string::npos ? what : what.substr(pos)));
+  }
+  const nlohmann::json* node = root.get();
+  return JsonNode(root, node, std::make_shared<const std::string>(file), "");
+}
+
+JsonNode::JsonNode(std::shared_ptr<const nlohmann::json> root, const nlohmann::json* node,
+                   std::shared_ptr<const std::string> file, std::string path)
+    : root_(std::move(root)), node_(node), file_(std::move(file)), path_(std::move(path)) {}
+
+void JsonNode::fail(const std::string& message) const {
+  throw InputError(*file_ + ": " + (path_.empty() ? std::string("(root)") : path_) + ": " +
+                   message);
+}
+
+std::string JsonNode::child_path(const std::string& key) const {
+  return path_.empty() ? key : path_ + "." + key;
+}
+std::string JsonNode::child_path(std::size_t index) const {
+  return path_ + "[" + std::to_string(index) + "]";
+}
+
+bool JsonNode::has(const std::string& key) const {
+  return node_->is_object() && node_->contains(key);
+}
+
+void JsonNode::require_object() const {
+  if (!node_->is_object()) fail("expected an object, got " + type_name(*node_));
+}
+void JsonNode::require_array() const {
+  if (!node_->is_array()) fail("expected an array, got " + type_name(*node_));
+}
+
+void JsonNode::allow_only(std::initializer_list<std::string_view> allowed) const {
+  allow_only(std::vector<std::string>(allowed.begin(), allowed.end()));
+}
+
+void JsonNode::allow_only(const std::vector<std::string>& allowed) const {
+  require_object();
+  for (auto it = node_->begin(); it != node_->end(); ++it) {
+    bool ok = false;
+    for (const auto& a : allowed) ok = ok || it.key() == a;
+    if (!ok) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      JsonNode(root_, &it.value(), file_, child_path(it.key()))
+          .fail("unknown key (allowed keys: " + list + ")");
+    }
+  }
+}
+
+JsonNode JsonNode::at(const std::string& key) const {
+  require_object();
+  auto it = node_->find(key);
+  if (it == node_->end()) {
+    JsonNode(root_, node_, file_, child_path(key)).fail("required key is missing");
+  }
+  return JsonNode(root_, &*it, file_, child_path(key));
+}
+
+std::optional<JsonNode> JsonNode::find(const std::string& key) const {
+  require_object();
+  auto it = node_->find(key);
+  if (it == node_->end() || it->is_null()) return std::nullopt;
+  return JsonNode(root_, &*it, file_, child_path(key));
+}
+
+std::vector<JsonNode> JsonNode::array(const std::string& key, std::size_t min_size) const {
+  return at(key).elements(min_size);
+}
+
+std::vector<JsonNode> JsonNode::elements(std::size_t min_size) const {
+  require_array();
+  if (node_->size() < min_size) {
+    fail("needs at least " + std::to_string(min_size) + " entr" + (min_size == 1 ? "y" : "ies") +
+         ", got " + std::to_string(node_->size()));
+  }
+  std::vector<JsonNode> out;
+  out.reserve(node_->size());
+  for (std::size_t i = 0; i < node_->size(); ++i) {
+    out.emplace_back(root_, &(*node_)[i], file_, child_path(i));
+  }
+  return out;
+}
+
+double JsonNode::as_number(const Range& range) const {
+  if (!node_->is_number()) fail("expected a number, got " + type_name(*node_));
+  double v = node_->get<double>();
+  if (!range.contains(v)) fail(short_dump(*node_) + " is outside " + range.describe());
+  return v;
+}
+
+long long JsonNode::as_integer(long long lo, long long hi) const {
+  if (!node_->is_number()) fail("expected an integer, got " + type_name(*node_));
+  double v = node_->get<double>();
+  if (!std::isfinite(v) || std::floor(v) != v) fail(short_dump(*node_) + " is not an integer");
+  if (v < static_cast<double>(lo) || v > static_cast<double>(hi)) {
+    fail(short_dump(*node_) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) +
+         "]");
+  }
+  return static_cast<long long>(v);
+}
+
+std::string JsonNode::as_string() const {
+  if (!node_->is_string()) fail("expected a string, got " + type_name(*node_));
+  return node_->get<std::string>();
+}
+
+bool JsonNode::as_bool() const {
+  if (!node_->is_boolean()) fail("expected true or false, got " + type_name(*node_));
+  return node_->get<bool>();
+}
+
+double JsonNode::number(const std::string& key, const Range& range) const {
+  return at(key).as_number(range);
+}
+double JsonNode::number_or(const std::string& key, double fallback, const Range& range) const {
+  auto n = find(key);
+  return n ? n->as_number(range) : fallback;
+}
+long long JsonNode::integer(const std::string& key, long long lo, long long hi) const {
+  return at(key).as_integer(lo, hi);
+}
+long long JsonNode::integer_or(const std::string& key, long long fallback, long long lo,
+                               long long hi) const {
+  auto n = find(key);
+  return n ? n->as_integer(lo, hi) : fallback;
+}
+std::string JsonNode::string(const std::string& key) const { return at(key).as_string(); }
+std::string JsonNode::string_or(const std::string& key, const std::string& fallback) const {
+  auto n = find(key);
+  return n ? n->as_string() : fallback;
+}
+std::string JsonNode::choice(const std::string& key, const std::vector<std::string>& choices) const {
+  JsonNode n = at(key);
+  std::string v = n.as_string();
+  for (const auto& c : choices) {
+    if (c == v) return v;
+  }
+  std::string list;
+  for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
+  n.fail("\"" + v + "\" is not one of: " + list);
+}
+std::string JsonNode::choice_or(const std::string& key, const std::string& fallback,
+                                const std::vector<std::string>& choices) const {
+  return has(key) && !node_->at(key).is_null() ? choice(key, choices) : fallback;
+}
+bool JsonNode::boolean_or(const std::string& key, bool fallback) const {
+  auto n = find(key);
+  return n ? n->as_bool() : fallback;
+}
+
+void write_file_atomic(const std::string& path, std::string_view content) {
+  AtomicOutput out(path);
+  {
+    std::ofstream f(out.tmp(), std::ios::binary | std::ios::trunc);
+    if (!f) throw std::runtime_error(path + ": cannot open for writing");
+    f.write(content.data(), static_cast<std::streamsize>(content.size()));
+    f.flush();
+    if (!f) throw std::runtime_error(path + ": write failed");
+  }
+  out.commit();
+}
+
+AtomicOutput::AtomicOutput(std::string final_path) : final_(std::move(final_path)) {
+  std::filesystem::path p(final_);
+  tmp_ = (p.parent_path() / ("." + p.filename().string() + ".tmp-" + std::to_string(::getpid())))
+             .string();
+}
+
+AtomicOutput::~AtomicOutput() {
+  if (!committed_) {
+    std::error_code ec;
+    std::filesystem::remove(tmp_, ec);
+  }
+}
+
+void AtomicOutput::commit() {
+  std::error_code ec;
+  std::filesystem::rename(tmp_, final_, ec);
+  if (ec) throw std::runtime_error(final_ + ": cannot move output into place: " + ec.message());
+  committed_ = true;
+}
+
+}  // namespace smear::cli

@@ -1,0 +1,138 @@
+// Validated reading of JSON input files.
+//
+// Every failure throws smear::cli::InputError whose message names the file, the JSON path
+// and the rule that was broken, e.g.
+//   strat.json: layers[2].friction_angle_deg: 95 is outside [0, 90)
+// The command-line front end turns InputError into exit code 2. Nothing here knows about
+// physics: it only checks types, ranges, required and unknown keys.
+#pragma once
+
+#include <initializer_list>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace smear::cli {
+
+/// Bad user input (file, JSON path, allowed range). Maps to exit code 2.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A closed/open numeric interval used to validate numbers, printed as "[0, 90)".
+struct Range {
+  double lo = -1e308;
+  double hi = 1e308;
+  bool lo_open = false;
+  bool hi_open = false;
+
+  static Range closed(double lo, double hi) { return {lo, hi, false, false}; }
+  static Range half_open(double lo, double hi) { return {lo, hi, false, true}; }  // [lo, hi)
+  static Range open_closed(double lo, double hi) { return {lo, hi, true, false}; }  // (lo, hi]
+  static Range open(double lo, double hi) { return {lo, hi, true, true}; }
+  static Range positive() { return {0.0, 1e308, true, false}; }       // (0, inf)
+  static Range non_negative() { return {0.0, 1e308, false, false}; }  // [0, inf)
+  static Range any() { return {}; }
+
+  bool contains(double v) const;
+  std::string describe() const;
+};
+
+/// A read-only view of one node of a parsed JSON document, with its file and path.
+class JsonNode {
+ public:
+  /// Reads and parses a file. Throws InputError naming the file if it cannot be read or
+  /// is not JSON (with the parser's line/column).
+  static JsonNode load_file(const std::string& file);
+  /// Parses text (used by tests and the fuzzer); `file` names the source in messages.
+  static JsonNode parse(std::string_view text, const std::string& file);
+
+  JsonNode(std::shared_ptr<const nlohmann::json> root, const nlohmann::json* node,
+           std::shared_ptr<const std::string> file, std::string path);
+
+  const std::string& file() const { return *file_; }
+  /// JSON path of this node, e.g. "layers[2]" ("" for the root, printed as "(root)").
+  const std::string& path() const { return path_; }
+  const nlohmann::json& raw() const { return *node_; }
+
+  bool is_object() const { return node_->is_object(); }
+  bool is_array() const { return node_->is_array(); }
+  bool is_number() const { return node_->is_number(); }
+  bool has(const std::string& key) const;
+
+  /// Throws unless this node is an object (resp. array).
+  void require_object() const;
+  void require_array() const;
+  /// Throws naming the first key not in `allowed` (typos must not be ignored).
+  void allow_only(std::initializer_list<std::string_view> allowed) const;
+  void allow_only(const std::vector<std::string>& allowed) const;
+
+  /// Child access: `at` requires the key, `find` returns nullopt when absent.
+  JsonNode at(const std::string& key) const;
+  std::optional<JsonNode> find(const std::string& key) const;
+  /// Elements of an array child with at least `min_size` entries.
+  std::vector<JsonNode> array(const std::string& key, std::size_t min_size = 0) const;
+  /// Elements of this node (must be an array).
+  std::vector<JsonNode> elements(std::size_t min_size = 0) const;
+
+  /// This node as a finite number inside `range`.
+  double as_number(const Range& range = Range::any()) const;
+  /// This node as an integer inside [lo, hi].
+  long long as_integer(long long lo, long long hi) const;
+  std::string as_string() const;
+  bool as_bool() const;
+
+  double number(const std::string& key, const Range& range = Range::any()) const;
+  double number_or(const std::string& key, double fallback,
+                   const Range& range = Range::any()) const;
+  long long integer(const std::string& key, long long lo, long long hi) const;
+  long long integer_or(const std::string& key, long long fallback, long long lo,
+                       long long hi) const;
+  std::string string(const std::string& key) const;
+  std::string string_or(const std::string& key, const std::string& fallback) const;
+  /// A string that must be one of `choices`.
+  std::string choice(const std::string& key, const std::vector<std::string>& choices) const;
+  std::string choice_or(const std::string& key, const std::string& fallback,
+                        const std::vector<std::string>& choices) const;
+  bool boolean_or(const std::string& key, bool fallback) const;
+
+  /// Throws InputError "<file>: <path>: <message>".
+  [[noreturn]] void fail(const std::string& message) const;
+
+ private:
+  std::string child_path(const std::string& key) const;
+  std::string child_path(std::size_t index) const;
+
+  std::shared_ptr<const nlohmann::json> root_;
+  const nlohmann::json* node_;
+  std::shared_ptr<const std::string> file_;
+  std::string path_;
+};
+
+/// Writes `content` to `path` atomically: a temporary file beside it, then rename, so
+/// nothing half-written is ever left at `path`. Throws std::runtime_error on failure.
+void write_file_atomic(const std::string& path, std::string_view content);
+
+/// RAII temporary path beside `final_path` for writers that need a file name (Cairo, VTK):
+/// write to tmp(), then commit() renames it into place; otherwise it is removed.
+class AtomicOutput {
+ public:
+  explicit AtomicOutput(std::string final_path);
+  ~AtomicOutput();
+  AtomicOutput(const AtomicOutput&) = delete;
+  AtomicOutput& operator=(const AtomicOutput&) = delete;
+  const std::string& tmp() const { return tmp_; }
+  void commit();
+
+ private:
+  std::string final_;
+  std::string tmp_;
+  bool committed_ = false;
+};
+
+}  // namespace smear::cli

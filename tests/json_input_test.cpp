@@ -1,0 +1,49 @@
+#include "support/json_input.hpp"
+
+#include <gtest/gtest.h>
+
+using smear::cli::InputError;
+using smear::cli::JsonNode;
+using smear::cli::Range;
+
+namespace {
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(JsonInput, OutOfRangeNamesFilePathAndRange) {
+  auto root = JsonNode::parse(R"({"layers":[{},{},{"friction_angle_deg":95}]})", "s.json");
+  auto layers = root.array("layers", 1);
+  EXPECT_EQ(error_of([&] { layers[2].number("friction_angle_deg", Range::half_open(0, 90)); }),
+            "s.json: layers[2].friction_angle_deg: 95 is outside [0, 90)");
+}
+
+TEST(JsonInput, UnknownKeyIsNamed) {
+  auto root = JsonNode::parse(R"({"throw_m":1,"thorw":2})", "f.json");
+  std::string msg = error_of([&] { root.allow_only({"throw_m", "dip_deg"}); });
+  EXPECT_NE(msg.find("f.json: thorw: unknown key"), std::string::npos) << msg;
+}
+
+TEST(JsonInput, MissingWrongTypeAndNotJson) {
+  auto root = JsonNode::parse(R"({"a":"x"})", "f.json");
+  EXPECT_EQ(error_of([&] { root.number("b"); }), "f.json: b: required key is missing");
+  EXPECT_EQ(error_of([&] { root.number("a"); }), "f.json: a: expected a number, got a string");
+  EXPECT_NE(error_of([] { JsonNode::parse("{", "bad.json"); }).find("bad.json: not valid JSON"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { JsonNode::load_file("/nonexistent/x.json"); }).find("cannot open"),
+            std::string::npos);
+}
+
+TEST(JsonInput, EmptyArrayRejectedAndIntegerChecked) {
+  auto root = JsonNode::parse(R"({"l":[],"n":2.5})", "f.json");
+  EXPECT_EQ(error_of([&] { root.array("l", 1); }), "f.json: l: needs at least 1 entry, got 0");
+  EXPECT_EQ(error_of([&] { root.integer("n", 2, 10); }), "f.json: n: 2.5 is not an integer");
+}
+
+}  // namespace
