@@ -50,4 +50,44 @@ struct Calibration {
   std::string source;  ///< file or description of the fit; empty when uncalibrated
 };
 
+/// What lies against what at a point of the fault.
+enum class Juxtaposition { sand_sand, sand_clay, clay_clay };
+const char* to_string(Juxtaposition j);  ///< "sand-sand", "sand-clay", "clay-clay"
+
+/// Figures for one clay source bed (keys of MODELS.md's `beds[]`).
+struct BedPrediction {
+  std::string name;
+  double theta_clay_deg = 0.0;          ///< Eq. 3 for the clay
+  double theta_sand_deg = 0.0;          ///< Eq. 3 for the bounding non-clay layers
+  double unstable_volume_m2 = 0.0;      ///< Eq. 4 (2D: area per unit strike length), >= 0
+  double fault_trace_length_m = 0.0;    ///< Lf = (throw + Tc)/sin(dip)
+  double smear_thickness_mean_m = 0.0;  ///< Eq. 5 with the calibration's k
+  double ssf = 0.0;                     ///< throw / Tc (Lindsay et al. 1993)
+  bool continuous = false;              ///< ssf <= ssf_critical and a smear is predicted
+  std::string note;                     ///< why no smear is predicted, when none is
+};
+
+/// One point of the along-fault station table (keys of MODELS.md's `stations[]`).
+struct Station {
+  double depth_m = 0.0;            ///< true depth of the station
+  double distance_m = 0.0;         ///< along-fault distance from the first station
+  double sgr_pct = 0.0;            ///< shale gouge ratio [%] (Yielding et al. 1997)
+  double csp = 0.0;                ///< clay smear potential, Eq. 1, summed over cutoffs
+  double smear_thickness_m = 0.0;  ///< modelled smear thickness profile
+  Juxtaposition juxtaposition = Juxtaposition::sand_sand;
+  double afpd_bar = 0.0;           ///< across-fault pressure difference (Bretan et al. 2003)
+  double column_height_m = 0.0;    ///< supportable hydrocarbon column
+};
+
+struct Prediction {
+  Calibration calibration;
+  double dip_deg = 0.0;  ///< the dip used (given, or θs by default)
+  std::vector<BedPrediction> beds;
+  std::vector<Station> stations;
+  std::vector<std::string> notes;  ///< modelling notes (e.g. "no clay source beds")
+};
+
+/// The whole prediction of docs/MODELS.md for one fault and stratigraphy.
+Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibration& calibration);
+
 }  // namespace smear::analytic
