@@ -1,0 +1,113 @@
+// Measuring a clay smear in a particle state (SDEM.md §3; Egholm et al., Fig. 2D and
+// Fig. 4C: the average smear thickness T̄cs along the fault trace of length Lf).
+//
+// Purpose: turn a particle state after a given throw into the numbers Eq. 5
+//   T̄cs ∝ [cot θc − cot θs] Tc² / Lf
+// is calibrated against: the fault trace, the clay cutoffs on it, Lf, the thickness
+// profile vs d/Lf, its mean, its minimum and whether the smear is continuous.
+//
+// Inputs:
+//   state        particle positions, radii and cumulative displacement (ux, uy) since
+//                faulting began [m]
+//   source_mask  per particle: 1 if it belongs to the source ("clay") bed, else 0
+//   hint         the known basement-fault kinematics (hanging-wall displacement vector)
+//                and the source bed's initial thickness [m]
+//
+// Method (numbered as in SDEM.md §3):
+//  1. Fault trace. Each particle's displacement is projected on the hanging-wall
+//     displacement vector u_hw: f = (u · u_hw)/|u_hw|² (0 = footwall, 1 = hanging wall).
+//     The particles are cut into horizontal rows (height `row_height_m`); in each row the
+//     centre-line position x_c is the split that best separates f < ½ (left, footwall)
+//     from f ≥ ½ (right), weighted by particle area. Rows without both sides are dropped;
+//     x_c(y) is smoothed by a running median over `smoothing_rows` rows. Faults steeper
+//     than ~20° are traced; shallower ones are outside this method's range.
+//  2. Cutoffs. Away from the fault (horizontal distance from the trace in
+//     [far_min, far_max] · Tc) the footwall bed's base y_fb and the hanging-wall bed's top
+//     y_ht are the 5% / 95% area quantiles of source particles' y. The footwall cutoff is
+//     the trace point at y_fb, the hanging-wall cutoff the one at y_ht; Lf is the trace
+//     arclength between them (0 while the beds still touch across the fault, y_ht ≥ y_fb).
+//  3. Stations at d/Lf = (k + ½)/n, k = 0..n−1, d measured down the trace from the
+//     footwall cutoff. At each, particles in a strip of length `strip_length_m` along the
+//     trace are binned by their signed distance normal to the trace (bins of
+//     `bin_width_m`, out to ±Tc). The fault zone is the run of bins around the trace
+//     whose mean f lies in (f_edge, 1 − f_edge), widened by `zone_margin_bins` bins each
+//     side. The clay thickness is Σ over the zone's bins of (source area / particle area)
+//     × bin width: the bulk thickness of clay crossed by the trace normal. A station is
+//     "sealed" when at least one zone bin is mostly (≥ ½ by area) clay; the smear is
+//     continuous when every station is sealed.
+// Output: SmearMeasurement (status + message, the trace, cutoffs, Lf, profile, mean, min).
+// Example: see tests/smear_measurement_test.cpp (an inclined band 1 cm thick reads
+//   T̄cs ≈ 0.01 m, continuous).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "smear/sdem/state.hpp"
+
+namespace smear::sdem {
+
+/// What is known of the fault before measuring: the imposed kinematics and the bed.
+struct FaultHint {
+  double hanging_wall_ux_m = 0.0;  ///< displacement of the moving basement block [m]
+  double hanging_wall_uy_m = 0.0;  ///< (negative: down) [m]
+  double source_thickness_m = 0.1; ///< initial thickness Tc of the source bed [m]
+};
+
+struct SmearMeasurementOptions {
+  std::size_t stations = 20;       ///< number of stations between the cutoffs
+  double row_height_m = 0.0;       ///< trace row height; 0 = 3 mean particle diameters
+  std::size_t smoothing_rows = 5;  ///< running-median window of the trace (rows)
+  double far_min = 0.75;           ///< far-field window, in units of Tc, from the trace
+  double far_max = 2.0;
+  double strip_length_m = 0.0;     ///< station strip length along the trace; 0 = 3 mean diameters
+  double bin_width_m = 0.0;        ///< normal bin width; 0 = 1 mean diameter
+  double f_edge = 0.05;            ///< fault zone: mean displacement fraction in (f_edge, 1−f_edge)
+  int zone_margin_bins = 1;        ///< bins added on each side of the zone
+};
+
+struct TracePoint {
+  double x_m = 0, y_m = 0;
+  double s_m = 0;  ///< arclength from the top of the trace [m]
+};
+
+struct SmearStation {
+  double d_over_lf = 0;   ///< normalised distance from the footwall cutoff
+  double x_m = 0, y_m = 0;
+  double thickness_m = 0; ///< clay thickness across the fault zone, normal to the trace
+  double zone_width_m = 0;
+  bool sealed = false;    ///< some bin across the zone is mostly clay
+};
+
+enum class SmearStatus { ok, no_fault, no_source_bed, beds_in_contact };
+
+struct SmearMeasurement {
+  SmearStatus status = SmearStatus::no_fault;
+  std::string message;
+  std::vector<TracePoint> trace;  ///< fault-zone centre line, top to bottom
+  double footwall_cutoff_x_m = 0, footwall_cutoff_y_m = 0;
+  double hanging_wall_cutoff_x_m = 0, hanging_wall_cutoff_y_m = 0;
+  double footwall_bed_top_m = 0, footwall_bed_base_m = 0;
+  double hanging_wall_bed_top_m = 0, hanging_wall_bed_base_m = 0;
+  double fault_trace_length_m = 0;  ///< Lf
+  std::vector<SmearStation> profile;
+  double thickness_mean_m = 0;      ///< T̄cs
+  double thickness_min_m = 0;
+  bool continuous = false;
+};
+
+const char* to_string(SmearStatus s);
+
+/// Measures the smear (steps 1–3 above). Never throws for odd states: a state without a
+/// fault or without source particles comes back with that status and a message.
+/// Throws std::invalid_argument if source_mask.size() != state.size().
+SmearMeasurement measure_smear(const ParticleState& state,
+                               const std::vector<std::uint8_t>& source_mask,
+                               const FaultHint& hint,
+                               const SmearMeasurementOptions& options = {});
+
+/// Fault-trace x at height y by linear interpolation of the trace (clamped at its ends).
+double trace_x_at(const std::vector<TracePoint>& trace, double y_m);
+
+}  // namespace smear::sdem

@@ -1,0 +1,303 @@
+// Smear measurement, SDEM.md §3 (method described in smear_measurement.hpp).
+#include "smear/sdem/smear_measurement.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+
+namespace smear::sdem {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct Row {
+  double y;
+  double x;
+};
+
+/// Area-weighted quantile q of values v with weights w.
+double weighted_quantile(std::vector<std::pair<double, double>> vw, double q) {
+  std::sort(vw.begin(), vw.end());
+  double total = 0;
+  for (const auto& p : vw) total += p.second;
+  double acc = 0;
+  for (const auto& p : vw) {
+    acc += p.second;
+    if (acc >= q * total) return p.first;
+  }
+  return vw.back().first;
+}
+
+/// Arclength along the trace at height y (trace is top to bottom, one point per row).
+double trace_s_at(const std::vector<TracePoint>& trace, double y) {
+  if (y >= trace.front().y_m) return trace.front().s_m;
+  if (y <= trace.back().y_m) return trace.back().s_m;
+  for (std::size_t i = 1; i < trace.size(); ++i) {
+    if (y >= trace[i].y_m) {
+      const auto& a = trace[i - 1];
+      const auto& b = trace[i];
+      double t = (a.y_m - y) / (a.y_m - b.y_m);
+      return a.s_m + t * (b.s_m - a.s_m);
+    }
+  }
+  return trace.back().s_m;
+}
+
+/// Point on the trace at arclength s (clamped).
+void trace_point_at_s(const std::vector<TracePoint>& trace, double s, double& x, double& y) {
+  if (s <= trace.front().s_m) {
+    x = trace.front().x_m;
+    y = trace.front().y_m;
+    return;
+  }
+  for (std::size_t i = 1; i < trace.size(); ++i) {
+    if (s <= trace[i].s_m) {
+      const auto& a = trace[i - 1];
+      const auto& b = trace[i];
+      double t = (b.s_m > a.s_m) ? (s - a.s_m) / (b.s_m - a.s_m) : 0.0;
+      x = a.x_m + t * (b.x_m - a.x_m);
+      y = a.y_m + t * (b.y_m - a.y_m);
+      return;
+    }
+  }
+  x = trace.back().x_m;
+  y = trace.back().y_m;
+}
+
+}  // namespace
+
+const char* to_string(SmearStatus s) {
+  switch (s) {
+    case SmearStatus::ok: return "ok";
+    case SmearStatus::no_fault: return "no_fault";
+    case SmearStatus::no_source_bed: return "no_source_bed";
+    case SmearStatus::beds_in_contact: return "beds_in_contact";
+  }
+  return "unknown";
+}
+
+double trace_x_at(const std::vector<TracePoint>& trace, double y) {
+  if (trace.empty()) return std::numeric_limits<double>::quiet_NaN();
+  if (y >= trace.front().y_m) return trace.front().x_m;
+  if (y <= trace.back().y_m) return trace.back().x_m;
+  for (std::size_t i = 1; i < trace.size(); ++i) {
+    if (y >= trace[i].y_m) {
+      const auto& a = trace[i - 1];
+      const auto& b = trace[i];
+      double t = (a.y_m - y) / (a.y_m - b.y_m);
+      return a.x_m + t * (b.x_m - a.x_m);
+    }
+  }
+  return trace.back().x_m;
+}
+
+SmearMeasurement measure_smear(const ParticleState& st, const std::vector<std::uint8_t>& source,
+                               const FaultHint& hint, const SmearMeasurementOptions& opt) {
+  if (source.size() != st.size())
+    throw std::invalid_argument("measure_smear: source_mask size differs from particle count");
+  SmearMeasurement m;
+  const std::size_t n = st.size();
+  const double uhw2 = hint.hanging_wall_ux_m * hint.hanging_wall_ux_m +
+                      hint.hanging_wall_uy_m * hint.hanging_wall_uy_m;
+  if (n == 0 || uhw2 <= 0.0) {
+    m.status = SmearStatus::no_fault;
+    m.message = n == 0 ? "no particles" : "the basement block has not moved";
+    return m;
+  }
+  const double tc = hint.source_thickness_m > 0 ? hint.source_thickness_m : 0.1;
+  double rmean = 0;
+  double ymin = std::numeric_limits<double>::max(), ymax = -ymin;
+  for (std::size_t i = 0; i < n; ++i) {
+    rmean += st.radius[i];
+    ymin = std::min(ymin, st.y[i]);
+    ymax = std::max(ymax, st.y[i]);
+  }
+  rmean /= double(n);
+  const double row_h = opt.row_height_m > 0 ? opt.row_height_m : 6.0 * rmean;
+  const double strip = opt.strip_length_m > 0 ? opt.strip_length_m : 6.0 * rmean;
+  const double bw = opt.bin_width_m > 0 ? opt.bin_width_m : 2.0 * rmean;
+
+  std::vector<double> f(n), area(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    f[i] = (st.ux[i] * hint.hanging_wall_ux_m + st.uy[i] * hint.hanging_wall_uy_m) / uhw2;
+    area[i] = kPi * st.radius[i] * st.radius[i];
+  }
+
+  // 1. Fault trace: best footwall/hanging-wall split per row.
+  const std::size_t nrows = std::max<std::size_t>(1, std::size_t(std::ceil((ymax - ymin) / row_h)));
+  std::vector<std::vector<std::size_t>> rows(nrows);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::size_t r = std::min(nrows - 1, std::size_t((st.y[i] - ymin) / row_h));
+    rows[r].push_back(i);
+  }
+  std::vector<Row> found;
+  for (std::size_t r = nrows; r-- > 0;) {  // top to bottom
+    auto& idx = rows[r];
+    if (idx.size() < 4) continue;
+    std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) {
+      return st.x[a] < st.x[b] || (st.x[a] == st.x[b] && a < b);
+    });
+    double total = 0, hw_total = 0;
+    for (auto i : idx) {
+      total += area[i];
+      if (f[i] >= 0.5) hw_total += area[i];
+    }
+    if (hw_total < 0.05 * total || hw_total > 0.95 * total) continue;
+    // score(k) = footwall area left of k + hanging-wall area right of k
+    double left_fw = 0, right_hw = hw_total, best = -1;
+    std::size_t best_k = 0;
+    for (std::size_t k = 0; k <= idx.size(); ++k) {
+      double score = left_fw + right_hw;
+      if (score > best) {
+        best = score;
+        best_k = k;
+      }
+      if (k < idx.size()) {
+        std::size_t i = idx[k];
+        if (f[i] < 0.5) left_fw += area[i];
+        else right_hw -= area[i];
+      }
+    }
+    if (best < 0.8 * total || best_k == 0 || best_k == idx.size()) continue;
+    double xc = 0.5 * (st.x[idx[best_k - 1]] + st.x[idx[best_k]]);
+    found.push_back({ymin + (double(r) + 0.5) * row_h, xc});
+  }
+  if (found.size() < 3) {
+    m.status = SmearStatus::no_fault;
+    m.message = "no band where the displacement jumps from footwall to hanging-wall values";
+    return m;
+  }
+  // Running median of x over rows.
+  const std::size_t half = opt.smoothing_rows / 2;
+  for (std::size_t i = 0; i < found.size(); ++i) {
+    std::size_t lo = i >= half ? i - half : 0;
+    std::size_t hi = std::min(found.size() - 1, i + half);
+    std::vector<double> xs;
+    for (std::size_t j = lo; j <= hi; ++j) xs.push_back(found[j].x);
+    std::nth_element(xs.begin(), xs.begin() + xs.size() / 2, xs.end());
+    TracePoint p{xs[xs.size() / 2], found[i].y, 0.0};
+    if (!m.trace.empty()) {
+      const auto& q = m.trace.back();
+      p.s_m = q.s_m + std::hypot(p.x_m - q.x_m, p.y_m - q.y_m);
+    }
+    m.trace.push_back(p);
+  }
+
+  // 2. Bed boundaries far from the fault, and the cutoffs.
+  std::vector<std::pair<double, double>> fw, hw;
+  std::size_t n_source = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!source[i]) continue;
+    ++n_source;
+    double dx = st.x[i] - trace_x_at(m.trace, st.y[i]);
+    if (dx <= -opt.far_min * tc && dx >= -opt.far_max * tc) fw.push_back({st.y[i], area[i]});
+    if (dx >= opt.far_min * tc && dx <= opt.far_max * tc) hw.push_back({st.y[i], area[i]});
+  }
+  if (n_source == 0 || fw.size() < 3 || hw.size() < 3) {
+    m.status = SmearStatus::no_source_bed;
+    m.message = n_source == 0 ? "no source-bed particles"
+                              : "the source bed is not found on both sides of the fault";
+    return m;
+  }
+  m.footwall_bed_base_m = weighted_quantile(fw, 0.02) - rmean;
+  m.footwall_bed_top_m = weighted_quantile(fw, 0.98) + rmean;
+  m.hanging_wall_bed_base_m = weighted_quantile(hw, 0.02) - rmean;
+  m.hanging_wall_bed_top_m = weighted_quantile(hw, 0.98) + rmean;
+  const double y_fw = m.footwall_bed_base_m, y_hw = m.hanging_wall_bed_top_m;
+  m.footwall_cutoff_y_m = y_fw;
+  m.footwall_cutoff_x_m = trace_x_at(m.trace, y_fw);
+  m.hanging_wall_cutoff_y_m = y_hw;
+  m.hanging_wall_cutoff_x_m = trace_x_at(m.trace, y_hw);
+  if (y_hw >= y_fw) {
+    m.status = SmearStatus::beds_in_contact;
+    m.message = "the footwall and hanging-wall beds still touch across the fault (throw < Tc)";
+    m.continuous = true;
+    return m;
+  }
+  const double s_fw = trace_s_at(m.trace, y_fw), s_hw = trace_s_at(m.trace, y_hw);
+  m.fault_trace_length_m = s_hw - s_fw;
+  if (m.fault_trace_length_m <= 0) {
+    m.status = SmearStatus::no_fault;
+    m.message = "the fault trace does not span the gap between the cutoffs";
+    return m;
+  }
+
+  // 3. Stations.
+  const std::size_t ns = std::max<std::size_t>(1, opt.stations);
+  const double bmax = tc;
+  const int nb = int(std::ceil(bmax / bw));
+  const int nbins = 2 * nb;
+  std::vector<double> bin_area(nbins), bin_src(nbins), bin_f(nbins);
+  m.continuous = true;
+  double sum = 0, mn = std::numeric_limits<double>::max();
+  for (std::size_t k = 0; k < ns; ++k) {
+    SmearStation s;
+    s.d_over_lf = (double(k) + 0.5) / double(ns);
+    const double sk = s_fw + s.d_over_lf * m.fault_trace_length_m;
+    trace_point_at_s(m.trace, sk, s.x_m, s.y_m);
+    const double ds = std::max(strip, 2.0 * row_h);
+    double xa, ya, xb, yb;
+    trace_point_at_s(m.trace, sk - ds, xa, ya);
+    trace_point_at_s(m.trace, sk + ds, xb, yb);
+    double tx = xb - xa, ty = yb - ya, tl = std::hypot(tx, ty);
+    if (tl <= 0) {
+      tx = 0;
+      ty = -1;
+    } else {
+      tx /= tl;
+      ty /= tl;
+    }
+    // normal pointing to the hanging wall (+x side)
+    double nx = -ty, ny = tx;
+    if (nx < 0) {
+      nx = -nx;
+      ny = -ny;
+    }
+    std::fill(bin_area.begin(), bin_area.end(), 0.0);
+    std::fill(bin_src.begin(), bin_src.end(), 0.0);
+    std::fill(bin_f.begin(), bin_f.end(), 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      double px = st.x[i] - s.x_m, py = st.y[i] - s.y_m;
+      double a = px * tx + py * ty;
+      if (std::abs(a) > 0.5 * strip) continue;
+      double b = px * nx + py * ny;
+      if (std::abs(b) >= bmax) continue;
+      int bi = std::clamp(int(std::floor(b / bw)) + nb, 0, nbins - 1);
+      bin_area[bi] += area[i];
+      bin_f[bi] += f[i] * area[i];
+      if (source[i]) bin_src[bi] += area[i];
+    }
+    auto in_zone = [&](int bi) {
+      if (bin_area[bi] <= 0) return true;  // gaps do not end the zone
+      double fm = bin_f[bi] / bin_area[bi];
+      return fm > opt.f_edge && fm < 1.0 - opt.f_edge;
+    };
+    int lo = nb - 1, hi = nb;  // the two bins either side of the trace
+    while (lo > 0 && in_zone(lo - 1)) --lo;
+    while (hi < nbins - 1 && in_zone(hi + 1)) ++hi;
+    lo = std::max(0, lo - opt.zone_margin_bins);
+    hi = std::min(nbins - 1, hi + opt.zone_margin_bins);
+    double thick = 0;
+    for (int bi = lo; bi <= hi; ++bi) {
+      if (bin_area[bi] <= 0) continue;
+      double frac = bin_src[bi] / bin_area[bi];
+      thick += frac * bw;
+      if (frac >= 0.5) s.sealed = true;
+    }
+    s.thickness_m = thick;
+    s.zone_width_m = double(hi - lo + 1) * bw;
+    if (!s.sealed) m.continuous = false;
+    sum += thick;
+    mn = std::min(mn, thick);
+    m.profile.push_back(s);
+  }
+  m.thickness_mean_m = sum / double(ns);
+  m.thickness_min_m = mn;
+  m.status = SmearStatus::ok;
+  m.message = m.continuous ? "continuous smear" : "smear breached at one or more stations";
+  return m;
+}
+
+}  // namespace smear::sdem

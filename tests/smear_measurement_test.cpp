@@ -1,0 +1,135 @@
+// Smear measurement (SDEM.md §3) on synthetic particle layouts whose answer is known.
+#include "smear/sdem/smear_measurement.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+using namespace smear::sdem;
+
+namespace {
+
+constexpr double kDip = 65.0 * 3.14159265358979323846 / 180.0;
+
+// A hexagonal lattice of discs (radius r) filling 0.6 m x 0.3 m. A normal fault dipping 65°
+// to the right passes through (0.3, 0.15): its centre line is x_f(y) = 0.3 + (0.15 − y)/tan 65°.
+// The hanging wall (right) has moved by `throw_m` down-dip. Across a 2 cm wide zone around
+// the centre line the displacement ramps linearly from 0 to the hanging-wall value. The
+// footwall bed lies at y ∈ [0.17, 0.22], the hanging-wall bed at y ∈ [0.02, 0.07] (the throw
+// seen by the beds is 0.15 m, Tc = 0.05 m). Inside the gap 0.07 < y < 0.17, clay lies in a
+// band around the centre line of thickness band(d/Lf) (0 = no clay there), d measured down
+// the trace from the footwall cutoff.
+struct Layout {
+  ParticleState state;
+  std::vector<std::uint8_t> source;
+  FaultHint hint;
+};
+
+double normal_distance(double x, double y) {
+  // signed distance normal to the fault line, positive on the hanging-wall side
+  double xf = 0.3 + (0.15 - y) / std::tan(kDip);
+  return (x - xf) * std::sin(kDip);
+}
+
+Layout make_layout(const std::function<double(double)>& band, double zone_width = 0.02,
+                   double r = 0.0015) {
+  Layout L;
+  const double throw_m = 0.15;
+  const double slip = throw_m / std::sin(kDip);
+  L.hint = {slip * std::cos(kDip), -slip * std::sin(kDip), 0.05};
+  const double dy = r * std::sqrt(3.0);
+  int row = 0;
+  const double lf = 0.10 / std::sin(kDip);
+  for (double y = r; y < 0.3; y += dy, ++row) {
+    for (double x = r + (row % 2) * r; x < 0.6; x += 2 * r) {
+      double b = normal_distance(x, y);
+      double frac = std::clamp((b + 0.5 * zone_width) / zone_width, 0.0, 1.0);
+      bool src = false;
+      if (b < 0 && y >= 0.17 && y <= 0.22) src = true;
+      if (b > 0 && y >= 0.02 && y <= 0.07) src = true;
+      if (y > 0.07 && y < 0.17) {
+        double d = (0.17 - y) / std::sin(kDip) / lf;  // distance down the trace / Lf
+        double t = band(d);
+        if (t > 0 && std::abs(b) <= 0.5 * t) src = true;
+      }
+      L.state.push_back(x, y, r, src ? 1 : 0, 0);
+      L.state.ux.back() = frac * L.hint.hanging_wall_ux_m;
+      L.state.uy.back() = frac * L.hint.hanging_wall_uy_m;
+      L.source.push_back(src ? 1 : 0);
+    }
+  }
+  return L;
+}
+
+TEST(SmearMeasurement, StraightBandOfKnownThickness) {
+  auto L = make_layout([](double) { return 0.01; });
+  auto m = measure_smear(L.state, L.source, L.hint);
+  ASSERT_EQ(m.status, SmearStatus::ok) << m.message;
+  // trace follows the centre line
+  for (double y : {0.08, 0.12, 0.16})
+    EXPECT_NEAR(trace_x_at(m.trace, y), 0.3 + (0.15 - y) / std::tan(kDip), 0.003) << y;
+  // cutoffs at the bed boundaries (0.17 footwall base, 0.07 hanging-wall top)
+  EXPECT_NEAR(m.footwall_cutoff_y_m, 0.17, 0.003);
+  EXPECT_NEAR(m.hanging_wall_cutoff_y_m, 0.07, 0.003);
+  EXPECT_NEAR(m.fault_trace_length_m, 0.10 / std::sin(kDip), 0.007);
+  EXPECT_NEAR(m.thickness_mean_m, 0.01, 0.0015);
+  EXPECT_GT(m.thickness_min_m, 0.007);
+  EXPECT_TRUE(m.continuous);
+  ASSERT_EQ(m.profile.size(), 20u);
+  EXPECT_NEAR(m.profile.front().d_over_lf, 0.025, 1e-12);
+}
+
+TEST(SmearMeasurement, LinearlyThinningBand) {
+  auto L = make_layout([](double d) { return 0.016 - 0.010 * d; });
+  auto m = measure_smear(L.state, L.source, L.hint);
+  ASSERT_EQ(m.status, SmearStatus::ok) << m.message;
+  EXPECT_NEAR(m.thickness_mean_m, 0.011, 0.0015);
+  EXPECT_TRUE(m.continuous);
+  // the profile follows the imposed thickness station by station
+  for (const auto& s : m.profile)
+    EXPECT_NEAR(s.thickness_m, 0.016 - 0.010 * s.d_over_lf, 0.003) << s.d_over_lf;
+  EXPECT_GT(m.profile.front().thickness_m, m.profile.back().thickness_m + 0.006);
+  EXPECT_NEAR(m.thickness_min_m, 0.006, 0.002);
+}
+
+TEST(SmearMeasurement, BreachedBand) {
+  auto L = make_layout([](double d) { return (d > 0.4 && d < 0.6) ? 0.0 : 0.01; });
+  auto m = measure_smear(L.state, L.source, L.hint);
+  ASSERT_EQ(m.status, SmearStatus::ok) << m.message;
+  EXPECT_FALSE(m.continuous);
+  EXPECT_LT(m.thickness_min_m, 0.001);
+  for (const auto& s : m.profile) {
+    if (s.d_over_lf > 0.45 && s.d_over_lf < 0.55) EXPECT_FALSE(s.sealed) << s.d_over_lf;
+  }
+  EXPECT_TRUE(m.profile.front().sealed);
+  EXPECT_TRUE(m.profile.back().sealed);
+}
+
+TEST(SmearMeasurement, StateWithoutFault) {
+  auto L = make_layout([](double) { return 0.01; });
+  for (std::size_t i = 0; i < L.state.size(); ++i) L.state.ux[i] = L.state.uy[i] = 0.0;
+  auto m = measure_smear(L.state, L.source, L.hint);
+  EXPECT_EQ(m.status, SmearStatus::no_fault);
+  EXPECT_FALSE(m.continuous);
+  // the whole box moved rigidly with the basement: still no fault
+  for (std::size_t i = 0; i < L.state.size(); ++i) {
+    L.state.ux[i] = L.hint.hanging_wall_ux_m;
+    L.state.uy[i] = L.hint.hanging_wall_uy_m;
+  }
+  EXPECT_EQ(measure_smear(L.state, L.source, L.hint).status, SmearStatus::no_fault);
+  // a basement that has not moved
+  FaultHint still = L.hint;
+  still.hanging_wall_ux_m = still.hanging_wall_uy_m = 0;
+  EXPECT_EQ(measure_smear(L.state, L.source, still).status, SmearStatus::no_fault);
+}
+
+TEST(SmearMeasurement, NoSourceBedAndBadMask) {
+  auto L = make_layout([](double) { return 0.01; });
+  std::vector<std::uint8_t> none(L.source.size(), 0);
+  EXPECT_EQ(measure_smear(L.state, none, L.hint).status, SmearStatus::no_source_bed);
+  std::vector<std::uint8_t> short_mask(3, 1);
+  EXPECT_THROW(measure_smear(L.state, short_mask, L.hint), std::invalid_argument);
+}
+
+}  // namespace
