@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <sstream>
 
 #include "smear/analytic/mohr_coulomb.hpp"
 
@@ -14,6 +15,28 @@ double eq5_regressor_m(const SmearCase& c) {
   const double ts = analytic::failure_plane_angle_deg(c.phi_sand_deg) * deg;
   const double v = (1.0 / std::tan(tc) - 1.0 / std::tan(ts)) * c.clay_thickness_m * c.clay_thickness_m;
   return std::max(0.0, v) / c.fault_trace_length_m;
+}
+
+namespace {
+std::string describe(const char* field, double value, const char* rule) {
+  std::ostringstream os;
+  os << field << ": " << value << " " << rule;
+  return os.str();
+}
+}  // namespace
+
+std::string validate_case(const SmearCase& c) {
+  auto angle_ok = [](double v) { return std::isfinite(v) && v >= 0.0 && v < 90.0; };
+  if (!angle_ok(c.phi_clay_deg)) return describe("phi_clay_deg", c.phi_clay_deg, "is outside [0, 90)");
+  if (!angle_ok(c.phi_sand_deg)) return describe("phi_sand_deg", c.phi_sand_deg, "is outside [0, 90)");
+  if (!std::isfinite(c.clay_thickness_m) || c.clay_thickness_m <= 0.0)
+    return describe("clay_thickness_m", c.clay_thickness_m, "must be a finite number > 0");
+  if (!std::isfinite(c.fault_trace_length_m) || c.fault_trace_length_m <= 0.0)
+    return describe("fault_trace_length_m", c.fault_trace_length_m, "must be a finite number > 0");
+  if (!std::isfinite(c.smear_thickness_mean_m) || c.smear_thickness_mean_m < 0.0)
+    return describe("smear_thickness_mean_m", c.smear_thickness_mean_m,
+                    "must be a finite number >= 0");
+  return {};
 }
 
 }  // namespace smear::calibrate

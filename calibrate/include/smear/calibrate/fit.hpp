@@ -1,0 +1,121 @@
+// Least-squares calibration of the proportionality constant k of Eq. 5 (Egholm et al.,
+// Geology 2008): T̄cs = k · [cot θc − cot θs] · Tc² / Lf.
+//
+// The fit minimises Σ (T̄cs,i − k·xi)², xi = V_i/Lf_i (eq5_regressor_m), with NLopt, and
+// gives k's confidence interval by a percentile bootstrap over the cases (seeded GSL RNG,
+// so a fit is reproducible). Bad input and numerical failure are reported in
+// FitSummary::status and ::message; nothing here throws for bad data.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "smear/calibrate/case.hpp"
+
+namespace smear::calibrate {
+
+/// How a fit ended.
+enum class FitStatus {
+  success,            ///< k, its interval and the statistics are valid
+  invalid_options,    ///< FitOptions::validate failed (message names the field)
+  invalid_input,      ///< a case (or profile point) is out of range (message names it)
+  too_few_cases,      ///< fewer than FitOptions::min_cases usable cases
+  degenerate,         ///< the data do not determine the constant (e.g. every V = 0)
+  optimizer_failure,  ///< NLopt failed or threw (message holds its reason)
+};
+const char* to_string(FitStatus s);  ///< "success", "invalid_options", ...
+std::optional<FitStatus> fit_status_from_string(std::string_view s);
+
+/// Options of fit_k / fit_csp_constant. Every default is the one used by `smear calibrate fit`.
+struct FitOptions {
+  /// NLopt algorithm, by NLopt's name (nlopt_algorithm_from_string): "LD_LBFGS" (default;
+  /// gradient-based, the objective's gradient is exact), "LD_MMA", "LN_COBYLA", "LN_BOBYQA"...
+  std::string algorithm = "LD_LBFGS";
+  /// Starting value of the constant (dimensionless), > 0. 1 is the uncalibrated k of MODELS.md.
+  double initial_value = 1.0;
+  /// Bounds of the constant, 0 <= lower < upper. A smear cannot be negative, so k >= 0.
+  double lower_bound = 0.0;
+  double upper_bound = 1.0e6;
+  /// NLopt's relative tolerance on the constant (xtol_rel), in (0, 1).
+  double relative_tolerance = 1.0e-12;
+  /// Most objective evaluations per NLopt run, >= 1.
+  int max_evaluations = 1000;
+  /// Bootstrap resamples for the confidence interval; 0 gives no interval. >= 0.
+  int bootstrap_samples = 2000;
+  /// Seed of the GSL mt19937 generator that draws the bootstrap resamples.
+  std::uint64_t seed = 1;
+  /// Two-sided level of the percentile interval, in (0, 1). 0.95 gives k_ci95.
+  double confidence = 0.95;
+  /// Fewest usable cases for a fit, >= 2 (one case fixes k but not its uncertainty or R²).
+  int min_cases = 2;
+
+  /// True when every field is in range; otherwise false and `*error` (if given) names the
+  /// field, its value and the rule, e.g. "bootstrap_samples: -1 must be >= 0".
+  bool validate(std::string* error = nullptr) const;
+};
+
+/// Measured versus fitted for one case (or one profile point for the CSP fit).
+struct CaseResidual {
+  std::size_t index = 0;     ///< position in the input (cases, or flattened profile points)
+  std::string id;            ///< the case's id (profile id for the CSP fit)
+  double regressor_m = 0.0;  ///< x: V/Lf for Eq. 5, Tc²(1/d_fw + 1/d_hw) for Eq. 1 [m]
+  double measured_m = 0.0;   ///< y [m]
+  double predicted_m = 0.0;  ///< constant · x [m]
+  double residual_m = 0.0;   ///< measured − predicted [m]
+};
+
+struct FitTimings {
+  double fit_s = 0.0;        ///< the main NLopt run
+  double bootstrap_s = 0.0;  ///< all bootstrap refits
+  double total_s = 0.0;
+};
+
+/// What a fit did and found (Ceres-style summary).
+struct FitSummary {
+  FitStatus status = FitStatus::invalid_input;
+  std::string message;  ///< why it failed, or notes on a success
+  std::string model;    ///< "Eq. 5 (k)" or "Eq. 1 (CSP c)"
+  std::string algorithm;
+  double k = 0.0;  ///< the fitted constant (k of Eq. 5; c of Eq. 1 for fit_csp_constant)
+  /// Percentile-bootstrap interval at FitOptions::confidence; {k, k} when no bootstrap ran.
+  std::array<double, 2> k_ci95{0.0, 0.0};
+  double confidence = 0.95;
+  double k_bootstrap_sd = 0.0;  ///< standard deviation of the bootstrap estimates
+  double k_closed_form = 0.0;   ///< Σxy/Σx², the exact least-squares answer, as a check
+  /// Coefficient of determination 1 − SSres/SStot with SStot about the mean of y (so a
+  /// through-origin model can score below 0); NaN when every y is equal.
+  double r2 = 0.0;
+  double rmse = 0.0;  ///< √(SSres/n) [m]
+  std::size_t n_cases = 0;
+  std::size_t n_zero_regressor = 0;  ///< cases with V = 0 (φc >= φs): predicted 0
+  std::vector<CaseResidual> residuals;
+  double initial_cost = 0.0;  ///< normalised objective Σr²/Σy² at the start
+  double final_cost = 0.0;    ///< and at the end
+  int evaluations = 0;        ///< objective evaluations of the main fit
+  int bootstrap_samples = 0;  ///< resamples that were fitted
+  int bootstrap_evaluations = 0;
+  std::string optimizer_result;  ///< NLopt's result code name, e.g. "XTOL_REACHED"
+  FitTimings timings;
+
+  bool ok() const { return status == FitStatus::success; }
+  /// One line: "k = 1.23 [1.10, 1.35] (95%), R² = 0.97, rmse = 1.2e-3 m, n = 20: success".
+  std::string brief_report() const;
+  /// Several lines: the brief report, options used, costs, evaluations, timings, residuals.
+  std::string full_report() const;
+};
+
+/// Fits k of Eq. 5 to measured cases by least squares (NLopt), with a bootstrap interval.
+/// Inputs: cases with φc, φs [deg], Tc, Lf, T̄cs [m]. Output: k (dimensionless) and its
+/// statistics. Degenerate inputs (fewer than min_cases cases, every V = 0, NaN or negative
+/// thickness, Lf <= 0) give a status and message, never an exception.
+FitSummary fit_k(const std::vector<SmearCase>& cases, const FitOptions& options = {});
+
+/// The closed-form least-squares slope through the origin, Σ xi·T̄cs,i / Σ xi² with
+/// xi = V_i/Lf_i (Eq. 5). NaN when every xi is 0. Used as the check on fit_k.
+double closed_form_k(const std::vector<SmearCase>& cases);
+
+}  // namespace smear::calibrate

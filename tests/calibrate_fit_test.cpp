@@ -1,0 +1,268 @@
+// Tests of the k fit of Eq. 5 and the c fit of Eq. 1 (smear::calibrate).
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "smear/calibrate/csp.hpp"
+#include "smear/calibrate/fit.hpp"
+
+namespace cal = smear::calibrate;
+
+namespace {
+
+/// 20 cases over φc 5..30°, Tc 0.05..0.15 m, Lf ~ (0.42 + Tc)/sin 65°, with T̄cs = k·V/Lf
+/// times (1 + 1% Gaussian noise), seeded.
+std::vector<cal::SmearCase> synthetic_cases(double k, double noise, unsigned long seed,
+                                            int n = 20) {
+  gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng_set(rng, seed);
+  std::vector<cal::SmearCase> out;
+  for (int i = 0; i < n; ++i) {
+    cal::SmearCase c;
+    c.phi_clay_deg = 5.0 + 25.0 * (i % 6) / 5.0;
+    c.phi_sand_deg = 35.0;
+    c.clay_thickness_m = 0.05 + 0.10 * (i % 5) / 4.0;
+    c.fault_trace_length_m = (0.42 + c.clay_thickness_m) / std::sin(65.0 * std::numbers::pi / 180);
+    c.id = "s" + std::to_string(i);
+    c.smear_thickness_mean_m =
+        k * cal::eq5_regressor_m(c) * (1.0 + noise * gsl_ran_gaussian(rng, 1.0));
+    out.push_back(c);
+  }
+  gsl_rng_free(rng);
+  return out;
+}
+
+}  // namespace
+
+TEST(CalibrateEq5, RegressorByHand) {
+  // φc = 5°: θc = 47.5°, φs = 35°: θs = 62.5°; cot 47.5° = 0.916331, cot 62.5° = 0.520567.
+  cal::SmearCase c{5, 35, 0.1, 0.5, 0.0, ""};
+  EXPECT_NEAR(cal::eq5_regressor_m(c), (0.916331 - 0.520567) * 0.01 / 0.5, 1e-7);
+  c.phi_clay_deg = 35;
+  EXPECT_EQ(cal::eq5_regressor_m(c), 0.0);
+  c.phi_clay_deg = 40;  // φc > φs: no smear, never negative
+  EXPECT_EQ(cal::eq5_regressor_m(c), 0.0);
+}
+
+TEST(CalibrateFitK, RecoversKnownKFromTwentyNoisyCases) {
+  const double k_true = 1.7;
+  const auto cases = synthetic_cases(k_true, 0.01, 42);
+  const cal::FitSummary s = cal::fit_k(cases);
+  ASSERT_TRUE(s.ok()) << s.full_report();
+  EXPECT_NEAR(s.k, k_true, 0.02 * k_true);
+  EXPECT_EQ(s.n_cases, 20u);
+  EXPECT_EQ(s.residuals.size(), 20u);
+  EXPECT_GT(s.r2, 0.99);
+  EXPECT_LT(s.k_ci95[0], s.k);
+  EXPECT_GT(s.k_ci95[1], s.k);
+  EXPECT_LT(s.k_ci95[1] - s.k_ci95[0], 0.05 * k_true);  // 1% noise: a tight interval
+  EXPECT_EQ(s.bootstrap_samples, 2000);
+  EXPECT_GT(s.evaluations, 0);
+}
+
+TEST(CalibrateFitK, AgreesWithClosedFormThroughOrigin) {
+  for (unsigned long seed : {1ul, 2ul, 3ul}) {
+    const auto cases = synthetic_cases(0.8, 0.05, seed);
+    for (const char* alg : {"LD_LBFGS", "LD_MMA", "LN_COBYLA", "LN_BOBYQA"}) {
+      cal::FitOptions o;
+      o.algorithm = alg;
+      o.bootstrap_samples = 50;
+      const cal::FitSummary s = cal::fit_k(cases, o);
+      ASSERT_TRUE(s.ok()) << alg << ": " << s.full_report();
+      EXPECT_NEAR(s.k, cal::closed_form_k(cases), 1e-8 * s.k) << alg;
+      EXPECT_DOUBLE_EQ(s.k_closed_form, cal::closed_form_k(cases));
+    }
+  }
+}
+
+TEST(CalibrateFitK, ResidualsAndStatisticsAreConsistent) {
+  const auto cases = synthetic_cases(2.0, 0.03, 7);
+  const cal::FitSummary s = cal::fit_k(cases);
+  ASSERT_TRUE(s.ok());
+  double ss = 0;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const auto& r = s.residuals[i];
+    EXPECT_EQ(r.id, cases[i].id);
+    EXPECT_DOUBLE_EQ(r.measured_m, cases[i].smear_thickness_mean_m);
+    EXPECT_NEAR(r.predicted_m, s.k * cal::eq5_regressor_m(cases[i]), 1e-15);
+    EXPECT_NEAR(r.residual_m, r.measured_m - r.predicted_m, 1e-15);
+    ss += r.residual_m * r.residual_m;
+  }
+  EXPECT_NEAR(s.rmse, std::sqrt(ss / cases.size()), 1e-15);
+}
+
+TEST(CalibrateFitK, BootstrapIsReproducibleAndSeeded) {
+  const auto cases = synthetic_cases(1.0, 0.05, 3);
+  cal::FitOptions o;
+  const auto a = cal::fit_k(cases, o);
+  const auto b = cal::fit_k(cases, o);
+  EXPECT_EQ(a.k_ci95, b.k_ci95);
+  o.seed = 99;
+  const auto c = cal::fit_k(cases, o);
+  EXPECT_NE(a.k_ci95, c.k_ci95);
+  EXPECT_DOUBLE_EQ(a.k, c.k);
+}
+
+TEST(CalibrateFitK, ExactDataGiveRSquaredOne) {
+  const auto cases = synthetic_cases(1.25, 0.0, 1);
+  const auto s = cal::fit_k(cases);
+  ASSERT_TRUE(s.ok());
+  EXPECT_NEAR(s.k, 1.25, 1e-9);
+  EXPECT_NEAR(s.r2, 1.0, 1e-12);
+  EXPECT_NEAR(s.k_ci95[0], 1.25, 1e-8);
+  EXPECT_NEAR(s.k_ci95[1], 1.25, 1e-8);
+}
+
+TEST(CalibrateFitK, OneCaseIsTooFew) {
+  auto cases = synthetic_cases(1.0, 0.0, 1, 1);
+  const auto s = cal::fit_k(cases);
+  EXPECT_EQ(s.status, cal::FitStatus::too_few_cases);
+  EXPECT_NE(s.message.find("1 case"), std::string::npos) << s.message;
+  EXPECT_NE(s.brief_report().find("too_few_cases"), std::string::npos);
+  EXPECT_EQ(cal::fit_k({}).status, cal::FitStatus::too_few_cases);
+}
+
+TEST(CalibrateFitK, AllZeroVolumeIsDegenerate) {
+  auto cases = synthetic_cases(1.0, 0.0, 1, 5);
+  for (auto& c : cases) {
+    c.phi_clay_deg = 35.0;  // φc = φs: V = 0 (Eq. 4)
+    c.smear_thickness_mean_m = 0.01;
+  }
+  const auto s = cal::fit_k(cases);
+  EXPECT_EQ(s.status, cal::FitStatus::degenerate);
+  EXPECT_NE(s.message.find("V = 0"), std::string::npos) << s.message;
+}
+
+TEST(CalibrateFitK, NoMeasuredSmearIsDegenerate) {
+  auto cases = synthetic_cases(1.0, 0.0, 1, 5);
+  for (auto& c : cases) c.smear_thickness_mean_m = 0.0;
+  EXPECT_EQ(cal::fit_k(cases).status, cal::FitStatus::degenerate);
+}
+
+TEST(CalibrateFitK, SomeZeroVolumeCasesAreKept) {
+  auto cases = synthetic_cases(1.0, 0.0, 1, 10);
+  cases[0].phi_clay_deg = 40.0;
+  cases[0].smear_thickness_mean_m = 0.0;
+  const auto s = cal::fit_k(cases);
+  ASSERT_TRUE(s.ok()) << s.message;
+  EXPECT_EQ(s.n_zero_regressor, 1u);
+  EXPECT_NEAR(s.k, 1.0, 1e-9);
+}
+
+TEST(CalibrateFitK, BadCasesNameTheCaseAndField) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  struct Bad {
+    void (*edit)(cal::SmearCase&, double);
+    const char* field;
+  };
+  const Bad bad[] = {
+      {[](cal::SmearCase& c, double v) { c.smear_thickness_mean_m = v; }, "smear_thickness_mean_m"},
+      {[](cal::SmearCase& c, double) { c.smear_thickness_mean_m = -0.01; }, "smear_thickness_mean_m"},
+      {[](cal::SmearCase& c, double) { c.fault_trace_length_m = 0.0; }, "fault_trace_length_m"},
+      {[](cal::SmearCase& c, double) { c.fault_trace_length_m = -1.0; }, "fault_trace_length_m"},
+      {[](cal::SmearCase& c, double) { c.clay_thickness_m = 0.0; }, "clay_thickness_m"},
+      {[](cal::SmearCase& c, double v) { c.clay_thickness_m = v; }, "clay_thickness_m"},
+      {[](cal::SmearCase& c, double) { c.phi_clay_deg = 90.0; }, "phi_clay_deg"},
+      {[](cal::SmearCase& c, double) { c.phi_sand_deg = -1.0; }, "phi_sand_deg"},
+  };
+  for (const auto& b : bad) {
+    auto cases = synthetic_cases(1.0, 0.0, 1, 6);
+    b.edit(cases[3], nan);
+    const auto s = cal::fit_k(cases);
+    EXPECT_EQ(s.status, cal::FitStatus::invalid_input) << b.field;
+    EXPECT_NE(s.message.find("case 3 (s3)"), std::string::npos) << s.message;
+    EXPECT_NE(s.message.find(b.field), std::string::npos) << s.message;
+  }
+}
+
+TEST(CalibrateFitOptions, ValidateNamesTheField) {
+  std::string err;
+  cal::FitOptions o;
+  EXPECT_TRUE(o.validate(&err));
+  o.bootstrap_samples = -1;
+  EXPECT_FALSE(o.validate(&err));
+  EXPECT_NE(err.find("bootstrap_samples: -1"), std::string::npos) << err;
+  o = {};
+  o.algorithm = "LD_NOPE";
+  EXPECT_FALSE(o.validate(&err));
+  EXPECT_NE(err.find("algorithm"), std::string::npos);
+  o = {};
+  o.confidence = 1.0;
+  EXPECT_FALSE(o.validate(&err));
+  EXPECT_NE(err.find("confidence"), std::string::npos);
+  o = {};
+  o.upper_bound = -1.0;
+  EXPECT_FALSE(o.validate(&err));
+  o = {};
+  o.min_cases = 1;
+  EXPECT_FALSE(o.validate(&err));
+  const auto s = cal::fit_k(synthetic_cases(1, 0, 1), o);
+  EXPECT_EQ(s.status, cal::FitStatus::invalid_options);
+  EXPECT_NE(s.message.find("min_cases"), std::string::npos);
+}
+
+TEST(CalibrateFitK, NloptExceptionsBecomeAStatus) {
+  // AUGLAG without a local optimiser makes NLopt throw std::invalid_argument.
+  cal::FitOptions o;
+  o.algorithm = "AUGLAG";
+  const auto s = cal::fit_k(synthetic_cases(1, 0.01, 1), o);
+  EXPECT_EQ(s.status, cal::FitStatus::optimizer_failure) << s.full_report();
+  EXPECT_NE(s.message.find("NLopt"), std::string::npos);
+}
+
+TEST(CalibrateFitStatus, RoundTripsThroughStrings) {
+  for (auto st : {cal::FitStatus::success, cal::FitStatus::invalid_options,
+                  cal::FitStatus::invalid_input, cal::FitStatus::too_few_cases,
+                  cal::FitStatus::degenerate, cal::FitStatus::optimizer_failure})
+    EXPECT_EQ(cal::fit_status_from_string(cal::to_string(st)), st);
+  EXPECT_FALSE(cal::fit_status_from_string("nope"));
+}
+
+TEST(CalibrateCsp, RegressorHasMinimumAtMidTrace) {
+  // Tc = 0.1, Lf = 1: at s = 0.5, Tc²·(2 + 2) = 0.04; at s = 0.25: 0.01·(4 + 4/3).
+  EXPECT_NEAR(cal::csp_regressor_m(0.5, 0.1, 1.0), 0.04, 1e-15);
+  EXPECT_NEAR(cal::csp_regressor_m(0.25, 0.1, 1.0), 0.01 * (4.0 + 4.0 / 3.0), 1e-15);
+  EXPECT_GT(cal::csp_regressor_m(0.1, 0.1, 1.0), cal::csp_regressor_m(0.5, 0.1, 1.0));
+  // d capped at Tc/2 = 0.05 at the cutoff: 0.01·(1/0.05 + 1/1).
+  EXPECT_NEAR(cal::csp_regressor_m(0.0, 0.1, 1.0), 0.01 * 21.0, 1e-14);
+}
+
+TEST(CalibrateCsp, RecoversKnownConstant) {
+  std::vector<cal::SmearProfile> profiles;
+  gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng_set(rng, 5);
+  for (int p = 0; p < 3; ++p) {
+    cal::SmearProfile prof{"p" + std::to_string(p), 0.05 + 0.05 * p, 0.6 + 0.1 * p, {}};
+    for (int i = 1; i < 20; ++i) {
+      const double s = i / 20.0;
+      const double t = 0.3 * cal::csp_regressor_m(s, prof.clay_thickness_m, prof.fault_trace_length_m);
+      prof.points.push_back({s, t * (1.0 + 0.01 * gsl_ran_gaussian(rng, 1.0))});
+    }
+    profiles.push_back(prof);
+  }
+  gsl_rng_free(rng);
+  const auto s = cal::fit_csp_constant(profiles);
+  ASSERT_TRUE(s.ok()) << s.full_report();
+  EXPECT_NEAR(s.k, 0.3, 0.006);
+  EXPECT_EQ(s.residuals.size(), 57u);
+  EXPECT_EQ(s.model, "Eq. 1 (CSP c)");
+  EXPECT_NE(s.brief_report().find("c = "), std::string::npos);
+}
+
+TEST(CalibrateCsp, DegenerateProfiles) {
+  EXPECT_EQ(cal::fit_csp_constant({}).status, cal::FitStatus::too_few_cases);
+  cal::SmearProfile prof{"x", 0.1, 1.0, {{0.5, 0.01}, {1.5, 0.01}}};
+  auto s = cal::fit_csp_constant({prof});
+  EXPECT_EQ(s.status, cal::FitStatus::invalid_input);
+  EXPECT_NE(s.message.find("points[1].d_over_lf"), std::string::npos) << s.message;
+  prof.points[1] = {0.4, -0.01};
+  s = cal::fit_csp_constant({prof});
+  EXPECT_NE(s.message.find("points[1].thickness_m"), std::string::npos) << s.message;
+  prof.points[1] = {0.4, 0.01};
+  prof.fault_trace_length_m = 0.0;
+  EXPECT_EQ(cal::fit_csp_constant({prof}).status, cal::FitStatus::invalid_input);
+}
