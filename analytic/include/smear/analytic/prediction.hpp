@@ -6,13 +6,14 @@
 // downwards, layers listed top to bottom.
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
 
-namespace smear::analytic {
+#include "smear/analytic/lithology.hpp"
 
-enum class Lithology { sand, clay };
+namespace smear::analytic {
 
 /// One bed of a stratigraphic column, with every material property resolved (the input
 /// layer fills missing values from Vcl defaults before it builds this).
@@ -26,9 +27,15 @@ struct Layer {
 };
 
 /// Footwall and hanging-wall sequences (the same unless the user gives both).
+/// The footwall column's top lies at Fault::depth_top_m, the hanging wall's at
+/// depth_top_m + throw_m (the throw is the offset of the top horizon). Clay beds are matched
+/// across the fault by name (by position when both walls list the same names in order).
 struct Stratigraphy {
   std::vector<Layer> footwall;
   std::vector<Layer> hanging_wall;
+  /// Notes from building the layers (e.g. which defaults were taken); copied into
+  /// Prediction::notes.
+  std::vector<std::string> input_notes;
 };
 
 /// A normal fault cutting the stratigraphy.
@@ -40,7 +47,7 @@ struct Fault {
   double ssf_critical = 4.0;           ///< critical shale smear factor, > 0
   int stations = 200;                  ///< number of along-fault stations, >= 2
   double water_density_kg_m3 = 1030.0;
-  double hydrocarbon_density_kg_m3 = 700.0;
+  double hydrocarbon_density_kg_m3 = 700.0;  ///< < water_density_kg_m3
 };
 
 /// The constant k of Eq. 5 and where it came from.
@@ -48,11 +55,10 @@ struct Calibration {
   double k = 1.0;
   bool calibrated = false;
   std::string source;  ///< file or description of the fit; empty when uncalibrated
+  std::optional<std::array<double, 2>> k_ci95;  ///< 95 % interval of k, when fitted
+  double csp_c = 1.0;  ///< the constant c of Eq. 1 (1 unless the calibration gives one)
+  std::string method;  ///< how k was fitted (calibration file's "method"), may be empty
 };
-
-/// What lies against what at a point of the fault.
-enum class Juxtaposition { sand_sand, sand_clay, clay_clay };
-const char* to_string(Juxtaposition j);  ///< "sand-sand", "sand-clay", "clay-clay"
 
 /// Figures for one clay source bed (keys of MODELS.md's `beds[]`).
 struct BedPrediction {
@@ -65,6 +71,13 @@ struct BedPrediction {
   double ssf = 0.0;                     ///< throw / Tc (Lindsay et al. 1993)
   bool continuous = false;              ///< ssf <= ssf_critical and a smear is predicted
   std::string note;                     ///< why no smear is predicted, when none is
+  // Extras (beyond MODELS.md's keys):
+  double phi_clay_deg = 0.0;            ///< φc used (thickness-weighted over both walls)
+  double phi_sand_deg = 0.0;            ///< φs: thickness-weighted non-clay φ in the window
+  double clay_thickness_m = 0.0;        ///< Tc: mean of the footwall and hanging-wall thickness
+  double throw_m = 0.0;                 ///< offset of the bed top across the fault
+  double footwall_cutoff_top_m = 0.0;   ///< depth of the top of the footwall cutoff
+  double hanging_wall_cutoff_base_m = 0.0;  ///< depth of the base of the hanging-wall cutoff
 };
 
 /// One point of the along-fault station table (keys of MODELS.md's `stations[]`).
@@ -82,12 +95,33 @@ struct Station {
 struct Prediction {
   Calibration calibration;
   double dip_deg = 0.0;  ///< the dip used (given, or θs by default)
+  bool dip_from_sand = false;  ///< true when the dip was not given and θs was used
   std::vector<BedPrediction> beds;
   std::vector<Station> stations;
   std::vector<std::string> notes;  ///< modelling notes (e.g. "no clay source beds")
 };
 
-/// The whole prediction of docs/MODELS.md for one fault and stratigraphy.
+/// The whole prediction of docs/models.md for one fault and stratigraphy.
+///
+/// Purpose: per clay source bed, Eqs. 3–5 of Egholm et al. with the SSF (Lindsay et al.
+///   1993); per along-fault station, SGR (Yielding et al. 1997), CSP (Eq. 1, summed over
+///   every bed and both cutoffs), the modelled smear thickness profile, the juxtaposition,
+///   AFPD and column height (Bretan et al. 2003).
+/// Steps:
+///   1. Columns: footwall top at depth_top_m, hanging wall top at depth_top_m + throw_m;
+///      cumulative tables (Column) for Vsh, non-clay thickness and φ.
+///   2. Fault dip: the given dip, or θs = 45° + φ̄s/2 (Eq. 3) with φ̄s the thickness-weighted
+///      mean φ of all non-clay layers of both walls over the station interval.
+///   3. Each clay bed: θc (Eq. 3); θs from the thickness-weighted mean φ of the non-clay
+///      layers of both walls inside its throw window (the depth interval from the top of
+///      its footwall cutoff to the base of its hanging-wall cutoff); V (Eq. 4, 0 when
+///      φc >= φs); Lf; T̄cs = k·V/Lf (Eq. 5); SSF and continuity.
+///   4. Stations evenly spaced in depth from the footwall top to the deepest column base.
+/// Inputs: strat (both walls non-empty, every layer resolved), fault, calibration.
+/// Output: Prediction; cases with no smear (no clay beds, φc >= φs, zero throw) are not
+///   errors: the bed's `note` and `notes` say why. Throws std::invalid_argument when a wall
+///   has no layers (a programmer error: the CLI loader rejects it first).
+/// Cost: O(beds · stations + layers · log layers); one allocation per output vector.
 Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibration& calibration);
 
 }  // namespace smear::analytic

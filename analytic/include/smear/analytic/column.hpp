@@ -1,0 +1,81 @@
+// One wall's stratigraphic column with cumulative depth tables, and the shale gouge ratio
+// (Yielding, Freeman & Needham 1997) computed from them.
+#pragma once
+
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "smear/analytic/lithology.hpp"
+
+namespace smear::analytic {
+
+struct Layer;
+
+/// A bed of a throw window: thickness Δz [m] and clay volume Vsh [-].
+struct WindowBed {
+  double thickness_m = 0.0;
+  double vshale = 0.0;
+};
+
+/// Shale gouge ratio over an explicit throw window, SGR = Σ(Vsh_i·Δz_i) / throw · 100 %.
+///
+/// Reference: Yielding, Freeman & Needham (1997), AAPG Bulletin 81, Eq. 1.
+/// Inputs: window — the beds that have slid past the fault point, Σ Δz_i = throw [m];
+///   throw_m [m] > 0 (when 0, the thickness-weighted Vsh of the window is returned, the
+///   limit of SGR as the window shrinks).
+/// Output: SGR [%] in [0, 100].
+/// Example: {5 m @ 0.1, 10 m @ 0.8, 5 m @ 0.2}, throw 20 -> (0.5 + 8 + 1)/20 = 47.5 %.
+double shale_gouge_ratio_pct(std::span<const WindowBed> window, double throw_m);
+
+/// One wall's column: layers top to bottom below `top_depth_m`, with prefix sums so that
+/// integrals over any depth interval cost O(log n). Outside the column the end layers are
+/// taken to continue (the top layer upwards, the bottom layer downwards): a documented
+/// modelling choice so that windows reaching past the listed column stay defined.
+class Column {
+ public:
+  Column() = default;
+  Column(std::span<const Layer> layers, double top_depth_m);
+
+  std::size_t size() const { return base_.size(); }
+  double top_depth_m() const { return top_; }
+  double bottom_depth_m() const { return base_.empty() ? top_ : base_.back(); }
+  /// Depth of the top of layer i [m].
+  double layer_top_m(std::size_t i) const { return i == 0 ? top_ : base_[i - 1]; }
+  double layer_base_m(std::size_t i) const { return base_[i]; }
+
+  /// Index of the layer at depth z (end layers extended; a boundary belongs to the layer below).
+  std::size_t layer_at(double depth_m) const;
+  Lithology lithology_at(double depth_m) const { return lithology_[layer_at(depth_m)]; }
+
+  /// ∫ Vsh dz from the column top to z [m] (negative above the top).
+  double shale_integral(double depth_m) const;
+  /// Yielding et al. (1997) SGR [%] of the strata of this wall between depths a < b
+  /// (the throw window b − a); when a == b, 100·Vsh at a.
+  double sgr_pct(double a_m, double b_m) const;
+
+  /// Thickness [m] and thickness-weighted ∫φ dz [deg·m] of the non-clay layers between
+  /// depths a <= b (end layers extended).
+  struct NonClay {
+    double thickness_m = 0.0;
+    double phi_thickness_deg_m = 0.0;
+  };
+  NonClay non_clay_between(double a_m, double b_m) const;
+
+ private:
+  struct Cumulative {
+    double shale = 0.0;      // ∫ Vsh dz
+    double sand = 0.0;       // ∫ [non-clay] dz
+    double sand_phi = 0.0;   // ∫ [non-clay] φ dz
+  };
+  Cumulative cumulative_at(double depth_m) const;
+
+  double top_ = 0.0;
+  std::vector<double> base_;         // base depth of each layer, ascending
+  std::vector<Cumulative> cum_;      // cumulative values at each layer base
+  std::vector<double> vshale_;
+  std::vector<double> phi_;
+  std::vector<Lithology> lithology_;
+};
+
+}  // namespace smear::analytic

@@ -1,0 +1,44 @@
+// Mean clay smear thickness and its along-fault profile (Egholm et al., Eq. 5).
+#pragma once
+
+namespace smear::analytic {
+
+/// Length of fault trace the smear of one bed is spread over (MODELS.md):
+///   Lf = (throw + Tc) / sin δ,
+/// the along-fault distance from the top of the footwall cutoff to the base of the
+/// hanging-wall cutoff (Egholm et al., Fig. 2D).
+/// Inputs: throw_m [m] >= 0; clay_thickness_m Tc [m] > 0; dip_deg δ [deg] in (0, 90].
+/// Output: Lf [m].
+/// Example: fault_trace_length_m(50, 10, 70) = 63.85.
+double fault_trace_length_m(double throw_m, double clay_thickness_m, double dip_deg);
+
+/// Mean clay smear thickness, Eq. 5: T̄cs = k · V / Lf.
+///
+/// Reference: Egholm et al., Eq. 5 (T̄cs ∝ V/Lf; the constant k is fitted to SDEM runs,
+///   k = 1 when uncalibrated).
+/// Inputs: k [-] > 0; unstable_volume_m2 V [m²] (Eq. 4) >= 0; fault_trace_length_m Lf [m] > 0.
+/// Output: T̄cs [m].
+/// Example: mean_smear_thickness_m(1, 28.92, 63.85) = 0.4530.
+double mean_smear_thickness_m(double k, double unstable_volume_m2, double fault_trace_length_m);
+
+/// Along-fault smear thickness profile of one bed (a modelling choice of smear, not the
+/// paper's claim; docs/models.md):
+///   T(s) = A · [1/max(s, a) + 1/max(Lf − s, a)],  0 <= s <= Lf,  0 elsewhere,
+/// with s the along-fault distance from the top of the footwall cutoff, a = min(Tc/2, Lf/2)
+/// the CSP distance cap, and A chosen so that the mean of T over [0, Lf] is T̄cs (Eq. 5):
+///   ∫0^Lf [1/max(s,a) + 1/max(Lf−s,a)] ds = 2·(1 + ln(Lf/a)).
+/// It has the 1/d shape of CSP (Eq. 1) from both cutoffs and its minimum at s = Lf/2, as
+/// the SDEM profile of Egholm et al., Fig. 4C.
+struct SmearProfile {
+  double trace_length_m = 0.0;  ///< Lf [m]
+  double cap_m = 0.0;           ///< a [m]
+  double amplitude_m2 = 0.0;    ///< A [m²]
+
+  /// Builds the profile of mean T̄cs over Lf for a bed of (mean) thickness Tc.
+  static SmearProfile make(double mean_thickness_m, double fault_trace_length_m,
+                           double clay_thickness_m);
+  /// T(s) [m] at along-fault distance s [m] from the top of the footwall cutoff.
+  double thickness_m(double s_m) const;
+};
+
+}  // namespace smear::analytic

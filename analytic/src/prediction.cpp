@@ -1,0 +1,281 @@
+// predict(): the analytic fault-seal prediction of docs/models.md. The equations live in
+// their own files (mohr_coulomb, unstable_clay, smear_thickness, shale_smear_factor,
+// clay_smear_potential, column (SGR), fault_seal_pressure, lithology); this file only
+// places the beds on the fault and evaluates those equations at the stations.
+#include "smear/analytic/prediction.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+#include "smear/analytic/clay_smear_potential.hpp"
+#include "smear/analytic/column.hpp"
+#include "smear/analytic/fault_seal_pressure.hpp"
+#include "smear/analytic/mohr_coulomb.hpp"
+#include "smear/analytic/shale_smear_factor.hpp"
+#include "smear/analytic/smear_thickness.hpp"
+#include "smear/analytic/unstable_clay.hpp"
+
+namespace smear::analytic {
+namespace {
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+/// Below this SGR the Bretan et al. (2003) envelope is an extrapolation.
+constexpr double kBretanMinSgrPct = 20.0;
+
+std::string fmt(double v, int precision = 4) {
+  std::ostringstream os;
+  os.precision(precision);
+  os << v;
+  return os.str();
+}
+
+/// One clay cutoff on the fault (for Eq. 1): depth interval and the precomputed c·Tc² and cap.
+struct Cutoff {
+  double top_m, base_m, c_tc2, cap_m;
+};
+
+/// One bed's smear profile placed on the fault.
+struct PlacedProfile {
+  double origin_m;  // depth of the top of the footwall cutoff (s = 0)
+  SmearProfile profile;
+};
+
+const Layer* find_by_name(const std::vector<Layer>& layers, const std::string& name,
+                          std::size_t& index) {
+  for (std::size_t i = 0; i < layers.size(); ++i) {
+    if (layers[i].name == name) {
+      index = i;
+      return &layers[i];
+    }
+  }
+  return nullptr;
+}
+
+bool same_names_in_order(const std::vector<Layer>& a, const std::vector<Layer>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i].name != b[i].name) return false;
+  }
+  return true;
+}
+
+/// θs window of a bed: non-clay layers of both walls between the top of the footwall cutoff
+/// and the base of the hanging-wall cutoff; if there are none, the nearest non-clay layer
+/// above the bed in the hanging wall and below it in the footwall. Returns φs, or NaN when
+/// no non-clay layer exists.
+double bounding_sand_friction_deg(const Column& fw, const Column& hw,
+                                  const std::vector<Layer>& fw_layers,
+                                  const std::vector<Layer>& hw_layers, std::size_t i_fw,
+                                  std::size_t j_hw, double window_top_m, double window_base_m) {
+  const auto a = fw.non_clay_between(window_top_m, window_base_m);
+  const auto b = hw.non_clay_between(window_top_m, window_base_m);
+  const double t = a.thickness_m + b.thickness_m;
+  if (t > 0.0) return (a.phi_thickness_deg_m + b.phi_thickness_deg_m) / t;
+  double sum = 0.0, thick = 0.0;
+  for (std::size_t k = i_fw + 1; k < fw_layers.size(); ++k) {
+    if (fw_layers[k].lithology != Lithology::clay) {
+      sum += fw_layers[k].friction_angle_deg * fw_layers[k].thickness_m;
+      thick += fw_layers[k].thickness_m;
+      break;
+    }
+  }
+  for (std::size_t k = j_hw; k-- > 0;) {
+    if (hw_layers[k].lithology != Lithology::clay) {
+      sum += hw_layers[k].friction_angle_deg * hw_layers[k].thickness_m;
+      thick += hw_layers[k].thickness_m;
+      break;
+    }
+  }
+  return thick > 0.0 ? sum / thick : std::numeric_limits<double>::quiet_NaN();
+}
+
+}  // namespace
+
+Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibration& calibration) {
+  if (strat.footwall.empty()) throw std::invalid_argument("predict: the footwall has no layers");
+  if (strat.hanging_wall.empty()) {
+    throw std::invalid_argument("predict: the hanging wall has no layers");
+  }
+  if (fault.stations < 2) throw std::invalid_argument("predict: stations must be >= 2");
+
+  Prediction out;
+  out.calibration = calibration;
+  out.notes = strat.input_notes;
+  const auto& fw_layers = strat.footwall;
+  const auto& hw_layers = strat.hanging_wall;
+  const double throw_m = fault.throw_m;
+
+  // 1. Columns and the station interval.
+  const Column fw(fw_layers, fault.depth_top_m);
+  const Column hw(hw_layers, fault.depth_top_m + throw_m);
+  const double z_top = fault.depth_top_m;
+  const double z_bot = std::max(fw.bottom_depth_m(), hw.bottom_depth_m());
+
+  // 2. Fault dip.
+  if (fault.dip_deg) {
+    out.dip_deg = *fault.dip_deg;
+  } else {
+    const auto a = fw.non_clay_between(z_top, z_bot);
+    const auto b = hw.non_clay_between(z_top, z_bot);
+    const double t = a.thickness_m + b.thickness_m;
+    double phi;
+    if (t > 0.0) {
+      phi = (a.phi_thickness_deg_m + b.phi_thickness_deg_m) / t;
+    } else {
+      double sum = 0.0, thick = 0.0;
+      for (const auto& l : fw_layers) {
+        sum += l.friction_angle_deg * l.thickness_m;
+        thick += l.thickness_m;
+      }
+      phi = sum / thick;
+      out.notes.push_back("no non-clay layer: the default fault dip uses the mean friction "
+                          "angle of all footwall layers");
+    }
+    out.dip_deg = failure_plane_angle_deg(phi);
+    out.dip_from_sand = true;
+  }
+  const double inv_sin_dip = 1.0 / std::sin(out.dip_deg * kDegToRad);
+
+  // 3. Clay source beds.
+  const bool by_position = same_names_in_order(fw_layers, hw_layers);
+  std::vector<PlacedProfile> profiles;
+  std::size_t clay_beds = 0;
+  for (std::size_t i = 0; i < fw_layers.size(); ++i) {
+    const Layer& lf = fw_layers[i];
+    if (lf.lithology != Lithology::clay) continue;
+    ++clay_beds;
+    BedPrediction b;
+    b.name = lf.name;
+    std::size_t j = i;
+    const Layer* lh = by_position ? &hw_layers[i] : find_by_name(hw_layers, lf.name, j);
+    if (lh == nullptr || lh->lithology != Lithology::clay) {
+      b.note = lh == nullptr ? "no hanging-wall layer named '" + lf.name +
+                                   "': the hanging-wall cutoff cannot be placed, no smear"
+                             : "the hanging-wall layer '" + lf.name +
+                                   "' is not clay: the bed is not a smear source across the "
+                                   "fault, no smear";
+      b.clay_thickness_m = lf.thickness_m;
+      b.phi_clay_deg = lf.friction_angle_deg;
+      b.theta_clay_deg = failure_plane_angle_deg(lf.friction_angle_deg);
+      out.beds.push_back(std::move(b));
+      continue;
+    }
+    const double z1 = fw.layer_top_m(i), z3 = hw.layer_top_m(j), z4 = hw.layer_base_m(j);
+    const double t_fw = lf.thickness_m, t_hw = lh->thickness_m;
+    b.clay_thickness_m = 0.5 * (t_fw + t_hw);
+    b.throw_m = z3 - z1;
+    b.footwall_cutoff_top_m = z1;
+    b.hanging_wall_cutoff_base_m = z4;
+    b.phi_clay_deg = (lf.friction_angle_deg * t_fw + lh->friction_angle_deg * t_hw) / (t_fw + t_hw);
+    b.theta_clay_deg = failure_plane_angle_deg(b.phi_clay_deg);
+    const double phi_sand = bounding_sand_friction_deg(fw, hw, fw_layers, hw_layers, i, j,
+                                                       std::min(z1, z3), std::max(z4, fw.layer_base_m(i)));
+    // Lf from the top of the footwall cutoff to the base of the hanging-wall cutoff:
+    // (bed throw + hanging-wall thickness)/sin δ, = (throw + Tc)/sin δ when both walls match.
+    b.fault_trace_length_m = fault_trace_length_m(b.throw_m, t_hw, out.dip_deg);
+    b.ssf = shale_smear_factor(b.throw_m, b.clay_thickness_m);
+    if (std::isnan(phi_sand)) {
+      b.phi_sand_deg = b.phi_clay_deg;
+      b.theta_sand_deg = b.theta_clay_deg;
+      b.note = "no non-clay layer bounds the bed: no friction contrast, no smear";
+      out.beds.push_back(std::move(b));
+      continue;
+    }
+    b.phi_sand_deg = phi_sand;
+    b.theta_sand_deg = failure_plane_angle_deg(phi_sand);
+    b.unstable_volume_m2 = unstable_clay_volume_m2(b.theta_clay_deg, b.theta_sand_deg, t_fw, t_hw);
+    if (b.throw_m < 0.0) {
+      b.note = "the hanging-wall cutoff lies above the footwall cutoff (reverse offset): "
+               "not modelled, no smear";
+    } else if (b.throw_m == 0.0) {
+      b.note = "the bed is not offset (throw 0): no slip has moved clay into the fault, no smear";
+    } else if (b.unstable_volume_m2 <= 0.0) {
+      b.note = "phi_clay " + fmt(b.phi_clay_deg) + " deg >= phi_sand " + fmt(b.phi_sand_deg) +
+               " deg: the clay is not weaker than the bounding sand, Mohr-Coulomb predicts no "
+               "unstable clay (Eq. 4 gives V <= 0), so no smear";
+    } else {
+      b.smear_thickness_mean_m =
+          mean_smear_thickness_m(calibration.k, b.unstable_volume_m2, b.fault_trace_length_m);
+      b.continuous = smear_is_continuous(b.ssf, fault.ssf_critical);
+      profiles.push_back(
+          {z1, SmearProfile::make(b.smear_thickness_mean_m, b.fault_trace_length_m,
+                                  b.clay_thickness_m)});
+    }
+    out.beds.push_back(std::move(b));
+  }
+  if (!by_position) {
+    for (const auto& l : hw_layers) {
+      std::size_t j = 0;
+      if (l.lithology == Lithology::clay && find_by_name(fw_layers, l.name, j) == nullptr) {
+        out.notes.push_back("hanging-wall clay bed '" + l.name +
+                            "' has no footwall layer of the same name: it adds to CSP but is "
+                            "not a smear source bed");
+      }
+    }
+  }
+  if (clay_beds == 0) {
+    out.notes.push_back("no clay source beds (no footwall layer is clay): no smear predicted");
+  }
+
+  // Cutoffs for Eq. 1: every clay layer of either wall.
+  std::vector<Cutoff> cutoffs;
+  cutoffs.reserve(fw_layers.size() + hw_layers.size());
+  auto add_cutoffs = [&](const Column& col, const std::vector<Layer>& layers) {
+    for (std::size_t i = 0; i < layers.size(); ++i) {
+      if (layers[i].lithology != Lithology::clay) continue;
+      const double t = layers[i].thickness_m;
+      cutoffs.push_back({col.layer_top_m(i), col.layer_base_m(i),
+                         calibration.csp_c * t * t, csp_distance_cap_m(t)});
+    }
+  };
+  add_cutoffs(fw, fw_layers);
+  add_cutoffs(hw, hw_layers);
+
+  // 4. Stations.
+  const int n = fault.stations;
+  out.stations.resize(static_cast<std::size_t>(n));
+  const double dz = (z_bot - z_top) / (n - 1);
+  const double rho_contrast_g = (fault.water_density_kg_m3 - fault.hydrocarbon_density_kg_m3) *
+                                standard_gravity_m_s2;
+  bool low_sgr = false;
+  for (int s = 0; s < n; ++s) {
+    Station& st = out.stations[static_cast<std::size_t>(s)];
+    const double z = s == n - 1 ? z_bot : z_top + dz * s;
+    st.depth_m = z;
+    st.distance_m = (z - z_top) * inv_sin_dip;
+    st.juxtaposition = juxtaposition_of(fw.lithology_at(z), hw.lithology_at(z));
+    // SGR: mean of the footwall window [z − throw, z] and the hanging-wall window
+    // [z, z + throw]; identical when both walls hold the same sequence.
+    st.sgr_pct = 0.5 * (fw.sgr_pct(z - throw_m, z) + hw.sgr_pct(z, z + throw_m));
+    double csp = 0.0;
+    for (const auto& c : cutoffs) {
+      const double d = std::max(0.0, std::max(c.top_m - z, z - c.base_m)) * inv_sin_dip;
+      csp += c.c_tc2 / std::max(d, c.cap_m);
+    }
+    st.csp = csp;
+    double thickness = 0.0;
+    for (const auto& p : profiles) thickness += p.profile.thickness_m((z - p.origin_m) * inv_sin_dip);
+    st.smear_thickness_m = thickness;
+    st.afpd_bar = across_fault_pressure_difference_bar(st.sgr_pct, std::max(fault.max_burial_m, z));
+    st.column_height_m = st.afpd_bar * 1.0e5 / rho_contrast_g;
+    low_sgr = low_sgr || st.sgr_pct < kBretanMinSgrPct;
+  }
+  if (low_sgr) {
+    out.notes.push_back("afpd_bar at stations with sgr_pct < 20 extrapolates the Bretan et al. "
+                        "(2003) envelope: such fault rock is usually taken as non-sealing");
+  }
+  if (!profiles.empty()) {
+    out.notes.push_back("smear_thickness_m along the fault is smear's modelled profile (Eq. 5 "
+                        "mean with a CSP-like 1/d shape from both cutoffs), not the paper's claim");
+  }
+  if (!calibration.calibrated) {
+    out.notes.push_back("uncalibrated: k = 1 in Eq. 5");
+  }
+  return out;
+}
+
+}  // namespace smear::analytic

@@ -1,0 +1,34 @@
+#include "smear/analytic/smear_thickness.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace smear::analytic {
+
+double fault_trace_length_m(double throw_m, double clay_thickness_m, double dip_deg) {
+  return (throw_m + clay_thickness_m) / std::sin(dip_deg * std::numbers::pi / 180.0);
+}
+
+double mean_smear_thickness_m(double k, double unstable_volume_m2, double fault_trace_length_m) {
+  return k * unstable_volume_m2 / fault_trace_length_m;
+}
+
+SmearProfile SmearProfile::make(double mean_thickness_m, double fault_trace_length_m,
+                                double clay_thickness_m) {
+  SmearProfile p;
+  p.trace_length_m = fault_trace_length_m;
+  if (!(fault_trace_length_m > 0.0) || !(mean_thickness_m > 0.0)) return p;
+  p.cap_m = std::min(0.5 * clay_thickness_m, 0.5 * fault_trace_length_m);
+  if (!(p.cap_m > 0.0)) p.cap_m = 0.5 * fault_trace_length_m;
+  const double shape_integral = 2.0 * (1.0 + std::log(fault_trace_length_m / p.cap_m));
+  p.amplitude_m2 = mean_thickness_m * fault_trace_length_m / shape_integral;
+  return p;
+}
+
+double SmearProfile::thickness_m(double s_m) const {
+  if (!(amplitude_m2 > 0.0) || s_m < 0.0 || s_m > trace_length_m) return 0.0;
+  return amplitude_m2 * (1.0 / std::max(s_m, cap_m) + 1.0 / std::max(trace_length_m - s_m, cap_m));
+}
+
+}  // namespace smear::analytic

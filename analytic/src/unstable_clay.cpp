@@ -1,0 +1,27 @@
+#include "smear/analytic/unstable_clay.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace smear::analytic {
+namespace {
+double cot_deg(double deg) { return 1.0 / std::tan(deg * std::numbers::pi / 180.0); }
+}  // namespace
+
+double unstable_clay_volume_m2(double theta_clay_deg, double theta_sand_deg,
+                               double clay_thickness_m) {
+  return unstable_clay_volume_m2(theta_clay_deg, theta_sand_deg, clay_thickness_m,
+                                 clay_thickness_m);
+}
+
+double unstable_clay_volume_m2(double theta_clay_deg, double theta_sand_deg,
+                               double footwall_thickness_m, double hanging_wall_thickness_m) {
+  if (!(theta_clay_deg < theta_sand_deg)) return 0.0;
+  const double contrast = cot_deg(theta_clay_deg) - cot_deg(theta_sand_deg);
+  if (!(contrast > 0.0)) return 0.0;
+  return 0.5 * contrast *
+         (footwall_thickness_m * footwall_thickness_m +
+          hanging_wall_thickness_m * hanging_wall_thickness_m);
+}
+
+}  // namespace smear::analytic
