@@ -10,5 +10,13 @@ target_link_libraries(smear_cli_support PUBLIC nlohmann_json::nlohmann_json CLI1
 file(GLOB SMEAR_CLI_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp)
 add_executable(smear main.cpp ${SMEAR_CLI_COMMAND_SOURCES})
 target_compile_definitions(smear PRIVATE SMEAR_VERSION="${PROJECT_VERSION}")
+# Default calibration lookup of `smear predict` (CONTRACTS.md §B): installed data dir, then source tree.
+target_compile_definitions(smear PRIVATE
+  SMEAR_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/smear"
+  SMEAR_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 target_link_libraries(smear PRIVATE smear_cli_support smear_warnings)
 install(TARGETS smear RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/examples DESTINATION ${CMAKE_INSTALL_DATADIR}/smear)
+if(EXISTS ${PROJECT_SOURCE_DIR}/data/calibration)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/calibration DESTINATION ${CMAKE_INSTALL_DATADIR}/smear)
+endif()

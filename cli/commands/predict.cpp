@@ -1,0 +1,120 @@
+// `smear predict`: stratigraphy + fault (+ calibration) -> the analytic clay smear prediction
+// (docs/predict.md). Parses, validates, calls analytic::predict, writes; nothing else.
+#include <filesystem>
+#include <iostream>
+#include <optional>
+
+#include "commands.hpp"
+#include "support/json_input.hpp"
+#include "support/model_input.hpp"
+#include "support/prediction_output.hpp"
+
+#ifndef SMEAR_INSTALL_DATA_DIR
+#define SMEAR_INSTALL_DATA_DIR ""
+#endif
+#ifndef SMEAR_SOURCE_DATA_DIR
+#define SMEAR_SOURCE_DATA_DIR ""
+#endif
+
+namespace smear::cli {
+namespace {
+
+struct PredictOptions {
+  std::string strat, fault, calibration, out, csv;
+  bool uncalibrated = false;
+};
+
+void require_writable_dir(const std::string& option, const std::string& path) {
+  namespace fs = std::filesystem;
+  fs::path parent = fs::path(path).parent_path();
+  if (parent.empty()) parent = ".";
+  std::error_code ec;
+  if (!fs::is_directory(parent, ec)) {
+    throw InputError(option + " " + path + ": directory " + parent.string() + " does not exist");
+  }
+  if (fs::is_directory(path, ec)) throw InputError(option + " " + path + ": is a directory");
+}
+
+analytic::Calibration choose_calibration(const PredictOptions& o) {
+  if (o.uncalibrated) return {};
+  if (!o.calibration.empty()) return load_calibration_file(o.calibration);
+  if (auto path = find_default_calibration(SMEAR_INSTALL_DATA_DIR, SMEAR_SOURCE_DATA_DIR)) {
+    return load_calibration_file(*path);
+  }
+  return {};
+}
+
+void run_predict(const PredictOptions& o) {
+  if (!o.out.empty()) require_writable_dir("--out", o.out);
+  if (!o.csv.empty()) require_writable_dir("--csv", o.csv);
+  if (!o.out.empty() && !o.csv.empty() &&
+      std::filesystem::absolute(o.out) == std::filesystem::absolute(o.csv)) {
+    throw InputError("--out and --csv name the same file: " + o.out);
+  }
+  const auto strat = load_stratigraphy(JsonNode::load_file(o.strat));
+  const auto fault = load_fault(JsonNode::load_file(o.fault));
+  const auto calibration = choose_calibration(o);
+  const auto prediction = analytic::predict(strat, fault, calibration);
+
+  const std::string json = prediction_json_text(prediction, fault);
+  // Both outputs go to temporary files first and are renamed into place together.
+  std::optional<AtomicOutput> json_out, csv_out;
+  auto write_tmp = [](AtomicOutput& out, const std::string& path, const std::string& text) {
+    std::FILE* f = std::fopen(out.tmp().c_str(), "wb");
+    if (f == nullptr) throw std::runtime_error(path + ": cannot open for writing");
+    const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+    if (std::fclose(f) != 0 || !ok) throw std::runtime_error(path + ": write failed");
+  };
+  if (!o.out.empty()) {
+    json_out.emplace(o.out);
+    write_tmp(*json_out, o.out, json);
+  }
+  if (!o.csv.empty()) {
+    csv_out.emplace(o.csv);
+    write_tmp(*csv_out, o.csv, stations_csv_text(prediction));
+  }
+  if (json_out) json_out->commit();
+  if (csv_out) csv_out->commit();
+  if (o.out.empty()) std::cout << json << std::flush;
+}
+
+void add_predict_command(CLI::App& root) {
+  auto opts = std::make_shared<PredictOptions>();
+  auto* cmd = root.add_subcommand(
+      "predict",
+      "Analytic clay smear prediction (Egholm et al. Eqs. 1-5, SSF, SGR, AFPD) for a "
+      "stratigraphy and a fault");
+  cmd->add_option("--strat", opts->strat, "Stratigraphy JSON (docs/predict.md)")
+      ->required()
+      ->type_name("S.json");
+  cmd->add_option("--fault", opts->fault, "Fault JSON (docs/predict.md)")
+      ->required()
+      ->type_name("F.json");
+  auto* cal = cmd->add_option("--calibration", opts->calibration,
+                              "Calibration JSON (schema smear-calibration/1) giving k of Eq. 5; "
+                              "default: share/smear/calibration/default.json if installed, "
+                              "else k = 1")
+                  ->type_name("C.json");
+  cmd->add_flag("--uncalibrated", opts->uncalibrated,
+                "Use k = 1 (\"calibrated\": false) even if a default calibration exists")
+      ->excludes(cal);
+  cmd->add_option("--out", opts->out, "Write the JSON result here (default: standard output)")
+      ->type_name("R.json");
+  cmd->add_option("--csv", opts->csv, "Also write the station table as CSV")
+      ->type_name("stations.csv");
+  cmd->footer(
+      "Example:\n"
+      "  smear predict --strat data/examples/stratigraphy.json \\\n"
+      "                --fault data/examples/fault.json --uncalibrated --csv stations.csv\n"
+      "  -> beds[0]: theta_clay_deg 51.0, theta_sand_deg 62.5, unstable_volume_m2 28.92,\n"
+      "     fault_trace_length_m 63.85, smear_thickness_mean_m 0.4530, ssf 5.0,\n"
+      "     continuous false\n"
+      "Exit codes: 0 done, 2 bad input (message names file, JSON path and allowed range),\n"
+      "1 internal failure. Inputs and outputs: docs/predict.md.");
+  cmd->callback([opts] { run_predict(*opts); });
+}
+
+CommandRegistration registration{"predict", 10, &add_predict_command};
+
+}  // namespace
+}  // namespace smear::cli

@@ -1,0 +1,66 @@
+// JSON loaders for the analytic model's inputs (docs/predict.md, CONTRACTS.md §A and §B):
+// stratigraphy.json -> analytic::Stratigraphy, fault.json -> analytic::Fault, calibration
+// files -> analytic::Calibration. Every failure is an InputError naming the file, the JSON
+// path and the allowed range; unknown keys are errors.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "smear/analytic/prediction.hpp"
+#include "support/json_input.hpp"
+
+namespace smear::cli {
+
+/// Reads one (possibly uncertain) number. The default reads a plain JSON number with
+/// `node.as_number(range)`; the probabilistic mode passes a reader that also accepts
+/// `{"dist": ...}` objects and returns a sample. A reader must throw InputError (via
+/// node.fail) for anything it does not accept.
+using NumberReader = std::function<double(const JsonNode& node, const Range& range)>;
+
+/// The default NumberReader: a plain number inside `range`.
+const NumberReader& plain_number_reader();
+
+/// Allowed ranges, shared by the loaders, their docs and the probabilistic reader.
+namespace input_range {
+inline Range thickness_m() { return Range::open_closed(0.0, 1.0e5); }
+inline Range friction_angle_deg() { return Range::half_open(0.0, 90.0); }
+inline Range cohesion_pa() { return Range::closed(0.0, 1.0e10); }
+inline Range vshale() { return Range::closed(0.0, 1.0); }
+inline Range throw_m() { return Range::closed(0.0, 1.0e5); }
+inline Range dip_deg() { return Range::open_closed(0.0, 90.0); }
+inline Range depth_m() { return Range::closed(0.0, 1.0e5); }
+inline Range ssf_critical() { return Range::open_closed(0.0, 1.0e3); }
+inline Range density_kg_m3() { return Range::open_closed(0.0, 1.0e4); }
+inline constexpr long long stations_min = 2, stations_max = 100000;
+}  // namespace input_range
+
+/// stratigraphy.json: {"layers": [...]} (both walls), or "footwall" and "hanging_wall"
+/// lists (growth faults), or "layers" plus one of them (which replaces that wall).
+/// Optional root keys: "name", "description", "clay_cutoff_vshale" (default 0.4).
+/// Layer keys: "name" (default "layer N"), "thickness_m" (required), "lithology"
+/// ("sand"|"clay"), "friction_angle_deg", "cohesion_pa" (default 0), "vshale"; a layer
+/// needs "lithology" or "vshale". Missing values come from analytic/material_defaults.hpp
+/// and are listed in Stratigraphy::input_notes.
+analytic::Stratigraphy load_stratigraphy(const JsonNode& root,
+                                         const NumberReader& read = plain_number_reader());
+
+/// fault.json: "throw_m" (required), "dip_deg", "depth_top_m", "max_burial_m",
+/// "ssf_critical", "stations", "water_density_kg_m3", "hydrocarbon_density_kg_m3",
+/// "name", "description".
+analytic::Fault load_fault(const JsonNode& root, const NumberReader& read = plain_number_reader());
+
+/// A calibration document (CONTRACTS.md §B, schema "smear-calibration/1"); `source` names it.
+analytic::Calibration load_calibration(const JsonNode& root, const std::string& source);
+/// Reads and validates a calibration file.
+analytic::Calibration load_calibration_file(const std::string& path);
+
+/// The default calibration file of CONTRACTS.md §B, first found of:
+///   <directory of the running smear>/../share/smear/calibration/default.json,
+///   <installed_data_dir>/calibration/default.json, <source_data_dir>/calibration/default.json.
+/// Empty directories are skipped. nullopt when none exists.
+std::optional<std::string> find_default_calibration(const std::string& installed_data_dir,
+                                                    const std::string& source_data_dir);
+
+}  // namespace smear::cli

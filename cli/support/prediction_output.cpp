@@ -1,0 +1,93 @@
+#include "support/prediction_output.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace smear::cli {
+namespace {
+
+/// JSON has no NaN or infinity: such values are written as null.
+nlohmann::ordered_json number(double v) {
+  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
+}
+
+}  // namespace
+
+nlohmann::ordered_json prediction_to_json(const analytic::Prediction& p,
+                                          const analytic::Fault& fault) {
+  nlohmann::ordered_json j;
+  j["schema"] = "smear-prediction/1";
+  j["calibrated"] = p.calibration.calibrated;
+  j["k"] = number(p.calibration.k);
+  nlohmann::ordered_json cal;
+  cal["source"] = p.calibration.calibrated ? p.calibration.source : "none (k = 1)";
+  if (p.calibration.k_ci95) {
+    cal["k_ci95"] = {number((*p.calibration.k_ci95)[0]), number((*p.calibration.k_ci95)[1])};
+  }
+  if (!p.calibration.method.empty()) cal["method"] = p.calibration.method;
+  cal["csp_c"] = number(p.calibration.csp_c);
+  j["calibration"] = std::move(cal);
+  j["throw_m"] = number(fault.throw_m);
+  j["dip_deg"] = number(p.dip_deg);
+  j["dip_source"] = p.dip_from_sand ? "theta_sand (Eq. 3)" : "input";
+  j["ssf_critical"] = number(fault.ssf_critical);
+
+  auto beds = nlohmann::ordered_json::array();
+  for (const auto& b : p.beds) {
+    nlohmann::ordered_json o;
+    o["name"] = b.name;
+    o["theta_clay_deg"] = number(b.theta_clay_deg);
+    o["theta_sand_deg"] = number(b.theta_sand_deg);
+    o["unstable_volume_m2"] = number(b.unstable_volume_m2);
+    o["fault_trace_length_m"] = number(b.fault_trace_length_m);
+    o["smear_thickness_mean_m"] = number(b.smear_thickness_mean_m);
+    o["ssf"] = number(b.ssf);
+    o["continuous"] = b.continuous;
+    o["phi_clay_deg"] = number(b.phi_clay_deg);
+    o["phi_sand_deg"] = number(b.phi_sand_deg);
+    o["clay_thickness_m"] = number(b.clay_thickness_m);
+    o["bed_throw_m"] = number(b.throw_m);
+    o["footwall_cutoff_top_m"] = number(b.footwall_cutoff_top_m);
+    o["hanging_wall_cutoff_base_m"] = number(b.hanging_wall_cutoff_base_m);
+    if (!b.note.empty()) o["note"] = b.note;
+    beds.push_back(std::move(o));
+  }
+  j["beds"] = std::move(beds);
+
+  auto stations = nlohmann::ordered_json::array();
+  for (const auto& s : p.stations) {
+    nlohmann::ordered_json o;
+    o["depth_m"] = number(s.depth_m);
+    o["distance_m"] = number(s.distance_m);
+    o["sgr_pct"] = number(s.sgr_pct);
+    o["csp"] = number(s.csp);
+    o["smear_thickness_m"] = number(s.smear_thickness_m);
+    o["juxtaposition"] = analytic::to_string(s.juxtaposition);
+    o["afpd_bar"] = number(s.afpd_bar);
+    o["column_height_m"] = number(s.column_height_m);
+    stations.push_back(std::move(o));
+  }
+  j["stations"] = std::move(stations);
+  j["notes"] = p.notes;
+  return j;
+}
+
+std::string prediction_json_text(const analytic::Prediction& p, const analytic::Fault& fault) {
+  return prediction_to_json(p, fault).dump(2) + "\n";
+}
+
+std::string stations_csv_text(const analytic::Prediction& p) {
+  std::string out =
+      "depth_m,distance_m,sgr_pct,csp,smear_thickness_m,juxtaposition,afpd_bar,column_height_m\n";
+  out.reserve(out.size() + p.stations.size() * 96);
+  char line[256];
+  for (const auto& s : p.stations) {
+    std::snprintf(line, sizeof line, "%.10g,%.10g,%.10g,%.10g,%.10g,%s,%.10g,%.10g\n", s.depth_m,
+                  s.distance_m, s.sgr_pct, s.csp, s.smear_thickness_m,
+                  analytic::to_string(s.juxtaposition), s.afpd_bar, s.column_height_m);
+    out += line;
+  }
+  return out;
+}
+
+}  // namespace smear::cli
