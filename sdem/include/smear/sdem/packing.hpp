@@ -1,0 +1,70 @@
+// Polydisperse disc packings: generation in a box and settling under gravity
+// (SDEM.md §2, §4.2).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "smear/sdem/simulation.hpp"
+#include "smear/sdem/state.hpp"
+
+namespace smear::sdem {
+
+enum class SizeDistribution {
+  uniform,         ///< radii uniform in [r_min, r_max]
+  inverse_square,  ///< number density ∝ r⁻² on [r_min, r_max] (many small discs; SDEM.md §2)
+};
+const char* to_string(SizeDistribution d);
+SizeDistribution size_distribution_from_string(const std::string& name);
+
+struct PackingOptions {
+  double box_width_m = 0.1;
+  /// Height the settled packing should roughly fill [m]; the particle count is derived
+  /// from it unless target_count > 0.
+  double fill_height_m = 0.05;
+  std::size_t target_count = 0;   ///< 0 = as many as fill_height_m needs at ~0.82 solid fraction
+  double radius_min_m = 0.0002;
+  double radius_max_m = 0.002;
+  SizeDistribution distribution = SizeDistribution::inverse_square;
+  std::uint16_t material = 0;
+  std::uint64_t seed = 1;
+  void validate() const;
+};
+
+/// Random radii (seeded) placed without overlap in a loose column above y = 0 inside
+/// [0, box_width_m] (random sequential addition, largest first). Particles at rest.
+ParticleState generate_packing(const PackingOptions& options);
+
+/// The four walls of a box [0, width] × [0, height] (base, right, top, left), all of one
+/// material. With `open_top` the top is left out.
+std::vector<Wall> box_walls(double width_m, double height_m, std::uint16_t material,
+                            bool open_top = true);
+
+struct SettleOptions {
+  double max_time_s = 4.0;       ///< simulated time cap [s]
+  /// Static when kinetic energy < kinetic_ratio · (m g h) of the packing (h its mean height).
+  double kinetic_ratio = 1e-7;
+  double check_interval_s = 0.01;  ///< how often the criterion is tested (simulated time)
+  void validate() const;
+};
+
+struct SettleSummary {
+  bool settled = false;
+  double time_s = 0.0;
+  std::uint64_t steps = 0;
+  double kinetic_energy_j = 0.0;
+  double porosity = 0.0;          ///< 1 − Σ π r² / (width · surface height), bulk of the box
+  double surface_height_m = 0.0;  ///< mean top of the packing
+  double wall_time_s = 0.0;
+  std::string one_line() const;
+};
+
+/// Steps `sim` under its gravity until static (or max_time_s). Walls stay where they are.
+SettleSummary settle(Simulation& sim, const SettleOptions& options);
+
+/// Porosity of the packing between y_lo and y_hi (disc area intersected exactly by strips).
+double porosity_between(const ParticleState& s, double x_lo, double x_hi, double y_lo,
+                        double y_hi);
+
+}  // namespace smear::sdem

@@ -1,0 +1,184 @@
+// Binary checkpoints: every array of Simulation::Impl that carries state from one step to
+// the next, so that a resumed run is bit-identical (checkpoint.hpp).
+#include "smear/sdem/checkpoint.hpp"
+
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
+#include <type_traits>
+
+#include <omp.h>
+
+#include "simulation_impl.hpp"
+
+namespace smear::sdem {
+namespace {
+
+constexpr char kMagic[8] = {'S', 'D', 'E', 'M', 'C', 'K', 'P', 'T'};
+constexpr std::uint32_t kVersion = 1;
+
+std::uint64_t fnv1a(const std::string& bytes) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+struct Writer {
+  std::string out;
+  template <class T>
+  void pod(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    out.append(reinterpret_cast<const char*>(&v), sizeof(T));
+  }
+  template <class T>
+  void vec(const std::vector<T>& v) {
+    pod<std::uint64_t>(v.size());
+    if (!v.empty()) out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+  }
+  void str(const std::string& s) {
+    pod<std::uint64_t>(s.size());
+    out.append(s);
+  }
+};
+
+struct Reader {
+  const std::string& in;
+  std::size_t pos = 0;
+  std::string file;
+  void need(std::size_t n) {
+    if (pos + n > in.size()) throw std::runtime_error(file + ": checkpoint is truncated");
+  }
+  template <class T>
+  void pod(T& v) {
+    need(sizeof(T));
+    std::memcpy(&v, in.data() + pos, sizeof(T));
+    pos += sizeof(T);
+  }
+  template <class T>
+  void vec(std::vector<T>& v) {
+    std::uint64_t n = 0;
+    pod(n);
+    if (n > (in.size() - pos) / sizeof(T)) throw std::runtime_error(file + ": checkpoint is corrupt");
+    v.resize(n);
+    if (n) std::memcpy(v.data(), in.data() + pos, n * sizeof(T));
+    pos += n * sizeof(T);
+  }
+  void str(std::string& s) {
+    std::uint64_t n = 0;
+    pod(n);
+    need(n);
+    s.assign(in.data() + pos, n);
+    pos += n;
+  }
+};
+
+template <class IO, class Impl>
+void transfer(IO& io, Impl& m) {
+  auto& o = m.opt;
+  io.pod(o.gravity_x); io.pod(o.gravity_y); io.pod(o.time_step_safety); io.pod(o.time_step_s);
+  io.pod(o.damping); io.pod(o.damping_coefficient); io.pod(o.contact_damping_ratio);
+  io.pod(o.density_scaling); io.pod(o.regulation); io.pod(o.regulation_smoothing_passes);
+  io.pod(o.regulation_correction_passes); io.pod(o.regulation_interval);
+  io.pod(o.plastic_overlap_cap); io.pod(o.porosity_n0); io.pod(o.rotations);
+  io.pod(o.verlet_skin_m); io.pod(o.threads); io.pod(o.seed);
+  auto& s = m.s;
+  for (auto* v : {&s.x, &s.y, &s.vx, &s.vy, &s.radius, &s.ux, &s.uy, &s.sxx, &s.syy, &s.sxy, &s.omega})
+    io.vec(*v);
+  io.vec(s.material); io.vec(s.tag); io.vec(s.id);
+  for (auto* v : {&m.inv_mass, &m.grav_mass, &m.area, &m.x_ref, &m.y_ref, &m.wall_ft, &m.wall_dp,
+                  &m.ft, &m.dp, &m.wall_shift_x, &m.wall_shift_y})
+    io.vec(*v);
+  io.vec(m.list_slot); io.vec(m.wall_id); io.vec(m.bonded); io.vec(m.index_of_id);
+  io.vec(m.nl.row_start); io.vec(m.nl.partner); io.vec(m.nl.first); io.vec(m.nl.col_start);
+  io.vec(m.nl.col_pair);
+  io.vec(m.walls); io.vec(m.wall_forces);
+  io.pod(m.next_id); io.pod(m.dt); io.pod(m.time); io.pod(m.steps); io.pod(m.skin);
+  io.pod(m.need_rebuild); io.pod(m.rebuilds); io.pod(m.affine); io.pod(m.rng);
+  io.pod(m.wall_time); io.pod(m.regulated_fraction);
+}
+
+}  // namespace
+
+void Simulation::save_checkpoint(const std::string& path) const {
+  Writer w;
+  w.out.append(kMagic, sizeof kMagic);
+  w.pod(kVersion);
+  w.pod<std::uint64_t>(impl_->materials.size());
+  for (const auto& mat : impl_->materials) {
+    w.str(mat.name);
+    w.pod(mat.friction_angle_deg); w.pod(mat.cohesion_pa); w.pod(mat.density_kg_m3);
+    w.pod(mat.normal_stiffness_pa); w.pod(mat.tangential_stiffness_ratio);
+  }
+  transfer(w, *impl_);
+  const std::uint64_t sum = fnv1a(w.out);
+  w.pod(sum);
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) throw std::runtime_error(path + ": cannot write checkpoint");
+    f.write(w.out.data(), static_cast<std::streamsize>(w.out.size()));
+    if (!f) throw std::runtime_error(path + ": cannot write checkpoint");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error(path + ": cannot move checkpoint into place");
+  }
+}
+
+Simulation Simulation::load_checkpoint(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw std::runtime_error(path + ": cannot read checkpoint");
+  const std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  if (bytes.size() < sizeof kMagic + 12 || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
+    throw std::runtime_error(path + ": not an SDEM checkpoint");
+  std::uint64_t stored = 0;
+  std::memcpy(&stored, bytes.data() + bytes.size() - 8, 8);
+  if (fnv1a(bytes.substr(0, bytes.size() - 8)) != stored)
+    throw std::runtime_error(path + ": checkpoint checksum mismatch (corrupt file)");
+  Reader r{bytes, sizeof kMagic, path};
+  std::uint32_t version = 0;
+  r.pod(version);
+  if (version != kVersion)
+    throw std::runtime_error(path + ": checkpoint version " + std::to_string(version) +
+                             " (this build reads " + std::to_string(kVersion) + ")");
+  auto impl = std::make_unique<Impl>();
+  std::uint64_t nm = 0;
+  r.pod(nm);
+  if (nm == 0 || nm > 65535) throw std::runtime_error(path + ": checkpoint is corrupt");
+  impl->materials.resize(nm);
+  for (auto& mat : impl->materials) {
+    r.str(mat.name);
+    r.pod(mat.friction_angle_deg); r.pod(mat.cohesion_pa); r.pod(mat.density_kg_m3);
+    r.pod(mat.normal_stiffness_pa); r.pod(mat.tangential_stiffness_ratio);
+  }
+  transfer(r, *impl);
+  if (r.pos + 8 != bytes.size()) throw std::runtime_error(path + ": checkpoint is corrupt");
+  Impl& m = *impl;
+  const std::size_t n = m.s.size();
+  try {
+    m.opt.validate();
+    for (const auto& mat : m.materials) mat.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(path + ": checkpoint holds invalid settings: " + e.what());
+  }
+  if (m.inv_mass.size() != n || m.wall_id.size() != n * kWallSlots || m.list_slot.size() != n ||
+      m.nl.row_start.size() != (m.nl.row_start.empty() ? 0 : n + 1) ||
+      m.ft.size() != m.nl.partner.size() || m.wall_forces.size() != m.walls.size())
+    throw std::runtime_error(path + ": checkpoint is inconsistent");
+  m.threads = m.opt.threads > 0 ? m.opt.threads : omp_get_max_threads();
+  // Scratch arrays: sized, recomputed at the next step.
+  m.resize_particle_arrays(n);
+  m.recompute_params();
+  const std::size_t np = m.nl.partner.size();
+  m.touching.assign(np, 0);
+  for (auto* v : {&m.fn, &m.nx, &m.ny, &m.delta, &m.fn_damp}) v->assign(np, 0.0);
+  m.stress_stale = true;
+  return Simulation(std::move(impl));
+}
+
+}  // namespace smear::sdem

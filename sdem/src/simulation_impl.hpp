@@ -1,0 +1,85 @@
+// Internal state of a Simulation (shared by simulation.cpp and checkpoint.cpp only).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "smear/sdem/neighbour_list.hpp"
+#include "smear/sdem/simulation.hpp"
+
+namespace smear::sdem {
+
+/// Mixed parameters of a material pair, precomputed.
+struct PairParams {
+  double kn = 0, kt = 0, cohesion = 0;
+};
+
+inline constexpr int kWallSlots = 3;
+
+struct Simulation::Impl {
+  SimulationOptions opt;
+  ParticleState s;
+  MaterialTable materials;
+  std::vector<Wall> walls;
+  std::vector<PairParams> pair_params;  // [ma * nmat + mb]
+  std::vector<PairParams> wall_params;  // [wall material * nmat + particle material]
+  std::vector<double> sin_phi, cos_phi;  // per material
+
+  // per particle
+  std::vector<double> inv_mass;      // 1 / inertial mass
+  std::vector<double> grav_mass;     // gravitational mass
+  std::vector<double> fx, fy, torque;
+  std::vector<double> x_ref, y_ref;  // positions at the last neighbour-list build
+  std::vector<double> area;          // Love–Weber area Ap
+  std::vector<double> smooth[2][3];  // ping-pong smoothed stress (xx, yy, xy)
+  std::vector<double> lam[3];        // Λ per particle (regulation)
+  std::vector<std::uint8_t> corrected;
+  std::vector<std::uint32_t> list_slot;  // index at the last list build (UINT32_MAX = new)
+  // wall contact slots, kWallSlots per particle
+  std::vector<std::int16_t> wall_id;  // −1 = empty
+  std::vector<double> wall_ft, wall_dp, wall_fn, wall_nx, wall_ny, wall_a, wall_delta;
+
+  // per pair (aligned with nl.partner)
+  NeighbourList nl;
+  std::vector<double> ft, dp;          // history: tangential force, plastic overlap
+  std::vector<std::uint8_t> bonded;    // history: cohesive bond intact
+  std::vector<std::uint8_t> touching;  // this step: in contact
+  std::vector<double> fn, nx, ny, delta, fn_damp;
+
+  // walls: displacement since last build, last force
+  std::vector<double> wall_shift_x, wall_shift_y;
+  std::vector<WallForce> wall_forces;
+
+  // id bookkeeping
+  std::vector<std::uint32_t> index_of_id;  // UINT32_MAX = removed
+  std::uint32_t next_id = 0;
+
+  double dt = 0, time = 0;
+  std::uint64_t steps = 0;
+  double skin = 0;
+  bool need_rebuild = true;
+  bool stress_stale = true;
+  std::uint64_t rebuilds = 0;
+  double affine[8] = {0, 0, 0, 0, 0, 0, 0, 0};  // lxx lxy lyx lyy x0 y0 v0x v0y
+  std::uint64_t rng = 0;
+  double wall_time = 0;
+  double regulated_fraction = 0;
+  int threads = 1;
+
+  void init();
+  void recompute_params();
+  void recompute_dt();
+  void recompute_masses();
+  void rebuild();
+  void compute_pair_contacts();
+  void compute_wall_contacts();
+  void compute_stress(std::vector<double>* out[3]);
+  void regulate();
+  void integrate();
+  void one_step();
+  void resize_particle_arrays(std::size_t n);
+  void permute_particles(const std::vector<std::uint32_t>& order);
+};
+
+}  // namespace smear::sdem

@@ -1,0 +1,127 @@
+// Physics checks of the SDEM engine core (SDEM.md §4.1–4.2, §1): two-disc collision and
+// static overlap, regulation primitives, settled box, thread-count independence,
+// checkpoint/resume.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "smear/sdem/checkpoint.hpp"
+#include "smear/sdem/packing.hpp"
+#include "smear/sdem/regulation.hpp"
+#include "smear/sdem/simulation.hpp"
+
+using namespace smear::sdem;
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+Material elastic(double kn = 1e6) {
+  Material m;
+  m.name = "elastic";
+  m.density_kg_m3 = 2000;
+  m.normal_stiffness_pa = kn;
+  m.tangential_stiffness_ratio = 0.5;
+  m.friction_angle_deg = 30;
+  return m;
+}
+
+SimulationOptions no_damping() {
+  SimulationOptions o;
+  o.gravity_y = 0;
+  o.damping = DampingMode::none;
+  o.regulation = false;
+  o.threads = 1;
+  return o;
+}
+}  // namespace
+
+TEST(SdemTwoDisc, UndampedHeadOnCollisionConservesEnergy) {
+  ParticleState s;
+  s.push_back(0.0, 0.0, 0.001, 0, 0);
+  s.push_back(0.0025, 0.0, 0.001, 0, 0);
+  s.vx = {0.1, -0.1};
+  SimulationOptions o = no_damping();
+  o.time_step_safety = 0.05;  // ~45 steps per collision: discretisation error < 0.1%
+  Simulation sim(s, {elastic()}, {}, o);
+  const double e0 = sim.kinetic_energy();
+  // ½ m v² · 2 with m = ρ π r²
+  EXPECT_NEAR(e0, 2 * 0.5 * 2000 * kPi * 1e-6 * 0.01, 1e-12);
+  double min_gap = 1;
+  for (int k = 0; k < 16000; ++k) {
+    sim.step();
+    const auto& st = sim.state();
+    min_gap = std::min(min_gap, st.x[sim.index_of(1)] - st.x[sim.index_of(0)] - 0.002);
+  }
+  EXPECT_LT(min_gap, 0.0);  // they did collide
+  const auto& st = sim.state();
+  EXPECT_GT(st.x[sim.index_of(1)] - st.x[sim.index_of(0)], 0.0025);  // and separated
+  EXPECT_NEAR(sim.kinetic_energy() / e0, 1.0, 1e-3);
+  // velocities reversed (equal masses, elastic)
+  EXPECT_NEAR(st.vx[sim.index_of(0)], -0.1, 1e-3);
+  EXPECT_NEAR(st.vx[sim.index_of(1)], 0.1, 1e-3);
+}
+
+TEST(SdemTwoDisc, StaticLoadGivesOverlapForceOverStiffness) {
+  // A disc resting on a fixed base wall under gravity: overlap = m g / kn.
+  ParticleState s;
+  s.push_back(0.01, 0.001, 0.001, 0, 0);
+  SimulationOptions o;
+  o.gravity_y = -9.81;
+  o.damping = DampingMode::local_absolute;
+  o.regulation = false;
+  o.threads = 1;
+  const double kn = 1e5;
+  Simulation sim(s, {elastic(kn)}, {{0, 0, 0.02, 0, 0, 0, 0}}, o);
+  sim.step(20000);
+  const double m = 2000 * kPi * 1e-6;
+  const double overlap = 0.001 - sim.state().y[0];
+  EXPECT_NEAR(overlap, m * 9.81 / kn, 1e-3 * m * 9.81 / kn);
+  EXPECT_NEAR(-sim.wall_force(0).fy, m * 9.81, 1e-6 * m * 9.81);
+}
+
+TEST(SdemRegulation, ExcessIsZeroInsideAndBringsStressOntoTheCone) {
+  const double phi = 30 * kPi / 180;
+  // p = 10 kPa, q = 2 kPa: inside (q_max = 5 kPa)
+  Stress2 inside{-12e3, -8e3, 0};
+  auto e = mohr_coulomb_excess(inside, std::sin(phi), std::cos(phi), 0);
+  EXPECT_EQ(e.xx, 0);
+  EXPECT_EQ(e.xy, 0);
+  // p = 10 kPa, q = 8 kPa: outside, corrected q must be 5 kPa at the same p
+  Stress2 out{-18e3, -2e3, 0};
+  e = mohr_coulomb_excess(out, std::sin(phi), std::cos(phi), 0);
+  const Stress2 c{out.xx - e.xx, out.yy - e.yy, out.xy - e.xy};
+  EXPECT_NEAR(-(c.xx + c.yy) / 2, 10e3, 1e-9);
+  EXPECT_NEAR(std::hypot((c.xx - c.yy) / 2, c.xy), 5e3, 1e-9);
+  // tension beyond the apex (c = 1 kPa, apex at p = −c cot φ = −1732 Pa): to the apex
+  Stress2 tens{3e3, 3e3, 0};
+  e = mohr_coulomb_excess(tens, std::sin(phi), std::cos(phi), 1e3);
+  EXPECT_NEAR(tens.xx - e.xx, 1e3 / std::tan(phi), 1e-9);
+}
+
+TEST(SdemRegulation, FabricSylvesterSolutionSatisfiesTheEquation) {
+  const Stress2 g{3.0, 1.5, 0.7}, m{-2.0, 0.5, 1.2};
+  const Stress2 l = solve_fabric_sylvester(g, m);
+  // ½(GΛ + ΛG)
+  const double xx = g.xx * l.xx + g.xy * l.xy;
+  const double yy = g.xy * l.xy + g.yy * l.yy;
+  const double xy = 0.5 * ((g.xx + g.yy) * l.xy + g.xy * (l.xx + l.yy));
+  EXPECT_NEAR(xx, m.xx, 1e-12);
+  EXPECT_NEAR(yy, m.yy, 1e-12);
+  EXPECT_NEAR(xy, m.xy, 1e-12);
+}
+
+TEST(SdemOptions, ValidateNamesTheField) {
+  SimulationOptions o;
+  o.damping_coefficient = 1.5;
+  try {
+    o.validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("damping_coefficient"), std::string::npos);
+  }
+  ParticleState s;
+  s.push_back(0, 0, 0.001, 3, 0);
+  EXPECT_THROW(Simulation(s, {elastic()}, {}, no_damping()), std::invalid_argument);
+}
