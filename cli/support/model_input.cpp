@@ -46,7 +46,8 @@ Layer load_layer(const JsonNode& node, std::size_t index, double clay_cutoff,
     node.fail("give \"lithology\" (sand or clay) or \"vshale\" in [0, 1]: one is needed to "
               "decide whether the layer is a clay smear source");
   }
-  const std::string where = wall + " layer '" + layer.name + "'";
+  const std::string where =
+      (wall == "layers" ? std::string("layer '") : wall + " layer '") + layer.name + "'";
   if (has_lithology) {
     layer.lithology =
         node.choice("lithology", {"sand", "clay"}) == "clay" ? Lithology::clay : Lithology::sand;

@@ -1,0 +1,274 @@
+// predict(): MODELS.md's example, the paper's configuration, multi-bed and growth-fault
+// geometry, CSP summed over two beds, the physical invariants and the no-smear cases.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "smear/analytic/prediction.hpp"
+
+using namespace smear::analytic;
+
+namespace {
+
+Layer bed(const char* name, double t, Lithology l, double phi, double vsh) {
+  Layer x;
+  x.name = name;
+  x.thickness_m = t;
+  x.lithology = l;
+  x.friction_angle_deg = phi;
+  x.vshale = vsh;
+  return x;
+}
+Stratigraphy same_both_sides(std::vector<Layer> layers) {
+  Stratigraphy s;
+  s.footwall = layers;
+  s.hanging_wall = std::move(layers);
+  return s;
+}
+Stratigraphy models_example() {
+  return same_both_sides({bed("upper sand", 20, Lithology::sand, 35, 0.1),
+                          bed("clay A", 10, Lithology::clay, 12, 0.8),
+                          bed("lower sand", 30, Lithology::sand, 35, 0.15)});
+}
+Fault fault(double throw_m, std::optional<double> dip, int stations = 200, double top = 0.0) {
+  Fault f;
+  f.throw_m = throw_m;
+  f.dip_deg = dip;
+  f.stations = stations;
+  f.depth_top_m = top;
+  return f;
+}
+Stratigraphy paper_sandbox(double phi_clay, double tc) {
+  return same_both_sides({bed("upper sand", 0.10, Lithology::sand, 35, 0.0),
+                          bed("clay", tc, Lithology::clay, phi_clay, 1.0),
+                          bed("lower sand", 0.10, Lithology::sand, 35, 0.0)});
+}
+
+}  // namespace
+
+TEST(Predict, ModelsExampleNumbers) {
+  Fault f = fault(50, 70.0, 200, 1200);
+  f.max_burial_m = 2500;
+  const auto p = predict(models_example(), f, {});
+  ASSERT_EQ(p.beds.size(), 1u);
+  const auto& b = p.beds[0];
+  EXPECT_EQ(b.name, "clay A");
+  EXPECT_NEAR(b.theta_clay_deg, 51.0, 1e-12);
+  EXPECT_NEAR(b.theta_sand_deg, 62.5, 1e-12);
+  EXPECT_NEAR(b.unstable_volume_m2, 28.92, 0.005);
+  EXPECT_NEAR(b.fault_trace_length_m, 63.85, 0.005);
+  EXPECT_NEAR(b.smear_thickness_mean_m, 0.4530, 0.00005);
+  EXPECT_NEAR(b.ssf, 5.0, 1e-12);
+  EXPECT_FALSE(b.continuous);  // 5 > SSFc = 4
+  EXPECT_FALSE(p.calibration.calibrated);
+  EXPECT_EQ(p.stations.size(), 200u);
+  EXPECT_DOUBLE_EQ(p.stations.front().depth_m, 1200.0);
+  EXPECT_DOUBLE_EQ(p.stations.back().depth_m, 1310.0);  // hanging-wall base 1250 + 60
+  EXPECT_NEAR(p.stations.back().distance_m, 110.0 / std::sin(70.0 * M_PI / 180.0), 1e-9);
+}
+
+TEST(Predict, PaperConfigurationDipsAtThetaSand) {
+  // φc = 5°, φs = 35°, Tc = 0.10 m, throw 0.42 m, no dip given -> δ = θs = 62.5°.
+  // V/Lf = 3.957641e-3/0.586239 = 6.7509e-3 m (arithmetic in analytic_equations_test.cpp).
+  const auto p = predict(paper_sandbox(5.0, 0.10), fault(0.42, std::nullopt), {});
+  EXPECT_TRUE(p.dip_from_sand);
+  EXPECT_NEAR(p.dip_deg, 62.5, 1e-12);
+  ASSERT_EQ(p.beds.size(), 1u);
+  EXPECT_NEAR(p.beds[0].smear_thickness_mean_m, 6.7509e-3, 1e-7);
+  EXPECT_NEAR(p.beds[0].ssf, 4.2, 1e-12);
+  EXPECT_FALSE(p.beds[0].continuous);
+}
+
+TEST(Predict, CalibrationConstantScalesThickness) {
+  Calibration c;
+  c.k = 2.5;
+  c.calibrated = true;
+  c.source = "test";
+  const auto p1 = predict(models_example(), fault(50, 70.0), {});
+  const auto p2 = predict(models_example(), fault(50, 70.0), c);
+  EXPECT_NEAR(p2.beds[0].smear_thickness_mean_m, 2.5 * p1.beds[0].smear_thickness_mean_m, 1e-12);
+  EXPECT_TRUE(p2.calibration.calibrated);
+}
+
+TEST(Predict, ThetaSandIsThicknessWeightedOverNonClayInTheWindow) {
+  // sand1 10 m φ30, clay 2 m, sand2 5 m φ36, sand3 20 m φ40; throw 4, dip 90, top 0.
+  // Window [10, 16] (FW cutoff top to HW cutoff base): FW sand2 [12,16] 4 m φ36,
+  // HW sand1 [10,14] 4 m φ30 -> φs = (4·36 + 4·30)/8 = 33°, θs = 61.5°.
+  const auto s = same_both_sides({bed("sand1", 10, Lithology::sand, 30, 0.1),
+                                  bed("clay", 2, Lithology::clay, 10, 0.9),
+                                  bed("sand2", 5, Lithology::sand, 36, 0.1),
+                                  bed("sand3", 20, Lithology::sand, 40, 0.1)});
+  const auto p = predict(s, fault(4, 90.0), {});
+  ASSERT_EQ(p.beds.size(), 1u);
+  EXPECT_NEAR(p.beds[0].phi_sand_deg, 33.0, 1e-12);
+  EXPECT_NEAR(p.beds[0].theta_sand_deg, 61.5, 1e-12);
+}
+
+TEST(Predict, TwoBedsAndCspSummedOverFourCutoffs) {
+  // sand 10 (φ30) | clay A 2 (φ10) | sand 8 | clay B 4 (φ20) | sand 20; throw 6, dip 90.
+  // FW cutoffs: A [10,12], B [20,24]; HW (shifted 6): A [16,18], B [26,30].
+  const auto s = same_both_sides({bed("sand1", 10, Lithology::sand, 30, 0.1),
+                                  bed("clay A", 2, Lithology::clay, 10, 0.9),
+                                  bed("sand2", 8, Lithology::sand, 30, 0.1),
+                                  bed("clay B", 4, Lithology::clay, 20, 0.9),
+                                  bed("sand3", 20, Lithology::sand, 30, 0.1)});
+  const auto p = predict(s, fault(6, 90.0, 51), {});  // stations every 1 m from 0 to 50
+  ASSERT_EQ(p.beds.size(), 2u);
+  // Bed A: θc 50°, θs 60°: V = (0.839100 − 0.577350)·4 = 1.046997, Lf = 8, T = 0.130875.
+  EXPECT_NEAR(p.beds[0].unstable_volume_m2, 1.046997, 1e-6);
+  EXPECT_NEAR(p.beds[0].fault_trace_length_m, 8.0, 1e-12);
+  EXPECT_NEAR(p.beds[0].smear_thickness_mean_m, 0.130875, 1e-6);
+  EXPECT_NEAR(p.beds[0].ssf, 3.0, 1e-12);
+  EXPECT_TRUE(p.beds[0].continuous);
+  // Bed B: θc 55°: V = (0.700208 − 0.577350)·16 = 1.965716, Lf = 10, T = 0.196572, SSF 1.5.
+  EXPECT_NEAR(p.beds[1].unstable_volume_m2, 1.965716, 1e-6);
+  EXPECT_NEAR(p.beds[1].smear_thickness_mean_m, 0.196572, 1e-6);
+  EXPECT_NEAR(p.beds[1].ssf, 1.5, 1e-12);
+  // CSP at z = 14: A_fw d 2 -> 4/2, A_hw d 2 -> 4/2, B_fw d 6 -> 16/6, B_hw d 12 -> 16/12 = 8.
+  ASSERT_NEAR(p.stations[14].depth_m, 14.0, 1e-12);
+  EXPECT_NEAR(p.stations[14].csp, 8.0, 1e-12);
+  // z = 11, inside A_fw: d capped at 1 -> 4; A_hw 4/5; B_fw 16/9; B_hw 16/15 -> 7.644444.
+  EXPECT_NEAR(p.stations[11].csp, 4.0 + 0.8 + 16.0 / 9.0 + 16.0 / 15.0, 1e-12);
+  // Juxtaposition at 11: FW clay A, HW sand1 [6,16]: sand-clay; at 40: sand-sand.
+  EXPECT_EQ(p.stations[11].juxtaposition, Juxtaposition::sand_clay);
+  EXPECT_EQ(p.stations[40].juxtaposition, Juxtaposition::sand_sand);
+}
+
+TEST(Predict, ClayOnClayWhenThrowIsSmallerThanTheBed) {
+  // FW clay [20,30], HW clay [24,34]; stations every 1 m from 0 to 64; at 26 m both are clay.
+  const auto q = predict(models_example(), fault(4, 90.0, 65), {});
+  ASSERT_NEAR(q.stations[26].depth_m, 26.0, 1e-9);
+  EXPECT_EQ(q.stations[26].juxtaposition, Juxtaposition::clay_clay);
+  EXPECT_TRUE(q.beds[0].continuous);  // SSF 0.4
+}
+
+TEST(Predict, GrowthFaultWithSeparateSequences) {
+  // FW: sand 10 | clay 5 (φ10) | sand 30; HW: sand 16 | clay 8 (φ10) | sand 30; all sand φ35.
+  // Top offset 10, dip 60: FW clay [10,15], HW clay [26,34]; bed throw 16, Tc = 6.5,
+  // Lf = (16 + 8)/sin 60° = 27.712813, V = ½(cot 50° − cot 62.5°)(5² + 8²) = 14.174700,
+  // T = 0.511485, SSF = 16/6.5 = 2.461538.
+  Stratigraphy s;
+  s.footwall = {bed("sand", 10, Lithology::sand, 35, 0.1), bed("clay", 5, Lithology::clay, 10, 0.8),
+                bed("base", 30, Lithology::sand, 35, 0.1)};
+  s.hanging_wall = {bed("sand", 16, Lithology::sand, 35, 0.1),
+                    bed("clay", 8, Lithology::clay, 10, 0.8),
+                    bed("base", 30, Lithology::sand, 35, 0.1)};
+  const auto p = predict(s, fault(10, 60.0), {});
+  ASSERT_EQ(p.beds.size(), 1u);
+  const auto& b = p.beds[0];
+  EXPECT_NEAR(b.throw_m, 16.0, 1e-12);
+  EXPECT_NEAR(b.clay_thickness_m, 6.5, 1e-12);
+  EXPECT_NEAR(b.fault_trace_length_m, 27.712813, 1e-6);
+  EXPECT_NEAR(b.unstable_volume_m2, 14.174700, 1e-6);
+  EXPECT_NEAR(b.smear_thickness_mean_m, 0.511485, 1e-6);
+  EXPECT_NEAR(b.ssf, 2.461538, 1e-6);
+  EXPECT_NEAR(b.theta_sand_deg, 62.5, 1e-12);
+}
+
+TEST(Predict, UnmatchedClayBedIsReportedNotSmeared) {
+  Stratigraphy s;
+  s.footwall = {bed("sand", 10, Lithology::sand, 35, 0.1), bed("clay X", 5, Lithology::clay, 10, 0.8),
+                bed("base", 30, Lithology::sand, 35, 0.1)};
+  s.hanging_wall = {bed("sand", 15, Lithology::sand, 35, 0.1),
+                    bed("base", 30, Lithology::sand, 35, 0.1)};
+  const auto p = predict(s, fault(10, 60.0), {});
+  ASSERT_EQ(p.beds.size(), 1u);
+  EXPECT_EQ(p.beds[0].smear_thickness_mean_m, 0.0);
+  EXPECT_NE(p.beds[0].note.find("no hanging-wall layer named"), std::string::npos);
+}
+
+TEST(Predict, ProfileMeanOverStationsMatchesEq5) {
+  // Dense stations; the along-fault mean of the profile over [0, Lf] is T̄cs.
+  const auto p = predict(models_example(), fault(50, 70.0, 20001), {});
+  const auto& b = p.beds[0];
+  double sum = 0.0;
+  int n = 0;
+  double min_t = 1e9, min_s = 0.0;
+  const double sin_dip = std::sin(70.0 * M_PI / 180.0);
+  for (const auto& st : p.stations) {
+    const double s = (st.depth_m - b.footwall_cutoff_top_m) / sin_dip;
+    if (s < 0.0 || s > b.fault_trace_length_m) continue;
+    sum += st.smear_thickness_m;
+    ++n;
+    if (st.smear_thickness_m < min_t) {
+      min_t = st.smear_thickness_m;
+      min_s = s;
+    }
+  }
+  EXPECT_NEAR(sum / n, b.smear_thickness_mean_m, 0.01 * b.smear_thickness_mean_m);
+  EXPECT_NEAR(min_s / b.fault_trace_length_m, 0.5, 0.01);  // minimum halfway (Fig. 4C)
+}
+
+TEST(Invariants, ThicknessVanishesAsClayFrictionApproachesSand) {
+  double previous = 1e9;
+  for (double phi_c : {5.0, 20.0, 30.0, 34.0, 34.9, 34.99}) {
+    const double t = predict(paper_sandbox(phi_c, 0.10), fault(0.42, std::nullopt), {})
+                         .beds[0]
+                         .smear_thickness_mean_m;
+    EXPECT_GT(t, 0.0);
+    EXPECT_LT(t, previous);
+    previous = t;
+  }
+  EXPECT_LT(previous, 1e-3 * 6.7509e-3);
+  const auto at = predict(paper_sandbox(35.0, 0.10), fault(0.42, std::nullopt), {});
+  EXPECT_EQ(at.beds[0].smear_thickness_mean_m, 0.0);
+  EXPECT_EQ(at.beds[0].unstable_volume_m2, 0.0);
+}
+
+TEST(Invariants, ThicknessScalesWithClayThicknessSquaredAtFixedLf) {
+  // Lf = (throw + Tc)/sin δ fixed at 0.52/sin 62.5° while Tc doubles and triples.
+  const double t1 = predict(paper_sandbox(5, 0.10), fault(0.42, 62.5), {}).beds[0].smear_thickness_mean_m;
+  const auto p2 = predict(paper_sandbox(5, 0.20), fault(0.32, 62.5), {});
+  const auto p3 = predict(paper_sandbox(5, 0.30), fault(0.22, 62.5), {});
+  EXPECT_NEAR(p2.beds[0].fault_trace_length_m, 0.586239, 1e-6);
+  EXPECT_NEAR(p3.beds[0].fault_trace_length_m, 0.586239, 1e-6);
+  EXPECT_NEAR(p2.beds[0].smear_thickness_mean_m / t1, 4.0, 1e-9);
+  EXPECT_NEAR(p3.beds[0].smear_thickness_mean_m / t1, 9.0, 1e-9);
+}
+
+TEST(NoSmear, NoClayBeds) {
+  const auto s = same_both_sides({bed("a", 10, Lithology::sand, 30, 0.1),
+                                  bed("b", 10, Lithology::sand, 35, 0.2)});
+  const auto p = predict(s, fault(5, 70.0), {});
+  EXPECT_TRUE(p.beds.empty());
+  bool said = false;
+  for (const auto& n : p.notes) said = said || n.find("no clay source beds") != std::string::npos;
+  EXPECT_TRUE(said);
+  for (const auto& st : p.stations) {
+    EXPECT_EQ(st.smear_thickness_m, 0.0);
+    EXPECT_EQ(st.csp, 0.0);
+  }
+}
+
+TEST(NoSmear, ClayNotWeakerThanSand) {
+  const auto p = predict(paper_sandbox(40.0, 0.10), fault(0.42, 62.5), {});
+  ASSERT_EQ(p.beds.size(), 1u);
+  EXPECT_EQ(p.beds[0].unstable_volume_m2, 0.0);
+  EXPECT_EQ(p.beds[0].smear_thickness_mean_m, 0.0);
+  EXPECT_FALSE(p.beds[0].continuous);
+  EXPECT_NE(p.beds[0].note.find("not weaker"), std::string::npos) << p.beds[0].note;
+}
+
+TEST(NoSmear, ZeroThrow) {
+  const auto p = predict(models_example(), fault(0, 70.0), {});
+  EXPECT_EQ(p.beds[0].smear_thickness_mean_m, 0.0);
+  EXPECT_FALSE(p.beds[0].continuous);
+  EXPECT_NE(p.beds[0].note.find("not offset"), std::string::npos);
+}
+
+TEST(Predict, ProgrammerErrorsThrow) {
+  Stratigraphy empty;
+  EXPECT_THROW(predict(empty, fault(1, 70.0), {}), std::invalid_argument);
+  EXPECT_THROW(predict(models_example(), fault(1, 70.0, 1), {}), std::invalid_argument);
+}
+
+TEST(Predict, AfpdAndColumnHeightAtAStation) {
+  Fault f = fault(50, 70.0, 111, 1200);
+  f.max_burial_m = 2500;
+  const auto p = predict(models_example(), f, {});
+  // 1240 m: SGR 25 % (analytic_sgr_test), C = 0.5 -> AFPD = 10^(25/27 − 0.5) = 2.666404 bar,
+  // h = 2.666404e5/((1030 − 700)·9.81) = 82.3641 m.
+  EXPECT_NEAR(p.stations[40].afpd_bar, 2.666404, 1e-6);
+  EXPECT_NEAR(p.stations[40].column_height_m, 2.666404e5 / (330 * 9.81), 1e-4);
+}
