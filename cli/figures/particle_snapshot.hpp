@@ -1,0 +1,42 @@
+// Particle snapshots of an SDEM run as pictures (Egholm et al. Fig. 2A/B: material colours
+// with streaks; Fig. 2C/3A: particle speed; Fig. 3B: particle mean stress p). Each disc is
+// drawn at its true size; axes in cm give the scale; field pictures carry a colour bar.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "smear/sdem/state.hpp"
+#include "smear/sdem/walls.hpp"
+
+namespace smear::cli::figures {
+
+enum class SnapshotField {
+  material,     ///< sand yellow, source bed (clay / marker layer) red, streaks darker
+  speed,        ///< |v| [cm/s], viridis
+  mean_stress,  ///< p = −(σxx + σyy)/2 [kPa], compression positive, viridis
+};
+
+/// Region drawn [m]; an empty window (x_hi <= x_lo) means all particles.
+struct SnapshotWindow {
+  double x_lo = 0, x_hi = 0, y_lo = 0, y_hi = 0;
+};
+
+struct SnapshotStyle {
+  SnapshotField field = SnapshotField::material;
+  std::string title;
+  SnapshotWindow window;
+  double width_pt = 900;           ///< canvas width; the height follows the aspect ratio
+  std::size_t layer_count = 3;     ///< tags at or above 2·layer_count are sediment
+  /// Colour range of speed/stress pictures; hi <= lo = from the data (0 .. 99th percentile).
+  double lo = 0, hi = 0;
+};
+
+/// Draws one snapshot to `path` (.png/.svg/.pdf). `source_mask` marks source-bed particles
+/// (clay colour). Written atomically.
+void draw_particle_snapshot(const sdem::ParticleState& state, const std::vector<sdem::Wall>& walls,
+                            const std::vector<std::uint8_t>& source_mask, const SnapshotStyle& style,
+                            const std::string& path);
+
+}  // namespace smear::cli::figures

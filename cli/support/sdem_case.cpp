@@ -1,0 +1,168 @@
+// CASE.json loader (CONTRACTS.md §C). See sdem_case.hpp.
+#include "support/sdem_case.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+namespace smear::cli {
+namespace {
+
+using sdem::SandboxCase;
+
+constexpr long long kMaxSeed = 9007199254740991LL;  // 2^53 − 1: exact in JSON numbers
+
+void read_engine(const JsonNode& e, SandboxCase& c) {
+  e.require_object();
+  e.allow_only({"time_step_safety", "time_step_s", "density_scaling", "normal_stiffness_pa",
+                "tangential_stiffness_ratio", "damping", "damping_coefficient",
+                "contact_damping_ratio", "regulation", "regulation_smoothing_passes",
+                "regulation_correction_passes", "regulation_interval", "plastic_overlap_cap",
+                "porosity_n0", "control_throw_m"});
+  auto& o = c.engine;
+  o.time_step_safety = e.number_or("time_step_safety", o.time_step_safety, Range::open_closed(0, 1));
+  o.time_step_s = e.number_or("time_step_s", o.time_step_s, Range::non_negative());
+  o.density_scaling = e.number_or("density_scaling", o.density_scaling, Range::closed(1, 1e6));
+  c.normal_stiffness_pa =
+      e.number_or("normal_stiffness_pa", c.normal_stiffness_pa, Range::open_closed(0, 1e12));
+  c.tangential_stiffness_ratio =
+      e.number_or("tangential_stiffness_ratio", c.tangential_stiffness_ratio, Range::closed(0, 1));
+  std::string damping = e.choice_or("damping", sdem::to_string(o.damping),
+                                    {"none", "local_absolute", "local_affine", "local_mean"});
+  o.damping = sdem::damping_mode_from_string(damping);
+  o.damping_coefficient =
+      e.number_or("damping_coefficient", o.damping_coefficient, Range::half_open(0, 1));
+  o.contact_damping_ratio =
+      e.number_or("contact_damping_ratio", o.contact_damping_ratio, Range::closed(0, 1));
+  o.regulation = e.boolean_or("regulation", o.regulation);
+  o.regulation_smoothing_passes =
+      int(e.integer_or("regulation_smoothing_passes", o.regulation_smoothing_passes, 0, 20));
+  o.regulation_correction_passes =
+      int(e.integer_or("regulation_correction_passes", o.regulation_correction_passes, 1, 20));
+  o.regulation_interval = int(e.integer_or("regulation_interval", o.regulation_interval, 1, 1000));
+  o.plastic_overlap_cap =
+      e.number_or("plastic_overlap_cap", o.plastic_overlap_cap, Range::closed(0, 1));
+  o.porosity_n0 = e.number_or("porosity_n0", o.porosity_n0, Range::half_open(0, 0.9));
+  c.control_throw_m = e.number_or("control_throw_m", c.control_throw_m, Range::open_closed(0, 1));
+}
+
+}  // namespace
+
+LoadedSdemCase load_sdem_case(const JsonNode& root) {
+  LoadedSdemCase out;
+  SandboxCase& c = out.config;
+  out.input = root.raw();
+  root.require_object();
+  root.allow_only({"name", "box", "particles", "settling", "layers", "streaks", "fault",
+                   "sedimentation", "snapshot_throws_m", "checkpoint_interval_s",
+                   "base_friction_deg", "engine", "measurement"});
+  c.name = root.string_or("name", std::filesystem::path(root.file()).stem().string());
+  if (c.name.empty()) root.at("name").fail("must not be empty");
+
+  auto box = root.at("box");
+  box.require_object();
+  box.allow_only({"width_m", "height_m"});
+  c.box_width_m = box.number("width_m", Range::open_closed(0, 10));
+  c.box_height_m = box.number("height_m", Range::open_closed(0, 10));
+
+  auto p = root.at("particles");
+  p.require_object();
+  p.allow_only({"radius_min_m", "radius_max_m", "size_distribution", "target_count",
+                "density_kg_m3", "seed"});
+  c.radius_min_m = p.number("radius_min_m", Range::open(0, 1));
+  c.radius_max_m = p.number("radius_max_m", Range::closed(c.radius_min_m, 1));
+  c.size_distribution = sdem::size_distribution_from_string(
+      p.choice_or("size_distribution", "inverse_square", {"inverse_square", "uniform"}));
+  c.target_count = std::size_t(p.integer("target_count", 10, 10000000));
+  c.density_kg_m3 = p.number("density_kg_m3", Range::open_closed(0, 1e5));
+  c.seed = std::uint64_t(p.integer_or("seed", 1, 0, kMaxSeed));
+  if (c.radius_max_m > 0.25 * std::min(c.box_width_m, c.box_height_m))
+    p.at("radius_max_m").fail("must be at most a quarter of the box size");
+
+  if (auto s = root.find("settling")) {
+    s->require_object();
+    s->allow_only({"friction_angle_deg", "cohesion_pa", "max_time_s", "kinetic_ratio"});
+    c.settling_friction_deg = s->number_or("friction_angle_deg", 5.0, Range::closed(0, 89));
+    c.settling_cohesion_pa = s->number_or("cohesion_pa", 0.0, Range::closed(0, 1e9));
+    c.settling_max_time_s = s->number_or("max_time_s", c.settling_max_time_s, Range::open_closed(0, 1000));
+    c.settling_kinetic_ratio =
+        s->number_or("kinetic_ratio", c.settling_kinetic_ratio, Range::open(0, 1));
+  }
+
+  auto layers = root.array("layers", 1);
+  c.layers.clear();
+  int markers = 0;
+  for (const auto& l : layers) {
+    l.require_object();
+    l.allow_only({"name", "lithology", "thickness_m", "friction_angle_deg", "cohesion_pa",
+                  "marker"});
+    sdem::SandboxLayer layer;
+    layer.name = l.string_or("name", "layer " + std::to_string(c.layers.size() + 1));
+    layer.lithology =
+        l.choice("lithology", {"sand", "clay"}) == "clay" ? sdem::Lithology::clay : sdem::Lithology::sand;
+    layer.thickness_m = l.number("thickness_m", Range::open_closed(0, 10));
+    layer.friction_angle_deg = l.number("friction_angle_deg", Range::closed(0, 89));
+    layer.cohesion_pa = l.number_or("cohesion_pa", 0.0, Range::closed(0, 1e9));
+    layer.marker = l.boolean_or("marker", layer.lithology == sdem::Lithology::clay);
+    if (layer.marker) ++markers;
+    c.layers.push_back(layer);
+  }
+  if (markers > 1)
+    root.at("layers").fail("at most one layer may be the source bed (clay or \"marker\": true)");
+  const double sum = c.layers_thickness_m();
+  if (std::abs(sum - c.box_height_m) > 0.01 * c.box_height_m) {
+    std::ostringstream msg;
+    msg << "layers: thicknesses sum to " << sum << " m, box.height_m is " << c.box_height_m
+        << " m; they are rescaled to the settled height";
+    out.notes.push_back(msg.str());
+  }
+
+  if (auto s = root.find("streaks")) {
+    s->require_object();
+    s->allow_only({"spacing_m", "thickness_m"});
+    c.streak_spacing_m = s->number("spacing_m", Range::open_closed(0, 10));
+    c.streak_thickness_m = s->number("thickness_m", Range::half_open(0, c.streak_spacing_m));
+  }
+
+  auto f = root.at("fault");
+  f.require_object();
+  f.allow_only({"x_m", "dip_deg", "speed_m_s", "throw_m"});
+  c.fault_x_m = f.number("x_m", Range::open(0, c.box_width_m));
+  c.fault_dip_deg = f.number("dip_deg", Range::closed(20, 90));
+  c.fault_speed_m_s = f.number("speed_m_s", Range::open_closed(0, 10));
+  c.target_throw_m = f.number("throw_m", Range::open_closed(0, 10));
+
+  c.sedimentation = root.boolean_or("sedimentation", true);
+  c.base_friction_deg = root.number_or("base_friction_deg", c.layers.back().friction_angle_deg,
+                                       Range::closed(0, 89));
+  if (root.has("snapshot_throws_m")) {
+    c.snapshot_throws_m.clear();
+    double prev = -1;
+    for (const auto& v : root.array("snapshot_throws_m")) {
+      double t = v.as_number(Range::closed(0, c.target_throw_m));
+      if (t <= prev) v.fail("snapshot throws must be increasing");
+      prev = t;
+      c.snapshot_throws_m.push_back(t);
+    }
+  } else {
+    c.snapshot_throws_m = {0.0, c.target_throw_m};
+  }
+  c.checkpoint_interval_s =
+      root.number_or("checkpoint_interval_s", 60.0, Range::open_closed(0, 1e6));
+  if (auto e = root.find("engine")) read_engine(*e, c);
+  if (auto m = root.find("measurement")) {
+    m->require_object();
+    m->allow_only({"stations", "far_min", "far_max"});
+    c.measurement.stations = std::size_t(m->integer_or("stations", 20, 1, 1000));
+    c.measurement.far_min = m->number_or("far_min", c.measurement.far_min, Range::closed(0, 10));
+    c.measurement.far_max =
+        m->number_or("far_max", c.measurement.far_max, Range::open_closed(c.measurement.far_min, 20));
+  }
+  return out;
+}
+
+LoadedSdemCase load_sdem_case_file(const std::string& path) {
+  return load_sdem_case(JsonNode::load_file(path));
+}
+
+}  // namespace smear::cli

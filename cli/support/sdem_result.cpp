@@ -1,0 +1,72 @@
+// result.json writer of `smear sdem run` (sdem_result.hpp).
+#include "support/sdem_result.hpp"
+
+namespace smear::cli {
+
+nlohmann::json sdem_snapshot_json(const sdem::SandboxSnapshotStats& s) {
+  return {{"throw_m", s.throw_m},
+          {"particles", s.particles},
+          {"smear_status", sdem::to_string(s.smear.status)},
+          {"fault_trace_length_m", s.smear.fault_trace_length_m},
+          {"smear_thickness_mean_m", s.smear.thickness_mean_m},
+          {"smear_thickness_min_m", s.smear.thickness_min_m},
+          {"continuous", s.smear.continuous},
+          {"clay_fault_zone_p_pa", s.clay_fault_zone_p_pa},
+          {"clay_far_p_pa", s.clay_far_p_pa},
+          {"sand_fault_zone_p_pa", s.sand_fault_zone_p_pa},
+          {"sand_far_p_pa", s.sand_far_p_pa},
+          {"sand_fault_zone_porosity", s.sand_fault_zone_porosity},
+          {"sand_far_porosity", s.sand_far_porosity},
+          {"footwall_bed_near_thickness_m", s.footwall_bed_near_thickness_m},
+          {"footwall_bed_far_thickness_m", s.footwall_bed_far_thickness_m}};
+}
+
+nlohmann::json sdem_result_json(const sdem::SandboxResult& r, const sdem::SandboxCase& c,
+                                const nlohmann::json& input) {
+  nlohmann::json profile = nlohmann::json::array();
+  for (const auto& s : r.smear.profile)
+    profile.push_back({{"d_over_lf", s.d_over_lf},
+                       {"thickness_m", s.thickness_m},
+                       {"x_m", s.x_m},
+                       {"y_m", s.y_m},
+                       {"zone_width_m", s.zone_width_m},
+                       {"sealed", s.sealed}});
+  nlohmann::json trace = nlohmann::json::array();
+  for (const auto& p : r.smear.trace) trace.push_back({p.x_m, p.y_m});
+  nlohmann::json snaps = nlohmann::json::array();
+  for (const auto& s : r.snapshots) snaps.push_back(sdem_snapshot_json(s));
+  return {
+      {"schema", "smear-sdem-result/1"},
+      {"name", c.name},
+      {"throw_m", r.throw_m},
+      {"fault_trace_length_m", r.smear.fault_trace_length_m},
+      {"smear_thickness_mean_m", r.smear.thickness_mean_m},
+      {"smear_thickness_min_m", r.smear.thickness_min_m},
+      {"continuous", r.smear.continuous},
+      {"smear_status", sdem::to_string(r.smear.status)},
+      {"smear_message", r.smear.message},
+      {"profile", profile},
+      {"clay_thickness_m", r.clay_thickness_m},
+      {"phi_clay_deg", r.phi_clay_deg},
+      {"phi_sand_deg", r.phi_sand_deg},
+      {"particles", r.particles},
+      {"particles_initial", r.particles_initial},
+      {"dt_s", r.dt_s},
+      {"steps", r.steps},
+      {"settling_steps", r.settling_steps},
+      {"wall_time_s", r.wall_time_s},
+      {"resumes", r.resumes},
+      {"settled_porosity", r.settled_porosity},
+      {"settled_height_m", r.settled_height_m},
+      {"layer_scale", r.layer_scale},
+      {"density_scaling", c.engine.density_scaling},
+      {"inertial_number", r.inertial_number},
+      {"cutoffs",
+       {{"footwall", {r.smear.footwall_cutoff_x_m, r.smear.footwall_cutoff_y_m}},
+        {"hanging_wall", {r.smear.hanging_wall_cutoff_x_m, r.smear.hanging_wall_cutoff_y_m}}}},
+      {"fault_trace", trace},
+      {"snapshots", snaps},
+      {"input", input}};
+}
+
+}  // namespace smear::cli

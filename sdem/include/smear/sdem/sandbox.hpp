@@ -1,0 +1,179 @@
+// The paper's sandbox fault experiment (Egholm et al., "The mechanics of clay smearing
+// along faults", section "Computational modeling", Fig. 2A; SDEM.md §2) as a plain run
+// configuration, and the driver that runs it on the SDEM engine.
+//
+// Geometry: a 2D box, x to the right, y up, the base at y = 0. The basement fault starts
+// at (fault_x_m, 0). The footwall is the left block; the hanging wall (the right part of
+// the base and the right side wall) moves down-dip, direction (cos dip, −sin dip), at
+// fault_speed_m_s. Throw is the vertical offset of the basement block,
+// throw = slip · sin(dip). The footwall basement block has a fixed face from
+// (fault_x_m, 0) dipping `fault_dip_deg` under the hanging wall, which the moving base
+// slides past.
+//
+// Run: (1) a seeded polydisperse packing settles under gravity with φ = 5°, c = 0
+// (settling_*); (2) layers are assigned by depth below the settled surface (thicknesses
+// rescaled to the settled height), each layer its own material, streak tags every
+// streak_spacing_m; (3) the basement moves until target_throw_m, with sedimentation on
+// the hanging wall keeping the surface at its settled height; snapshots at
+// snapshot_throws_m; (4) the smear is measured (smear_measurement.hpp).
+//
+// Nothing here knows JSON: cli/support/sdem_case.{hpp,cpp} fills SandboxCase from CASE.json
+// (docs/sdem-cases.md; CONTRACTS.md §C).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "smear/sdem/packing.hpp"
+#include "smear/sdem/simulation.hpp"
+#include "smear/sdem/smear_measurement.hpp"
+#include "smear/sdem/state.hpp"
+
+namespace smear::sdem {
+
+enum class Lithology { sand, clay };
+
+/// One layer of the sandbox, listed top to bottom. Units SI, angles in degrees.
+struct SandboxLayer {
+  std::string name;
+  Lithology lithology = Lithology::sand;
+  double thickness_m = 0.1;
+  double friction_angle_deg = 35.0;
+  double cohesion_pa = 100.0;
+  /// Drawn in the clay colour (the paper's red layer, also in the pure-sand model) and
+  /// taken as the source bed by the smear measurement. Default: lithology == clay.
+  bool marker = false;
+};
+
+/// Every number of SDEM.md §2. Defaults are the paper's values (preset `paper`).
+struct SandboxCase {
+  std::string name = "paper";
+  double box_width_m = 0.60;
+  double box_height_m = 0.30;  ///< height the settled packing fills [m]
+  // particles
+  double radius_min_m = 0.0002;
+  double radius_max_m = 0.0020;
+  SizeDistribution size_distribution = SizeDistribution::inverse_square;
+  std::size_t target_count = 120000;
+  double density_kg_m3 = 3000.0;
+  std::uint64_t seed = 1;
+  // settling (paper: φ = 5°, c = 0 for all particles, "until static")
+  double settling_friction_deg = 5.0;
+  double settling_cohesion_pa = 0.0;
+  double settling_max_time_s = 4.0;
+  double settling_kinetic_ratio = 1e-6;
+  // layers, top to bottom
+  std::vector<SandboxLayer> layers;
+  // streaks (colour only)
+  double streak_spacing_m = 0.02;
+  double streak_thickness_m = 0.004;
+  // basement fault
+  double fault_x_m = 0.30;
+  double fault_dip_deg = 65.0;
+  double fault_speed_m_s = 0.01;
+  double target_throw_m = 0.42;
+  double base_friction_deg = 35.0;  ///< base: "the friction properties of sand"
+  bool sedimentation = true;
+  std::vector<double> snapshot_throws_m{0.0, 0.05, 0.20, 0.42};
+  double checkpoint_interval_s = 60.0;  ///< wall-clock seconds between checkpoints
+  // engine
+  SimulationOptions engine;              ///< time step, damping, regulation, density scaling
+  double normal_stiffness_pa = 2.0e6;    ///< contact kn [N/m per m]
+  double tangential_stiffness_ratio = 0.5;
+  /// Control interval of the driver (sedimentation, snapshots, progress, checkpoints):
+  /// every this much throw [m]. Runs are reproducible for a fixed value.
+  double control_throw_m = 0.0005;
+  // measurement
+  SmearMeasurementOptions measurement;
+
+  /// Index of the source ("clay"/marker) layer in `layers`, or -1.
+  int source_layer() const;
+  double layers_thickness_m() const;
+  /// Sum over particle radii distribution: expected disc area [m²] (for docs/checks).
+  double mean_disc_area_m2() const;
+};
+
+/// Where a run stands (progress callback).
+struct SandboxProgress {
+  std::string phase;       ///< "settling" | "faulting" | "done"
+  double throw_m = 0;
+  double target_throw_m = 0;
+  double sim_time_s = 0;
+  std::uint64_t steps = 0;
+  double steps_per_s = 0;  ///< over the last progress interval
+  double time_left_s = 0;  ///< estimate for the current phase and what follows
+  std::size_t particles = 0;
+};
+
+/// Statistics at one snapshot (Fig. 2 stages; Fig. 3B clay pressure vs sand dilation).
+struct SandboxSnapshotStats {
+  double throw_m = 0;
+  std::size_t particles = 0;
+  double clay_fault_zone_p_pa = 0;   ///< mean p of source-bed particles within the fault zone
+  double clay_far_p_pa = 0;          ///< ... of source-bed particles away from the fault
+  double sand_fault_zone_p_pa = 0;   ///< mean p of sand particles within the fault zone
+  double sand_far_p_pa = 0;
+  double sand_fault_zone_porosity = 0;  ///< porosity of the fault zone in the sand
+  double sand_far_porosity = 0;
+  double footwall_bed_near_thickness_m = 0;  ///< source bed thickness in the footwall next to the fault
+  double footwall_bed_far_thickness_m = 0;   ///< ... far from it
+  SmearMeasurement smear;
+};
+
+/// A snapshot handed to the writers (VTK/PNG live in the CLI).
+struct SandboxSnapshot {
+  const ParticleState* state = nullptr;
+  const std::vector<Wall>* walls = nullptr;
+  const std::vector<std::uint8_t>* source_mask = nullptr;
+  const SandboxCase* config = nullptr;
+  std::size_t index = 0;   ///< position in snapshot_throws_m
+  SandboxSnapshotStats stats;
+};
+
+struct SandboxRunOptions {
+  std::string checkpoint_dir;  ///< empty = no checkpoints
+  bool resume = false;         ///< continue from checkpoint_dir's latest checkpoint
+  int threads = 0;             ///< 0 = OpenMP default
+  double progress_interval_s = 2.0;  ///< wall-clock seconds between progress callbacks
+};
+
+struct SandboxCallbacks {
+  std::function<void(const SandboxProgress&)> progress;
+  std::function<void(const SandboxSnapshot&)> snapshot;
+};
+
+struct SandboxResult {
+  double throw_m = 0;
+  SmearMeasurement smear;
+  double clay_thickness_m = 0;   ///< source bed thickness after rescaling to the settled height
+  double phi_clay_deg = 0, phi_sand_deg = 0;
+  std::size_t particles = 0;     ///< at the end (sediment included)
+  std::size_t particles_initial = 0;
+  double dt_s = 0;
+  std::uint64_t steps = 0;       ///< engine steps, settling included
+  std::uint64_t settling_steps = 0;
+  double settled_porosity = 0;
+  double settled_height_m = 0;
+  double layer_scale = 1;        ///< settled height / Σ layer thickness
+  double inertial_number = 0;    ///< I = γ̇ d̄ √(ρ_inertial / p) in the fault zone (estimate)
+  double wall_time_s = 0;        ///< this process, summed over resumes
+  std::uint64_t resumes = 0;
+  std::vector<SandboxSnapshotStats> snapshots;
+};
+
+/// Runs the experiment. Throws std::invalid_argument for an inconsistent case and
+/// std::runtime_error for an unreadable checkpoint.
+SandboxResult run_sandbox(const SandboxCase& config, const SandboxRunOptions& run,
+                          const SandboxCallbacks& callbacks = {});
+
+/// Source-bed mask of a state: 1 where the particle's tag belongs to `source_layer`.
+std::vector<std::uint8_t> source_mask_of(const ParticleState& s, int source_layer);
+
+/// Tag encoding: tag = 2·layer + streak (streak = 1 in a darker marker band); sediment
+/// added on the hanging wall has layer = number of layers.
+inline std::uint16_t layer_of_tag(std::uint16_t tag) { return tag / 2; }
+inline bool streak_of_tag(std::uint16_t tag) { return tag % 2 == 1; }
+
+}  // namespace smear::sdem
