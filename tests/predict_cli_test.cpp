@@ -1,0 +1,276 @@
+// `smear predict` through the real binary: the MODELS.md example, outputs, --help, the
+// calibration options, every class of bad input (exit 2, file + JSON path + range in the
+// message, no output file left) and the no-smear cases (exit 0 with a reason).
+#include <gtest/gtest.h>
+#include <unistd.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CliResult {
+  int code = -1;
+  std::string out, err;
+};
+
+class PredictCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("smear_predict_cli_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string write(const std::string& name, const std::string& text) const {
+    const auto p = (dir_ / name).string();
+    std::ofstream(p) << text;
+    return p;
+  }
+  static std::string slurp(const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  CliResult run(const std::string& args) const {
+    const auto out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
+    const std::string cmd = std::string("'") + SMEAR_EXE + "' " + args + " >'" + out.string() +
+                            "' 2>'" + err.string() + "'";
+    const int status = std::system(cmd.c_str());
+    CliResult r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(out);
+    r.err = slurp(err);
+    return r;
+  }
+  static std::string example(const std::string& name) {
+    return std::string(SMEAR_SOURCE_DIR) + "/data/examples/" + name;
+  }
+
+  fs::path dir_;
+};
+
+const char* kStrat = R"({"layers":[
+  {"name":"upper sand","thickness_m":20,"lithology":"sand","friction_angle_deg":35,"vshale":0.1},
+  {"name":"clay A","thickness_m":10,"lithology":"clay","friction_angle_deg":12,"vshale":0.8},
+  {"name":"lower sand","thickness_m":30,"lithology":"sand","friction_angle_deg":35,"vshale":0.15}]})";
+const char* kFault = R"({"throw_m":50,"dip_deg":70,"depth_top_m":1200,"max_burial_m":2500})";
+
+}  // namespace
+
+TEST_F(PredictCli, ModelsExampleToStdout) {
+  const auto r = run("predict --strat '" + example("stratigraphy.json") + "' --fault '" +
+                     example("fault.json") + "' --uncalibrated");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["calibrated"], false);
+  EXPECT_EQ(j["k"], 1.0);
+  ASSERT_EQ(j["beds"].size(), 1u);
+  const auto& b = j["beds"][0];
+  EXPECT_EQ(b["name"], "clay A");
+  EXPECT_NEAR(b["theta_clay_deg"].get<double>(), 51.0, 1e-9);
+  EXPECT_NEAR(b["theta_sand_deg"].get<double>(), 62.5, 1e-9);
+  EXPECT_NEAR(b["unstable_volume_m2"].get<double>(), 28.92, 0.005);
+  EXPECT_NEAR(b["fault_trace_length_m"].get<double>(), 63.85, 0.005);
+  EXPECT_NEAR(b["smear_thickness_mean_m"].get<double>(), 0.4530, 0.00005);
+  EXPECT_NEAR(b["ssf"].get<double>(), 5.0, 1e-12);
+  EXPECT_EQ(b["continuous"], false);
+  ASSERT_EQ(j["stations"].size(), 200u);
+  for (const char* key : {"depth_m", "distance_m", "sgr_pct", "csp", "smear_thickness_m",
+                          "juxtaposition", "afpd_bar", "column_height_m"}) {
+    EXPECT_TRUE(j["stations"][0].contains(key)) << key;
+  }
+}
+
+TEST_F(PredictCli, OutAndCsvFiles) {
+  const auto out = dir_ / "r.json", csv = dir_ / "s.csv";
+  const auto r = run("predict --strat '" + example("stratigraphy.json") + "' --fault '" +
+                     example("fault.json") + "' --uncalibrated --out '" + out.string() +
+                     "' --csv '" + csv.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_TRUE(nlohmann::json::accept(slurp(out)));
+  const std::string table = slurp(csv);
+  EXPECT_EQ(table.rfind("depth_m,distance_m,sgr_pct,csp,smear_thickness_m,juxtaposition", 0), 0u);
+  EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 201);
+  EXPECT_NE(table.find(",sand-clay,"), std::string::npos);
+}
+
+TEST_F(PredictCli, HelpShowsAnExample) {
+  const auto r = run("predict --help");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("Example:"), std::string::npos);
+  EXPECT_NE(r.out.find("data/examples/stratigraphy.json"), std::string::npos);
+}
+
+TEST_F(PredictCli, CalibrationFileSetsK) {
+  const auto cal = write("cal.json", R"({"schema":"smear-calibration/1","k":2,"k_ci95":[1.5,2.5],
+      "r2":0.9,"n_cases":3,"method":"test","provenance":{"by":"test"}})");
+  const auto r = run("predict --strat '" + write("s.json", kStrat) + "' --fault '" +
+                     write("f.json", kFault) + "' --calibration '" + cal + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["calibrated"], true);
+  EXPECT_EQ(j["k"], 2.0);
+  EXPECT_EQ(j["calibration"]["source"], cal);
+  EXPECT_NEAR(j["beds"][0]["smear_thickness_mean_m"].get<double>(), 2 * 0.452958, 1e-5);
+  // --uncalibrated with --calibration is a usage error.
+  const auto both = run("predict --strat '" + write("s.json", kStrat) + "' --fault '" +
+                        write("f.json", kFault) + "' --calibration '" + cal + "' --uncalibrated");
+  EXPECT_EQ(both.code, 2);
+}
+
+TEST_F(PredictCli, OtherExamplesRun) {
+  for (const char* name : {"multibed", "growth"}) {
+    const auto r = run("predict --strat '" + example(std::string(name) + "_stratigraphy.json") +
+                       "' --fault '" + example(std::string(name) + "_fault.json") +
+                       "' --uncalibrated");
+    ASSERT_EQ(r.code, 0) << name << ": " << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_GE(j["beds"].size(), 1u);
+    for (const auto& b : j["beds"]) EXPECT_GT(b["smear_thickness_mean_m"].get<double>(), 0.0);
+  }
+}
+
+TEST_F(PredictCli, NoClayIsNotAnError) {
+  const auto r = run("predict --strat '" +
+                     write("s.json", R"({"layers":[{"thickness_m":10,"lithology":"sand"},
+                                                   {"thickness_m":5,"vshale":0.2}]})") +
+                     "' --fault '" + write("f.json", R"({"throw_m":3})") + "' --uncalibrated");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["beds"].empty());
+  EXPECT_NE(j["notes"].dump().find("no clay source beds"), std::string::npos);
+}
+
+TEST_F(PredictCli, ClayNotWeakerIsNotAnError) {
+  const auto r = run("predict --strat '" +
+                     write("s.json", R"({"layers":[
+                        {"name":"s1","thickness_m":10,"lithology":"sand","friction_angle_deg":30},
+                        {"name":"c","thickness_m":5,"lithology":"clay","friction_angle_deg":30},
+                        {"name":"s2","thickness_m":10,"lithology":"sand","friction_angle_deg":30}]})") +
+                     "' --fault '" + write("f.json", R"({"throw_m":3})") + "' --uncalibrated");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["beds"].size(), 1u);
+  EXPECT_EQ(j["beds"][0]["smear_thickness_mean_m"], 0.0);
+  EXPECT_EQ(j["beds"][0]["continuous"], false);
+  EXPECT_NE(j["beds"][0]["note"].get<std::string>().find("not weaker"), std::string::npos);
+}
+
+struct BadCase {
+  const char* label;
+  const char* strat;        // nullptr: the good stratigraphy
+  const char* fault;        // nullptr: the good fault
+  const char* calibration;  // nullptr: --uncalibrated
+  std::vector<std::string> expect;  // substrings of stderr; "@" is replaced by the bad file
+};
+
+TEST_F(PredictCli, EveryClassOfBadInputExits2WithFilePathAndRange) {
+  const std::vector<BadCase> cases = {
+      {"unknown layer key", R"({"layers":[{"thickness_m":1,"lithology":"sand","frction_angle_deg":3}]})",
+       nullptr, nullptr, {"@: layers[0].frction_angle_deg: unknown key"}},
+      {"unknown root key", R"({"layer":[]})", nullptr, nullptr, {"@: layer: unknown key"}},
+      {"unknown fault key", nullptr, R"({"throw_m":5,"dip":70})", nullptr, {"@: dip: unknown key"}},
+      {"wrong type", R"({"layers":[{"thickness_m":"ten","lithology":"sand"}]})", nullptr, nullptr,
+       {"@: layers[0].thickness_m: expected a number, got a string"}},
+      {"out of range friction",
+       R"({"layers":[{"thickness_m":1,"lithology":"sand"},{"thickness_m":1,"lithology":"sand"},
+                     {"thickness_m":1,"lithology":"clay","friction_angle_deg":95}]})",
+       nullptr, nullptr, {"@: layers[2].friction_angle_deg: 95 is outside [0, 90)"}},
+      {"out of range vshale", R"({"layers":[{"thickness_m":1,"vshale":1.5}]})", nullptr, nullptr,
+       {"@: layers[0].vshale: 1.5 is outside [0, 1]"}},
+      {"zero thickness", R"({"layers":[{"thickness_m":0,"lithology":"sand"}]})", nullptr, nullptr,
+       {"@: layers[0].thickness_m: 0 is outside (0, 100000]"}},
+      {"negative throw", nullptr, R"({"throw_m":-1})", nullptr,
+       {"@: throw_m: -1 is outside [0, 100000]"}},
+      {"zero dip", nullptr, R"({"throw_m":1,"dip_deg":0})", nullptr,
+       {"@: dip_deg: 0 is outside (0, 90]"}},
+      {"stations", nullptr, R"({"throw_m":1,"stations":1})", nullptr,
+       {"@: stations: 1 is outside [2, 100000]"}},
+      {"densities", nullptr, R"({"throw_m":1,"hydrocarbon_density_kg_m3":1100})", nullptr,
+       {"@: hydrocarbon_density_kg_m3:", "below the water density"}},
+      {"missing thickness", R"({"layers":[{"lithology":"sand"}]})", nullptr, nullptr,
+       {"@: layers[0].thickness_m: required key is missing"}},
+      {"missing throw", nullptr, R"({"dip_deg":60})", nullptr, {"@: throw_m: required key is missing"}},
+      {"missing layers", R"({})", nullptr, nullptr, {"@: layers: required key is missing"}},
+      {"missing hanging wall", R"({"footwall":[{"thickness_m":1,"lithology":"sand"}]})", nullptr,
+       nullptr, {"@: hanging_wall: required key is missing"}},
+      {"empty layers", R"({"layers":[]})", nullptr, nullptr,
+       {"@: layers: needs at least 1 entry, got 0"}},
+      {"neither lithology nor vshale", R"({"layers":[{"thickness_m":1}]})", nullptr, nullptr,
+       {"@: layers[0]: give \"lithology\""}},
+      {"bad lithology", R"({"layers":[{"thickness_m":1,"lithology":"granite"}]})", nullptr, nullptr,
+       {"@: layers[0].lithology: \"granite\" is not one of: sand, clay"}},
+      {"duplicate clay name",
+       R"({"layers":[{"name":"c","thickness_m":1,"lithology":"clay"},{"name":"c","thickness_m":1,"lithology":"clay"}]})",
+       nullptr, nullptr, {"@: layers[1]: clay layer name 'c' is used twice"}},
+      {"layers and both walls",
+       R"({"layers":[{"thickness_m":1,"lithology":"sand"}],"footwall":[{"thickness_m":1,"lithology":"sand"}],
+           "hanging_wall":[{"thickness_m":1,"lithology":"sand"}]})",
+       nullptr, nullptr, {"@: layers: not used when both"}},
+      {"root not an object", R"([1,2])", nullptr, nullptr, {"@: (root): expected an object, got an array"}},
+      {"layer not an object", R"({"layers":[3]})", nullptr, nullptr,
+       {"@: layers[0]: expected an object, got a number"}},
+      {"not JSON", R"({"layers": [)", nullptr, nullptr, {"@: not valid JSON"}},
+      {"not JSON fault", nullptr, "throw = 5", nullptr, {"@: not valid JSON"}},
+      {"calibration schema", nullptr, nullptr, R"({"schema":"other/2","k":1})",
+       {"@: schema: \"other/2\" is not \"smear-calibration/1\""}},
+      {"calibration k", nullptr, nullptr, R"({"schema":"smear-calibration/1","k":0})",
+       {"@: k: 0 is outside (0, 1000000]"}},
+      {"calibration unknown key", nullptr, nullptr, R"({"schema":"smear-calibration/1","k":1,"kk":2})",
+       {"@: kk: unknown key"}},
+      {"calibration ci", nullptr, nullptr, R"({"schema":"smear-calibration/1","k":1,"k_ci95":[2,1]})",
+       {"@: k_ci95: lo 2 is above hi 1"}},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.label);
+    const std::string strat = write("strat.json", c.strat ? c.strat : kStrat);
+    const std::string fault = write("fault.json", c.fault ? c.fault : kFault);
+    std::string cal_arg = "--uncalibrated", bad = c.strat ? strat : fault;
+    if (c.calibration) {
+      bad = write("cal.json", c.calibration);
+      cal_arg = "--calibration '" + bad + "'";
+    }
+    const auto out = dir_ / "out.json", csv = dir_ / "out.csv";
+    const auto r = run("predict --strat '" + strat + "' --fault '" + fault + "' " + cal_arg +
+                       " --out '" + out.string() + "' --csv '" + csv.string() + "'");
+    EXPECT_EQ(r.code, 2) << r.err;
+    for (std::string e : c.expect) {
+      if (auto at = e.find('@'); at != std::string::npos) e.replace(at, 1, bad);
+      EXPECT_NE(r.err.find(e), std::string::npos) << "stderr: " << r.err << "\nwanted: " << e;
+    }
+    EXPECT_FALSE(fs::exists(out));
+    EXPECT_FALSE(fs::exists(csv));
+    for (const auto& entry : fs::directory_iterator(dir_)) {  // no temporary left behind
+      EXPECT_EQ(entry.path().filename().string().find(".tmp-"), std::string::npos);
+    }
+  }
+}
+
+TEST_F(PredictCli, UnreadableFilesAndBadOutputDirectory) {
+  auto r = run("predict --strat '" + (dir_ / "missing.json").string() + "' --fault '" +
+               write("f.json", kFault) + "' --uncalibrated");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("missing.json: cannot open file for reading"), std::string::npos) << r.err;
+  r = run("predict --strat '" + write("s.json", kStrat) + "' --fault '" + write("f.json", kFault) +
+          "' --uncalibrated --out '" + (dir_ / "no" / "such" / "r.json").string() + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
+  r = run("predict --fault '" + write("f.json", kFault) + "'");  // --strat is required
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--strat"), std::string::npos) << r.err;
+}
