@@ -12,3 +12,11 @@ foreach(src ${SMEAR_TEST_SOURCES})
   add_dependencies(${name} smear)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endforeach()
+
+# Installed-package consumer: cmake --install into a temporary prefix, then build and run
+# tests/consumer against it (find_package(smear), smear::analytic).
+add_test(NAME installed_package_consumer
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer-test -DGENERATOR=${CMAKE_GENERATOR}
+          -P ${PROJECT_SOURCE_DIR}/tests/consumer/run_consumer.cmake)
+set_tests_properties(installed_package_consumer PROPERTIES TIMEOUT 300)
