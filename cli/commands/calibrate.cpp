@@ -1,0 +1,362 @@
+// `smear calibrate plan|run|fit`: calibration of k in Eq. 5 (Egholm et al., Geology 2008)
+// against SDEM batches or a table of measurements (docs/calibration.md, SDEM.md §5).
+// Parses, validates, calls smear::calibrate, writes; the numerics live in the library.
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "commands.hpp"
+#include "figures/calibration_plot.hpp"
+#include "figures/canvas.hpp"
+#include "smear/calibrate/batch.hpp"
+#include "smear/calibrate/csp.hpp"
+#include "smear/calibrate/fit.hpp"
+#include "smear/calibrate/process.hpp"
+#include "smear/calibrate/sweep.hpp"
+#include "support/calibrate_io.hpp"
+#include "support/json_input.hpp"
+#include "support/sdem_case.hpp"
+
+#ifndef SMEAR_INSTALL_DATA_DIR
+#define SMEAR_INSTALL_DATA_DIR ""
+#endif
+#ifndef SMEAR_SOURCE_DATA_DIR
+#define SMEAR_SOURCE_DATA_DIR ""
+#endif
+
+namespace smear::cli {
+namespace {
+
+namespace fs = std::filesystem;
+namespace cal = smear::calibrate;
+using ojson = nlohmann::ordered_json;
+
+DataDirs data_dirs() { return {SMEAR_INSTALL_DATA_DIR, SMEAR_SOURCE_DATA_DIR}; }
+
+std::string duration_text(double s) {
+  std::ostringstream os;
+  const long t = static_cast<long>(s + 0.5);
+  if (t >= 3600) os << t / 3600 << "h" << std::setw(2) << std::setfill('0') << (t % 3600) / 60 << "m";
+  else if (t >= 60) os << t / 60 << "m" << std::setw(2) << std::setfill('0') << t % 60 << "s";
+  else os << t << "s";
+  return os.str();
+}
+
+// ---------------------------------------------------------------- plan
+struct PlanOptions {
+  std::string sweep, out;
+};
+
+void run_plan(const PlanOptions& o) {
+  const SweepInput sweep = load_sweep_file(o.sweep, data_dirs());
+  const cal::SweepPlan plan = cal::plan_sweep(sweep.base, sweep.spec);
+  if (!plan.ok()) throw InputError(o.sweep + ": " + plan.error);
+
+  const cal::BatchLayout layout{fs::path(o.out)};
+  std::error_code ec;
+  if (fs::exists(layout.manifest(), ec))
+    throw InputError("--out " + o.out + ": already holds a planned batch (manifest.json); plan "
+                     "into a new directory, or run it with `smear calibrate run " + o.out + "`");
+  // Every case document is made and checked with the SDEM loader before anything is written.
+  std::vector<std::pair<std::string, std::string>> documents;
+  for (const auto& c : plan.cases) {
+    const ojson doc = make_case_document(sweep, c);
+    const std::string text = doc.dump(2) + "\n";
+    load_sdem_case(JsonNode::parse(text, "cases/" + c.id + ".json"));
+    documents.emplace_back(c.id, text);
+  }
+  fs::create_directories(o.out + "/cases");
+  fs::create_directories(o.out + "/runs");
+  fs::create_directories(o.out + "/logs");
+
+  BatchManifest m;
+  m.name = sweep.name;
+  m.preset = sweep.preset;
+  m.base_case_file = fs::absolute(sweep.base_case_file).lexically_normal().string();
+  m.sweep_file = fs::absolute(sweep.sweep_file).lexically_normal().string();
+  m.created = utc_now_iso8601();
+  m.smear_version = version_string();
+  m.base = sweep.base;
+  m.cases = plan.cases;
+  m.notes = plan.notes;
+  const double box_height = sweep.base_case.at("box").at("height_m").get<double>();
+  for (auto& n : m.notes)
+    if (n.find("upper sand") != std::string::npos)
+      n += "; box.height_m stays " + std::to_string(box_height) + " m";
+
+  for (const auto& [id, text] : documents) write_file_atomic(layout.case_file(id).string(), text);
+  const std::string exe = cal::self_executable().string();
+  write_file_atomic(layout.sbatch().string(), make_sbatch(m, layout, exe, sweep.slurm));
+  fs::permissions(layout.sbatch(), fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add, ec);
+  write_file_atomic(layout.manifest().string(), manifest_to_json(m).dump(2) + "\n");
+
+  std::cout << "planned " << plan.cases.size() << " cases of batch \"" << m.name << "\" from "
+            << (m.preset.empty() ? m.base_case_file : "preset " + m.preset) << " into " << o.out
+            << "\n";
+  for (const auto& n : m.notes) std::cout << "note: " << n << "\n";
+  std::cout << "run locally:  smear calibrate run " << o.out << " --jobs 2\n"
+            << "or on Slurm:  sbatch " << layout.sbatch().string() << "\n";
+}
+
+// ---------------------------------------------------------------- run
+struct RunOptions {
+  std::string batch, shard = "1/1", runner;
+  int jobs = 1;
+  int threads = 0;
+  double timeout_s = 0;
+  bool dry_run = false;
+};
+
+void write_failure(const cal::BatchLayout& layout, const std::string& id, const cal::CaseOutcome& out,
+                   const std::string& log_tail) {
+  fs::create_directories(layout.failure_file(id).parent_path());
+  ojson j = {{"id", id},
+             {"error", out.error},
+             {"wall_time_s", out.wall_s},
+             {"date", utc_now_iso8601()},
+             {"log", layout.log_file(id).string()},
+             {"log_tail", log_tail}};
+  write_file_atomic(layout.failure_file(id).string(), j.dump(2) + "\n");
+}
+
+void run_batch(const RunOptions& o) {
+  const cal::BatchLayout layout{fs::path(o.batch)};
+  const BatchManifest m = load_manifest(layout);
+  std::string err;
+  const auto shard = cal::parse_shard(o.shard, &err);
+  if (!shard) throw InputError("--shard: " + err);
+  const std::vector<std::string> ids = m.ids();
+  const auto members = cal::shard_members(ids.size(), *shard);
+  const auto todo = cal::missing_cases(layout, ids, members);
+  std::cerr << "calibrate run: batch \"" << m.name << "\": " << ids.size() << " cases, shard "
+            << shard->index << "/" << shard->count << " has " << members.size() << ", "
+            << todo.size() << " without a result\n";
+  if (o.dry_run) {
+    for (std::size_t i : todo) std::cout << ids[i] << "\n";
+    return;
+  }
+  if (todo.empty()) return;
+
+  std::vector<std::string> runner;
+  if (o.runner.empty()) {
+    const fs::path exe = cal::self_executable();
+    if (exe.empty()) throw std::runtime_error("cannot find the running smear (/proc/self/exe)");
+    runner = {exe.string(), "sdem", "run"};
+  } else {
+    runner = {o.runner};
+  }
+  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+  const int threads = o.threads > 0 ? o.threads : std::max(1, static_cast<int>(hw) / o.jobs);
+  fs::create_directories(layout.root / "runs");
+  fs::create_directories(layout.root / "logs");
+
+  auto run_case = [&](std::size_t i) {
+    const std::string& id = ids[i];
+    std::vector<std::string> argv = runner;
+    argv.insert(argv.end(), {layout.case_file(id).string(), "--out", layout.run_dir(id).string()});
+    cal::ProcessOptions po;
+    po.log_file = layout.log_file(id);
+    po.environment = {{"OMP_NUM_THREADS", std::to_string(threads)}};
+    po.timeout_s = o.timeout_s;
+    const cal::ProcessResult r = cal::run_process(argv, po);
+    cal::CaseOutcome out;
+    out.wall_s = r.wall_s;
+    std::error_code ec;
+    if (r.ok() && fs::is_regular_file(layout.result_file(id), ec)) {
+      out.ok = true;
+      fs::remove(layout.failure_file(id), ec);
+    } else {
+      out.error = r.ok() ? "exited 0 but wrote no " + layout.result_file(id).string() : cal::describe(r);
+      write_failure(layout, id, out, cal::file_tail(layout.log_file(id), 1500));
+    }
+    return out;
+  };
+  auto progress = [&](const cal::PoolProgress& p) {
+    std::cerr << "calibrate run: [" << p.finished << "/" << p.total << "] " << ids[p.last_index]
+              << (p.last.ok ? " done" : " FAILED (" + p.last.error + ")") << " in "
+              << duration_text(p.last.wall_s) << "; " << p.failed << " failed; elapsed "
+              << duration_text(p.elapsed_s) << ", about " << duration_text(p.remaining_s)
+              << " left\n";
+  };
+  const cal::PoolReport report = cal::run_pool(todo, {o.jobs}, run_case, progress);
+  std::cerr << "calibrate run: " << report.succeeded << " done, " << report.failed << " failed in "
+            << duration_text(report.wall_s) << "\n";
+  if (report.failed > 0) {
+    std::cerr << "calibrate run: failures are recorded in " << (layout.root / "failed").string()
+              << "/<id>.json (logs in " << (layout.root / "logs").string()
+              << "); running the command again retries only the cases without a result\n";
+    std::cerr.flush();
+    std::cout.flush();
+    std::exit(1);
+  }
+}
+
+// ---------------------------------------------------------------- fit
+struct FitCliOptions {
+  std::string batch, table, out, plot, algorithm = "LD_LBFGS";
+  int bootstrap = 2000;
+  long long seed = 1;
+};
+
+void run_fit(const FitCliOptions& o) {
+  if (o.batch.empty() == o.table.empty())
+    throw InputError("give either a batch directory or --table CASES.csv (exactly one)");
+  if (!o.plot.empty() && !figures::Canvas::supported(o.plot))
+    throw InputError("--plot " + o.plot + ": unsupported format (use .png, .svg or .pdf)");
+  for (const auto& [opt, p] : {std::pair<std::string, std::string>{"--out", o.out}, {"--plot", o.plot}}) {
+    if (p.empty()) continue;
+    fs::path parent = fs::path(p).parent_path();
+    std::error_code ec;
+    if (!parent.empty() && !fs::is_directory(parent, ec))
+      throw InputError(opt + " " + p + ": directory " + parent.string() + " does not exist");
+  }
+  cal::FitOptions options;
+  options.algorithm = o.algorithm;
+  options.bootstrap_samples = o.bootstrap;
+  options.seed = static_cast<std::uint64_t>(o.seed);
+  std::string err;
+  if (!options.validate(&err)) throw InputError("fit options: " + err);
+
+  std::vector<cal::SmearCase> cases;
+  std::vector<cal::SmearProfile> profiles;
+  ojson provenance;
+  std::optional<double> base_phic, base_tc, base_phis;
+  std::optional<cal::SmearProfile> plot_profile;
+  if (!o.table.empty()) {
+    cases = load_cases_csv(o.table);
+    provenance["inputs"] = {fs::absolute(o.table).lexically_normal().string()};
+    provenance["source"] = "table";
+  } else {
+    const cal::BatchLayout layout{fs::path(o.batch)};
+    const BatchManifest m = load_manifest(layout);
+    ojson inputs = ojson::array(), missing = ojson::array();
+    std::error_code ec;
+    for (const auto& c : m.cases) {
+      const fs::path rf = layout.result_file(c.id);
+      if (!fs::is_regular_file(rf, ec)) {
+        missing.push_back(c.id);
+        continue;
+      }
+      LoadedResult r = load_result_file(rf.string(), c.id);
+      cases.push_back(r.smear_case);
+      if (r.profile) {
+        if (!plot_profile || (c.phi_clay_deg == m.base.phi_clay_deg &&
+                              c.clay_thickness_m == m.base.clay_thickness_m))
+          plot_profile = r.profile;
+        profiles.push_back(*r.profile);
+      }
+      inputs.push_back(fs::absolute(rf).lexically_normal().string());
+    }
+    if (!missing.empty())
+      std::cerr << "calibrate fit: " << missing.size() << " of " << m.cases.size()
+                << " cases have no result yet and are left out (run `smear calibrate run "
+                << o.batch << "`)\n";
+    if (cases.empty())
+      throw InputError(o.batch + ": no case has a result yet (run `smear calibrate run " + o.batch + "`)");
+    provenance["source"] = "batch";
+    provenance["batch"] = fs::absolute(o.batch).lexically_normal().string();
+    provenance["batch_name"] = m.name;
+    provenance["inputs"] = inputs;
+    provenance["missing_cases"] = missing;
+    provenance["preset"] = m.preset;
+    provenance["base_case_file"] = m.base_case_file;
+    provenance["batch_created"] = m.created;
+    provenance["batch_smear_version"] = m.smear_version;
+    provenance["notes"] = m.notes;
+    base_phic = m.base.phi_clay_deg;
+    base_tc = m.base.clay_thickness_m;
+    base_phis = m.base.phi_sand_deg;
+  }
+  provenance["friction_angles"] =
+      "as given in the inputs (result.json phi_clay_deg / phi_sand_deg, or the table columns)";
+  provenance["date"] = utc_now_iso8601();
+  provenance["smear_version"] = version_string();
+
+  const cal::FitSummary fit = cal::fit_k(cases, options);
+  std::cerr << fit.full_report();
+  if (!fit.ok()) {
+    const std::string where = o.table.empty() ? o.batch : o.table;
+    if (fit.status == cal::FitStatus::optimizer_failure)
+      throw std::runtime_error("fit failed: " + fit.message);
+    throw InputError(where + ": cannot fit k: " + std::string(cal::to_string(fit.status)) + ": " +
+                     fit.message);
+  }
+  std::optional<cal::FitSummary> csp;
+  if (!profiles.empty()) {
+    csp = cal::fit_csp_constant(profiles, options);
+    std::cerr << csp->brief_report() << "\n";
+  }
+  const ojson doc = calibration_to_json(fit, cases, csp ? &*csp : nullptr, options, provenance);
+  if (!o.plot.empty()) {
+    figures::CalibrationPlotInput pin;
+    pin.cases = cases;
+    pin.fit = fit;
+    pin.base_phi_clay_deg = base_phic;
+    pin.base_clay_thickness_m = base_tc;
+    pin.base_phi_sand_deg = base_phis;
+    if (csp && csp->ok()) {
+      pin.profile = plot_profile;
+      pin.csp_c = csp->k;
+    }
+    figures::draw_calibration_plot(o.plot, pin);
+  }
+  write_file_atomic(o.out, doc.dump(2) + "\n");
+  std::cout << fit.brief_report() << "\n";
+  if (csp && csp->ok()) std::cout << "CSP (Eq. 1): " << csp->brief_report() << "\n";
+  std::cout << "wrote " << o.out << (o.plot.empty() ? "" : " and " + o.plot) << "\n";
+}
+
+void add_calibrate_command(CLI::App& root) {
+  auto* cmd = root.add_subcommand(
+      "calibrate", "Calibrate k of Eq. 5 against SDEM batches or measured cases (plan, run, fit)");
+  cmd->require_subcommand(1);
+
+  auto plan = std::make_shared<PlanOptions>();
+  auto* p = cmd->add_subcommand("plan", "Write one SDEM case file per run of a sweep, a manifest "
+                                        "and a Slurm array job (BATCH/submit.sbatch)");
+  p->add_option("sweep", plan->sweep, "SWEEP.json (docs/calibration.md)")->required();
+  p->add_option("--out", plan->out, "batch directory to create")->required();
+  p->callback([plan] { run_plan(*plan); });
+
+  auto run = std::make_shared<RunOptions>();
+  auto* r = cmd->add_subcommand("run", "Run the cases of a batch that have no result yet, each as "
+                                       "`smear sdem run CASE --out BATCH/runs/<id>`");
+  r->add_option("batch", run->batch, "batch directory (from `smear calibrate plan`)")->required();
+  r->add_option("--jobs,-j", run->jobs, "cases run at the same time")->check(CLI::Range(1, 256));
+  r->add_option("--shard", run->shard, "run only shard I of N (1-based, case i in shard i mod N + 1)");
+  r->add_option("--threads", run->threads,
+                "OMP_NUM_THREADS of each run (default: cores / jobs)")->check(CLI::Range(1, 1024));
+  r->add_option("--timeout", run->timeout_s, "wall-clock limit per case [s] (default: none)")
+      ->check(CLI::Range(0.0, 1e7));
+  r->add_option("--runner", run->runner,
+                "program run instead of `smear sdem run`, as PROGRAM CASE.json --out DIR");
+  r->add_flag("--dry-run", run->dry_run, "list the cases that would run");
+  r->callback([run] { run_batch(*run); });
+
+  auto fit = std::make_shared<FitCliOptions>();
+  auto* f = cmd->add_subcommand("fit", "Fit k (Eq. 5) by least squares with NLopt, with a "
+                                       "bootstrap interval; write calibration.json");
+  f->add_option("batch", fit->batch, "batch directory with results");
+  f->add_option("--table", fit->table,
+                "CSV with phi_clay_deg, phi_sand_deg, clay_thickness_m, fault_trace_length_m, "
+                "smear_thickness_mean_m");
+  f->add_option("--out", fit->out, "calibration.json to write (CONTRACTS.md §B)")->required();
+  f->add_option("--plot", fit->plot, "Fig. 4-style figure (.png, .svg, .pdf)");
+  f->add_option("--bootstrap", fit->bootstrap, "bootstrap resamples for k_ci95")
+      ->check(CLI::Range(0, 10000000));
+  f->add_option("--seed", fit->seed, "seed of the bootstrap")->check(CLI::Range(0LL, (1LL << 62)));
+  f->add_option("--algorithm", fit->algorithm, "NLopt algorithm (LD_LBFGS, LD_MMA, LN_COBYLA, ...)");
+  f->callback([fit] { run_fit(*fit); });
+}
+
+CommandRegistration registration{"calibrate", 30, &add_calibrate_command};
+
+}  // namespace
+}  // namespace smear::cli

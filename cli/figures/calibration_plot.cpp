@@ -1,0 +1,236 @@
+#include "figures/calibration_plot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <sstream>
+
+#include "figures/canvas.hpp"
+
+namespace smear::cli::figures {
+namespace {
+
+constexpr double kMm = 1000.0;
+
+bool close(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(b)); }
+
+/// The most frequent value (ties: the smallest).
+double modal(const std::vector<double>& v) {
+  std::map<double, int> count;
+  for (double x : v) {
+    bool found = false;
+    for (auto& [key, n] : count)
+      if (close(x, key)) {
+        ++n;
+        found = true;
+        break;
+      }
+    if (!found) count[x] = 1;
+  }
+  double best = v.empty() ? 0.0 : v.front();
+  int best_n = 0;
+  for (const auto& [key, n] : count)
+    if (n > best_n) {
+      best = key;
+      best_n = n;
+    }
+  return best;
+}
+
+/// V/Lf of Eq. 5 (with Eq. 3 and 4) for a line point.
+double eq5_line(double k, double phi_c, double phi_s, double tc, double lf) {
+  calibrate::SmearCase c{phi_c, phi_s, tc, lf, 0.0, ""};
+  return k * calibrate::eq5_regressor_m(c);
+}
+
+void limits_from(Panel& p, double x_lo, double x_hi, std::vector<double> ys) {
+  double y_hi = 0.0;
+  for (double y : ys) y_hi = std::max(y_hi, y);
+  if (!(y_hi > 0)) y_hi = 1.0;
+  p.set_limits(x_lo, x_hi, 0.0, 1.12 * y_hi);
+}
+
+std::string number(double v, int precision = 3) {
+  std::ostringstream os;
+  os.precision(precision);
+  os << v;
+  return os.str();
+}
+
+}  // namespace
+
+void draw_calibration_plot(const std::string& path, const CalibrationPlotInput& in) {
+  const auto& cases = in.cases;
+  const double k = in.fit.k;
+  const double k_lo = in.fit.k_ci95[0], k_hi = in.fit.k_ci95[1];
+  std::vector<double> tcs, phics, phiss;
+  for (const auto& c : cases) {
+    tcs.push_back(c.clay_thickness_m);
+    phics.push_back(c.phi_clay_deg);
+    phiss.push_back(c.phi_sand_deg);
+  }
+  const double base_tc = in.base_clay_thickness_m.value_or(modal(tcs));
+  const double base_phic = in.base_phi_clay_deg.value_or(modal(phics));
+  const double base_phis = in.base_phi_sand_deg.value_or(modal(phiss));
+
+  const bool with_profile = in.profile.has_value() && !in.profile->points.empty();
+  const int panels = with_profile ? 4 : 3;
+  const double pw = 230, ph = 210, left = 62, gap = 78, top = 52;
+  Canvas canvas(path, left + panels * pw + (panels - 1) * gap + 24, top + ph + 62);
+  std::string title = in.title.empty() ? "Calibration of k (Eq. 5)" : in.title;
+  title += ":  k = " + number(k, 4) + "  [" + number(k_lo, 4) + ", " + number(k_hi, 4) +
+           "] (95%),  R² = " + number(in.fit.r2, 3) + ",  n = " + std::to_string(cases.size());
+  canvas.text(canvas.width() / 2, 20, title, 12, palette::black, 0.5, 0, true);
+  const std::vector<std::pair<std::string, Color>> legend{
+      {"SDEM / measured", palette::black}, {"Eq. 5, fitted k", palette::clay},
+      {"95% interval of k", palette::grey}};
+
+  // (A) against the clay friction angle, at the base Tc and φs.
+  {
+    Panel p(canvas, left, top, pw, ph);
+    std::vector<double> x, y;
+    double lf_sum = 0;
+    for (const auto& c : cases)
+      if (close(c.clay_thickness_m, base_tc) && close(c.phi_sand_deg, base_phis)) {
+        x.push_back(c.phi_clay_deg);
+        y.push_back(c.smear_thickness_mean_m * kMm);
+        lf_sum += c.fault_trace_length_m;
+      }
+    const double lf = x.empty() ? 1.0 : lf_sum / x.size();
+    const double x_hi = std::max(base_phis, x.empty() ? 30.0 : *std::max_element(x.begin(), x.end())) + 2.0;
+    std::vector<double> lx, ly, llo, lhi;
+    for (int i = 0; i <= 100; ++i) {
+      const double phi = x_hi * i / 100.0;
+      lx.push_back(phi);
+      const double v = eq5_line(1.0, phi, base_phis, base_tc, lf) * kMm;
+      ly.push_back(k * v);
+      llo.push_back(k_lo * v);
+      lhi.push_back(k_hi * v);
+    }
+    std::vector<double> all = y;
+    all.insert(all.end(), lhi.begin(), lhi.end());
+    limits_from(p, 0.0, x_hi, all);
+    p.set_labels("clay friction angle φc [deg]", "mean smear thickness [mm]");
+    p.set_title("A  Tc = " + number(base_tc) + " m, φs = " + number(base_phis) + "°");
+    p.draw_axes();
+    p.clip();
+    p.line(lx, llo, palette::grey, 1.0, true);
+    p.line(lx, lhi, palette::grey, 1.0, true);
+    p.line(lx, ly, palette::clay, 2.0);
+    p.markers(x, y, palette::black, 3.5, true);
+    p.unclip();
+    if (x.empty()) p.text(x_hi * 0.1, p.y_hi() * 0.5, "no cases at this Tc", 10);
+    p.legend(legend);
+  }
+  // (B) against the clay thickness, at the base φc and φs; Lf(Tc) from a line through the
+  // measured Lf (Lf grows with Tc: (throw + Tc)/sin dip).
+  {
+    Panel p(canvas, left + (pw + gap), top, pw, ph);
+    std::vector<double> x, y, lfs;
+    for (const auto& c : cases)
+      if (close(c.phi_clay_deg, base_phic) && close(c.phi_sand_deg, base_phis)) {
+        x.push_back(c.clay_thickness_m);
+        y.push_back(c.smear_thickness_mean_m * kMm);
+        lfs.push_back(c.fault_trace_length_m);
+      }
+    double a = 1.0, b = 0.0;  // Lf = a + b·Tc
+    if (!x.empty()) {
+      double mx = 0, my = 0;
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        mx += x[i];
+        my += lfs[i];
+      }
+      mx /= x.size();
+      my /= x.size();
+      double sxx = 0, sxy = 0;
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        sxx += (x[i] - mx) * (x[i] - mx);
+        sxy += (x[i] - mx) * (lfs[i] - my);
+      }
+      b = sxx > 0 ? sxy / sxx : 0.0;
+      a = my - b * mx;
+    }
+    const double x_hi = 1.15 * (x.empty() ? base_tc * 1.5 : *std::max_element(x.begin(), x.end()));
+    std::vector<double> lx, ly, llo, lhi;
+    for (int i = 1; i <= 100; ++i) {
+      const double tc = x_hi * i / 100.0;
+      const double lf = std::max(a + b * tc, 1e-9);
+      lx.push_back(tc);
+      const double v = eq5_line(1.0, base_phic, base_phis, tc, lf) * kMm;
+      ly.push_back(k * v);
+      llo.push_back(k_lo * v);
+      lhi.push_back(k_hi * v);
+    }
+    std::vector<double> all = y;
+    all.insert(all.end(), lhi.begin(), lhi.end());
+    limits_from(p, 0.0, x_hi, all);
+    p.set_labels("clay thickness Tc [m]", "mean smear thickness [mm]");
+    p.set_title("B  φc = " + number(base_phic) + "°, φs = " + number(base_phis) + "°");
+    p.draw_axes();
+    p.clip();
+    p.line(lx, llo, palette::grey, 1.0, true);
+    p.line(lx, lhi, palette::grey, 1.0, true);
+    p.line(lx, ly, palette::clay, 2.0);
+    p.markers(x, y, palette::black, 3.5, true);
+    p.unclip();
+    if (x.empty()) p.text(x_hi * 0.1, p.y_hi() * 0.5, "no cases at this φc", 10);
+  }
+  // (C) measured against predicted, every case.
+  {
+    Panel p(canvas, left + 2 * (pw + gap), top, pw, ph);
+    std::vector<double> x, y;
+    double hi = 0;
+    for (const auto& r : in.fit.residuals) {
+      x.push_back(r.predicted_m * kMm);
+      y.push_back(r.measured_m * kMm);
+      hi = std::max({hi, x.back(), y.back()});
+    }
+    if (!(hi > 0)) hi = 1;
+    hi *= 1.12;
+    p.set_limits(0, hi, 0, hi);
+    p.set_labels("Eq. 5 prediction k·V/Lf [mm]", "measured [mm]");
+    p.set_title("C  all " + std::to_string(x.size()) + " cases, rmse " +
+                number(in.fit.rmse * kMm, 3) + " mm");
+    p.draw_axes();
+    p.clip();
+    p.line({0, hi}, {0, hi}, palette::clay, 1.5);
+    p.markers(x, y, palette::black, 3.5, true);
+    p.unclip();
+  }
+  // (D) profile along the fault with the CSP curve.
+  if (with_profile) {
+    const auto& prof = *in.profile;
+    Panel p(canvas, left + 3 * (pw + gap), top, pw, ph);
+    std::vector<double> x, y;
+    for (const auto& pt : prof.points) {
+      x.push_back(pt.d_over_lf);
+      y.push_back(pt.thickness_m * kMm);
+    }
+    std::vector<double> lx, ly;
+    if (in.csp_c)
+      for (int i = 0; i <= 200; ++i) {
+        const double s = i / 200.0;
+        lx.push_back(s);
+        ly.push_back(*in.csp_c *
+                     calibrate::csp_regressor_m(s, prof.clay_thickness_m, prof.fault_trace_length_m) *
+                     kMm);
+      }
+    double y_hi = 0;
+    for (double v : y) y_hi = std::max(y_hi, v);
+    p.set_limits(0, 1, 0, 1.5 * (y_hi > 0 ? y_hi : 1.0));
+    p.set_labels("distance along fault d/Lf", "smear thickness [mm]");
+    p.set_title("D  profile " + prof.id);
+    p.draw_axes();
+    p.clip();
+    if (!lx.empty()) p.line(lx, ly, palette::blue, 2.0);
+    p.markers(x, y, palette::black, 3.0, true);
+    p.unclip();
+    std::vector<std::pair<std::string, Color>> lg{{"measured", palette::black}};
+    if (in.csp_c) lg.push_back({"CSP, c = " + number(*in.csp_c, 3), palette::blue});
+    p.legend(lg);
+  }
+  canvas.save();
+}
+
+}  // namespace smear::cli::figures

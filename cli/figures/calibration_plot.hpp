@@ -1,0 +1,30 @@
+// The calibration figure of `smear calibrate fit --plot`, after Egholm et al. (Geology 2008)
+// Fig. 4: measured mean smear thickness (open circles) and the fitted Eq. 5 line (A) against
+// the clay friction angle at the base clay thickness, (B) against the clay thickness at the
+// base friction angle; (C) measured against predicted for every case; (D) where a profile is
+// given, thickness along the fault with the fitted CSP curve (Eq. 1, the paper's Fig. 4C).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "smear/calibrate/csp.hpp"
+#include "smear/calibrate/fit.hpp"
+
+namespace smear::cli::figures {
+
+struct CalibrationPlotInput {
+  std::vector<calibrate::SmearCase> cases;
+  calibrate::FitSummary fit;  ///< the k fit of these cases (must be ok())
+  /// The base case of the sweep; when absent, the most frequent value among the cases.
+  std::optional<double> base_phi_clay_deg, base_clay_thickness_m, base_phi_sand_deg;
+  std::optional<calibrate::SmearProfile> profile;  ///< for panel D
+  std::optional<double> csp_c;                     ///< fitted c of Eq. 1 for panel D
+  std::string title;
+};
+
+/// Draws the figure to `path` (.png, .svg or .pdf, written atomically).
+void draw_calibration_plot(const std::string& path, const CalibrationPlotInput& in);
+
+}  // namespace smear::cli::figures

@@ -1,0 +1,546 @@
+#include "support/calibrate_io.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "support/json_input.hpp"
+#include "support/sdem_case.hpp"
+
+namespace smear::cli {
+namespace fs = std::filesystem;
+using ojson = nlohmann::ordered_json;
+
+namespace {
+
+std::string fmt(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+std::vector<fs::path> preset_dirs(const DataDirs& dirs) {
+  std::vector<fs::path> out;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec && !exe.empty()) out.push_back(exe.parent_path().parent_path() / "share" / "smear" / "cases");
+  if (!dirs.installed_data_dir.empty()) out.push_back(fs::path(dirs.installed_data_dir) / "cases");
+  if (!dirs.source_data_dir.empty()) out.push_back(fs::path(dirs.source_data_dir) / "cases");
+  return out;
+}
+
+std::vector<double> number_list(const JsonNode& root, const std::string& key, const Range& range) {
+  std::vector<double> out;
+  if (!root.has(key)) return out;
+  for (const auto& e : root.array(key, 1)) out.push_back(e.as_number(range));
+  return out;
+}
+
+ojson read_ordered(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot read");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  try {
+    return ojson::parse(ss.str());
+  } catch (const std::exception& e) {
+    throw InputError(path + ": not valid JSON: " + e.what());
+  }
+}
+
+}  // namespace
+
+std::string find_case_preset(const std::string& name, const DataDirs& dirs) {
+  const bool safe = !name.empty() && std::all_of(name.begin(), name.end(), [](unsigned char ch) {
+    return std::isalnum(ch) || ch == '-' || ch == '_';
+  });
+  if (!safe) throw InputError("preset \"" + name + "\": a preset name has only letters, digits, '-' and '_'");
+  std::set<std::string> available;
+  std::error_code ec;
+  for (const auto& dir : preset_dirs(dirs)) {
+    const fs::path p = dir / (name + ".json");
+    if (fs::is_regular_file(p, ec)) return p.string();
+    if (fs::is_directory(dir, ec))
+      for (const auto& e : fs::directory_iterator(dir, ec))
+        if (e.path().extension() == ".json") available.insert(e.path().stem().string());
+  }
+  std::string list;
+  for (const auto& a : available) list += (list.empty() ? "" : ", ") + a;
+  throw InputError("preset \"" + name + "\" not found in data/cases/ (available: " +
+                   (list.empty() ? "none" : list) + ")");
+}
+
+SweepInput load_sweep_file(const std::string& path, const DataDirs& dirs) {
+  const JsonNode root = JsonNode::load_file(path);
+  root.require_object();
+  root.allow_only({"name", "description", "preset", "base_case", "design", "phi_clay_deg",
+                   "clay_thickness_m", "phi_sand_deg", "throw_m", "replicates",
+                   "min_upper_sand_thickness_m", "slurm"});
+  SweepInput in;
+  in.sweep_file = path;
+  in.name = root.string_or("name", fs::path(path).stem().string());
+  if (in.name.empty() || in.name.find_first_of("/\\ \t\n") != std::string::npos)
+    root.at("name").fail("\"" + in.name + "\" must be non-empty without spaces or slashes");
+  const bool has_preset = root.has("preset"), has_case = root.has("base_case");
+  if (has_preset == has_case)
+    root.fail("give exactly one of \"preset\" (a name in data/cases/) and \"base_case\" (a case file)");
+  if (has_preset) {
+    in.preset = root.string("preset");
+    try {
+      in.base_case_file = find_case_preset(in.preset, dirs);
+    } catch (const InputError& e) {
+      root.at("preset").fail(e.what());
+    }
+  } else {
+    fs::path p = root.string("base_case");
+    if (p.is_relative()) p = fs::path(path).parent_path() / p;
+    in.base_case_file = p.lexically_normal().string();
+  }
+  // The base must be a valid case (the sandbox's loader checks it), then we edit its JSON.
+  const LoadedSdemCase loaded = load_sdem_case_file(in.base_case_file);
+  in.base_case = read_ordered(in.base_case_file);
+
+  const ojson& layers = in.base_case.at("layers");
+  std::optional<std::size_t> source;
+  for (std::size_t i = 0; i < layers.size(); ++i) {
+    const ojson& l = layers[i];
+    const bool clay = l.value("lithology", "") == "clay";
+    const bool marker = l.contains("marker") && l["marker"].is_boolean() ? l["marker"].get<bool>() : clay;
+    if (marker) source = i;
+  }
+  const std::string base_where = in.base_case_file + ": layers";
+  if (!source) throw InputError(base_where + ": no source bed (a \"clay\" layer) to vary");
+  if (*source == 0)
+    throw InputError(base_where + "[0]: the source bed is the top layer; the sweep keeps the box "
+                     "height by changing the layer above it, so one is needed");
+  in.clay_layer = *source;
+  in.upper_layer = *source - 1;
+  const ojson& clay = layers[in.clay_layer];
+  in.base.phi_clay_deg = clay.at("friction_angle_deg").get<double>();
+  in.base.clay_thickness_m = clay.at("thickness_m").get<double>();
+  in.base.upper_sand_thickness_m = layers[in.upper_layer].at("thickness_m").get<double>();
+  in.base.phi_sand_deg = layers[in.upper_layer].at("friction_angle_deg").get<double>();
+  for (std::size_t i = 0; i < layers.size(); ++i)
+    if (i != in.clay_layer && layers[i].value("lithology", "") == "sand") {
+      in.base.phi_sand_deg = layers[i].at("friction_angle_deg").get<double>();
+      break;
+    }
+  in.base.throw_m = in.base_case.at("fault").at("throw_m").get<double>();
+  in.base.seed = loaded.config.seed;
+
+  const std::string design = root.choice_or("design", "paper", {"paper", "grid"});
+  calibrate::sweep_design_from_string(design, &in.spec.design);
+  in.spec.phi_clay_deg = number_list(root, "phi_clay_deg", Range::closed(0, 89));
+  in.spec.clay_thickness_m = number_list(root, "clay_thickness_m", Range::open_closed(0, 10));
+  in.spec.phi_sand_deg = number_list(root, "phi_sand_deg", Range::closed(0, 89));
+  in.spec.throw_m = number_list(root, "throw_m", Range::open_closed(0, 10));
+  in.spec.replicates = static_cast<int>(root.integer_or("replicates", 1, 1, 1000));
+  in.spec.min_upper_sand_thickness_m =
+      root.number_or("min_upper_sand_thickness_m", 2.0 * loaded.config.radius_max_m,
+                     Range::non_negative());
+  if (auto s = root.find("slurm")) {
+    s->require_object();
+    s->allow_only({"time", "cpus_per_task", "partition", "mem", "max_parallel"});
+    in.slurm.time = s->string_or("time", in.slurm.time);
+    in.slurm.cpus_per_task = static_cast<int>(s->integer_or("cpus_per_task", 2, 1, 1024));
+    in.slurm.partition = s->string_or("partition", "");
+    in.slurm.mem = s->string_or("mem", "");
+    in.slurm.max_parallel = static_cast<int>(s->integer_or("max_parallel", 0, 0, 100000));
+    for (const char* key : {"time", "partition", "mem"})
+      if (auto v = s->find(key); v && v->as_string().find_first_of(" \t\n'\"$`\\") != std::string::npos)
+        v->fail("must not contain spaces, quotes or shell characters");
+  }
+  return in;
+}
+
+ojson make_case_document(const SweepInput& sweep, const calibrate::PlannedCase& c) {
+  ojson doc = sweep.base_case;
+  const std::string base_name = doc.value("name", fs::path(sweep.base_case_file).stem().string());
+  doc["name"] = base_name + "-" + c.id;
+  doc["particles"]["seed"] = c.seed;
+  ojson& layers = doc["layers"];
+  layers[sweep.clay_layer]["friction_angle_deg"] = c.phi_clay_deg;
+  layers[sweep.clay_layer]["thickness_m"] = c.clay_thickness_m;
+  layers[sweep.upper_layer]["thickness_m"] = c.upper_sand_thickness_m;
+  if (c.phi_sand_deg != sweep.base.phi_sand_deg)
+    for (std::size_t i = 0; i < layers.size(); ++i)
+      if (i != sweep.clay_layer && layers[i].value("lithology", "") == "sand")
+        layers[i]["friction_angle_deg"] = c.phi_sand_deg;
+  if (c.throw_m != sweep.base.throw_m) {
+    doc["fault"]["throw_m"] = c.throw_m;
+    if (doc.contains("snapshot_throws_m")) {
+      ojson kept = ojson::array();
+      for (const auto& t : doc["snapshot_throws_m"])
+        if (t.get<double>() < c.throw_m) kept.push_back(t);
+      kept.push_back(c.throw_m);
+      doc["snapshot_throws_m"] = kept;
+    }
+  }
+  return doc;
+}
+
+std::vector<std::string> BatchManifest::ids() const {
+  std::vector<std::string> out;
+  for (const auto& c : cases) out.push_back(c.id);
+  return out;
+}
+
+ojson manifest_to_json(const BatchManifest& m) {
+  ojson j;
+  j["schema"] = "smear-calibration-batch/1";
+  j["name"] = m.name;
+  j["preset"] = m.preset;
+  j["base_case_file"] = m.base_case_file;
+  j["sweep_file"] = m.sweep_file;
+  j["created"] = m.created;
+  j["smear_version"] = m.smear_version;
+  j["base"] = {{"phi_clay_deg", m.base.phi_clay_deg},
+               {"phi_sand_deg", m.base.phi_sand_deg},
+               {"clay_thickness_m", m.base.clay_thickness_m},
+               {"upper_sand_thickness_m", m.base.upper_sand_thickness_m},
+               {"throw_m", m.base.throw_m},
+               {"seed", m.base.seed}};
+  j["notes"] = m.notes;
+  ojson cases = ojson::array();
+  for (const auto& c : m.cases) {
+    cases.push_back({{"id", c.id},
+                     {"file", "cases/" + c.id + ".json"},
+                     {"series", c.series},
+                     {"phi_clay_deg", c.phi_clay_deg},
+                     {"phi_sand_deg", c.phi_sand_deg},
+                     {"clay_thickness_m", c.clay_thickness_m},
+                     {"upper_sand_thickness_m", c.upper_sand_thickness_m},
+                     {"throw_m", c.throw_m},
+                     {"seed", c.seed},
+                     {"replicate", c.replicate}});
+  }
+  j["cases"] = cases;
+  return j;
+}
+
+BatchManifest load_manifest(const calibrate::BatchLayout& layout) {
+  const std::string path = layout.manifest().string();
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec))
+    throw InputError(layout.root.string() + ": not a batch directory (no manifest.json; make one "
+                     "with `smear calibrate plan SWEEP.json --out DIR`)");
+  const JsonNode root = JsonNode::load_file(path);
+  root.require_object();
+  root.allow_only({"schema", "name", "preset", "base_case_file", "sweep_file", "created",
+                   "smear_version", "base", "notes", "cases"});
+  if (root.string("schema") != "smear-calibration-batch/1")
+    root.at("schema").fail("is not \"smear-calibration-batch/1\"");
+  BatchManifest m;
+  m.name = root.string_or("name", "");
+  m.preset = root.string_or("preset", "");
+  m.base_case_file = root.string_or("base_case_file", "");
+  m.sweep_file = root.string_or("sweep_file", "");
+  m.created = root.string_or("created", "");
+  m.smear_version = root.string_or("smear_version", "");
+  if (auto b = root.find("base")) {
+    b->allow_only({"phi_clay_deg", "phi_sand_deg", "clay_thickness_m", "upper_sand_thickness_m",
+                   "throw_m", "seed"});
+    m.base.phi_clay_deg = b->number("phi_clay_deg", Range::half_open(0, 90));
+    m.base.phi_sand_deg = b->number("phi_sand_deg", Range::half_open(0, 90));
+    m.base.clay_thickness_m = b->number("clay_thickness_m", Range::positive());
+    m.base.upper_sand_thickness_m = b->number("upper_sand_thickness_m", Range::positive());
+    m.base.throw_m = b->number("throw_m", Range::positive());
+    m.base.seed = static_cast<std::uint64_t>(b->integer_or("seed", 1, 0, (1LL << 53)));
+  }
+  if (auto n = root.find("notes"))
+    for (const auto& e : n->elements()) m.notes.push_back(e.as_string());
+  std::set<std::string> seen;
+  for (const auto& e : root.array("cases", 1)) {
+    e.require_object();
+    e.allow_only({"id", "file", "series", "phi_clay_deg", "phi_sand_deg", "clay_thickness_m",
+                  "upper_sand_thickness_m", "throw_m", "seed", "replicate"});
+    calibrate::PlannedCase c;
+    c.id = e.string("id");
+    if (c.id.empty() || c.id.find_first_of("/\\ \t\n") != std::string::npos || c.id[0] == '.')
+      e.at("id").fail("\"" + c.id + "\" is not a file-name-safe id");
+    if (!seen.insert(c.id).second) e.at("id").fail("\"" + c.id + "\" appears twice");
+    if (auto s = e.find("series"))
+      for (const auto& x : s->elements()) c.series.push_back(x.as_string());
+    c.phi_clay_deg = e.number("phi_clay_deg", Range::half_open(0, 90));
+    c.phi_sand_deg = e.number("phi_sand_deg", Range::half_open(0, 90));
+    c.clay_thickness_m = e.number("clay_thickness_m", Range::positive());
+    c.upper_sand_thickness_m = e.number_or("upper_sand_thickness_m", 0.0, Range::non_negative());
+    c.throw_m = e.number("throw_m", Range::positive());
+    c.seed = static_cast<std::uint64_t>(e.integer_or("seed", 1, 0, (1LL << 53)));
+    c.replicate = static_cast<int>(e.integer_or("replicate", 0, 0, 1000));
+    m.cases.push_back(std::move(c));
+  }
+  return m;
+}
+
+std::string make_sbatch(const BatchManifest& m, const calibrate::BatchLayout& layout,
+                        const std::string& smear_exe, const SlurmSettings& slurm) {
+  const std::string root = fs::absolute(layout.root).lexically_normal().string();
+  auto quote = [](const std::string& s) {
+    std::string out = "'";
+    for (char ch : s) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+    return out + "'";
+  };
+  std::ostringstream os;
+  os << "#!/bin/bash\n"
+     << "# Slurm array job written by `smear calibrate plan` (batch \"" << m.name << "\", "
+     << m.cases.size() << " cases).\n"
+     << "# Array task i runs `smear sdem run` for case i of manifest.json; each run writes\n"
+     << "# runs/<id>/result.json. Submit with:  sbatch " << quote(root + "/submit.sbatch") << "\n"
+     << "# A task whose result exists exits at once, so resubmitting redoes only what is missing.\n"
+     << "# Then fit:  smear calibrate fit " << quote(root) << " --out calibration.json\n"
+     << "#SBATCH --job-name=smear-" << m.name << "\n"
+     << "#SBATCH --array=0-" << (m.cases.size() - 1);
+  if (slurm.max_parallel > 0) os << "%" << slurm.max_parallel;
+  os << "\n#SBATCH --output=" << root << "/logs/slurm-%A_%a.out\n"
+     << "#SBATCH --cpus-per-task=" << slurm.cpus_per_task << "\n"
+     << "#SBATCH --ntasks=1\n"
+     << "#SBATCH --time=" << slurm.time << "\n";
+  if (!slurm.partition.empty()) os << "#SBATCH --partition=" << slurm.partition << "\n";
+  if (!slurm.mem.empty()) os << "#SBATCH --mem=" << slurm.mem << "\n";
+  os << "set -euo pipefail\n"
+     << "SMEAR=\"${SMEAR:-" << smear_exe << "}\"\n"
+     << "BATCH=" << quote(root) << "\n"
+     << "ids=(";
+  for (std::size_t i = 0; i < m.cases.size(); ++i) os << (i ? " " : "") << quote(m.cases[i].id);
+  os << ")\n"
+     << "id=\"${ids[$SLURM_ARRAY_TASK_ID]}\"\n"
+     << "if [ -f \"$BATCH/runs/$id/result.json\" ]; then echo \"$id: result exists\"; exit 0; fi\n"
+     << "mkdir -p \"$BATCH/runs\" \"$BATCH/logs\"\n"
+     << "export OMP_NUM_THREADS=\"${SLURM_CPUS_PER_TASK:-1}\"\n"
+     << "echo \"$id: start $(date -u +%FT%TZ) on $(hostname)\"\n"
+     << "exec \"$SMEAR\" sdem run \"$BATCH/cases/$id.json\" --out \"$BATCH/runs/$id\"\n";
+  return os.str();
+}
+
+LoadedResult load_result_file(const std::string& path, const std::string& id) {
+  const JsonNode root = JsonNode::load_file(path);
+  root.require_object();  // result.json may carry more keys than the fit reads (CONTRACTS.md §D)
+  LoadedResult r;
+  calibrate::SmearCase& c = r.smear_case;
+  c.id = id;
+  c.phi_clay_deg = root.number("phi_clay_deg", Range::half_open(0, 90));
+  c.phi_sand_deg = root.number("phi_sand_deg", Range::half_open(0, 90));
+  c.clay_thickness_m = root.number("clay_thickness_m", Range::positive());
+  c.fault_trace_length_m = root.number("fault_trace_length_m", Range::positive());
+  c.smear_thickness_mean_m = root.number("smear_thickness_mean_m", Range::non_negative());
+  r.throw_m = root.number_or("throw_m", 0.0, Range::non_negative());
+  r.continuous = root.boolean_or("continuous", false);
+  if (auto prof = root.find("profile"); prof && prof->is_array()) {
+    calibrate::SmearProfile p;
+    p.id = id;
+    p.clay_thickness_m = c.clay_thickness_m;
+    p.fault_trace_length_m = c.fault_trace_length_m;
+    for (const auto& e : prof->elements()) {
+      e.require_object();
+      p.points.push_back({e.number("d_over_lf", Range::closed(0, 1)),
+                          e.number("thickness_m", Range::non_negative())});
+    }
+    if (!p.points.empty()) r.profile = std::move(p);
+  }
+  return r;
+}
+
+namespace {
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cur;
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char ch = line[i];
+    if (quoted) {
+      if (ch == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        cur += '"';
+        ++i;
+      } else if (ch == '"') {
+        quoted = false;
+      } else {
+        cur += ch;
+      }
+    } else if (ch == '"') {
+      quoted = true;
+    } else if (ch == ',') {
+      out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += ch;
+    }
+  }
+  out.push_back(cur);
+  for (auto& s : out) {
+    const auto b = s.find_first_not_of(" \t\r");
+    const auto e = s.find_last_not_of(" \t\r");
+    s = b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<calibrate::SmearCase> load_cases_csv(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot read the file");
+  const std::vector<std::string> required{"phi_clay_deg", "phi_sand_deg", "clay_thickness_m",
+                                          "fault_trace_length_m", "smear_thickness_mean_m"};
+  std::string line;
+  std::size_t line_no = 0;
+  std::vector<std::string> header;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line_no == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 BOM
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    header = split_csv_line(line);
+    break;
+  }
+  if (header.empty()) throw InputError(path + ": empty file (expected a header line with " +
+                                       "phi_clay_deg,phi_sand_deg,clay_thickness_m,"
+                                       "fault_trace_length_m,smear_thickness_mean_m)");
+  std::map<std::string, std::size_t> column;
+  for (std::size_t i = 0; i < header.size(); ++i) {
+    if (header[i].empty()) continue;
+    if (!column.emplace(header[i], i).second)
+      throw InputError(path + ": line " + std::to_string(line_no) + ": column \"" + header[i] +
+                       "\" appears twice in the header");
+  }
+  std::string missing;
+  for (const auto& r : required)
+    if (!column.count(r)) missing += (missing.empty() ? "" : ", ") + r;
+  if (!missing.empty())
+    throw InputError(path + ": line " + std::to_string(line_no) + ": missing column(s) " + missing +
+                     " (the header needs phi_clay_deg, phi_sand_deg, clay_thickness_m, "
+                     "fault_trace_length_m, smear_thickness_mean_m)");
+  const std::size_t no_id = static_cast<std::size_t>(-1);
+  const std::size_t id_col = column.count("id") ? column["id"] : no_id;
+
+  std::vector<calibrate::SmearCase> cases;
+  std::size_t row = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    ++row;
+    const auto cells = split_csv_line(line);
+    const std::string where = path + ": row " + std::to_string(row) + " (line " +
+                              std::to_string(line_no) + ")";
+    if (cells.size() != header.size())
+      throw InputError(where + ": " + std::to_string(cells.size()) + " fields, the header has " +
+                       std::to_string(header.size()));
+    auto number = [&](const std::string& name, const Range& range) {
+      const std::string& text = cells[column[name]];
+      const std::string at = where + ", column " + name + ": ";
+      if (text.empty()) throw InputError(at + "empty (a number is required)");
+      double v = 0.0;
+      std::size_t used = 0;
+      try {
+        v = std::stod(text, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != text.size() || used == 0) throw InputError(at + "\"" + text + "\" is not a number");
+      if (!std::isfinite(v)) throw InputError(at + "\"" + text + "\" is not a finite number");
+      if (!range.contains(v)) throw InputError(at + fmt(v) + " is outside " + range.describe());
+      return v;
+    };
+    calibrate::SmearCase c;
+    c.phi_clay_deg = number("phi_clay_deg", Range::half_open(0, 90));
+    c.phi_sand_deg = number("phi_sand_deg", Range::half_open(0, 90));
+    c.clay_thickness_m = number("clay_thickness_m", Range::positive());
+    c.fault_trace_length_m = number("fault_trace_length_m", Range::positive());
+    c.smear_thickness_mean_m = number("smear_thickness_mean_m", Range::non_negative());
+    c.id = id_col != no_id ? cells[id_col] : "row" + std::to_string(row);
+    cases.push_back(std::move(c));
+  }
+  if (cases.empty()) throw InputError(path + ": no data rows after the header");
+  return cases;
+}
+
+ojson calibration_to_json(const calibrate::FitSummary& k_fit,
+                          const std::vector<calibrate::SmearCase>& cases,
+                          const calibrate::FitSummary* csp_fit,
+                          const calibrate::FitOptions& options, ojson provenance) {
+  ojson j;
+  j["schema"] = "smear-calibration/1";
+  j["k"] = k_fit.k;
+  j["k_ci95"] = {k_fit.k_ci95[0], k_fit.k_ci95[1]};
+  if (std::isfinite(k_fit.r2)) j["r2"] = k_fit.r2;
+  j["rmse"] = k_fit.rmse;
+  j["n_cases"] = k_fit.n_cases;
+  ojson list = ojson::array();
+  for (std::size_t i = 0; i < cases.size() && i < k_fit.residuals.size(); ++i) {
+    const auto& c = cases[i];
+    const auto& r = k_fit.residuals[i];
+    list.push_back({{"id", c.id},
+                    {"phi_clay_deg", c.phi_clay_deg},
+                    {"phi_sand_deg", c.phi_sand_deg},
+                    {"clay_thickness_m", c.clay_thickness_m},
+                    {"fault_trace_length_m", c.fault_trace_length_m},
+                    {"eq5_regressor_m", r.regressor_m},
+                    {"smear_thickness_mean_m", r.measured_m},
+                    {"predicted_m", r.predicted_m},
+                    {"residual_m", r.residual_m}});
+  }
+  j["cases"] = list;
+  if (csp_fit && csp_fit->ok()) {
+    j["csp_c"] = csp_fit->k;
+    j["csp_c_ci95"] = {csp_fit->k_ci95[0], csp_fit->k_ci95[1]};
+  }
+  std::ostringstream method;
+  method << "least squares through the origin of T_cs = k*[cot(theta_c) - cot(theta_s)]*Tc^2/Lf "
+            "(Egholm et al. 2008, Eq. 5; theta = 45 + phi/2, Eq. 3) with NLopt "
+         << options.algorithm << "; k_ci95: percentile bootstrap over cases, "
+         << k_fit.bootstrap_samples << " resamples, GSL mt19937 seed " << options.seed;
+  if (csp_fit && csp_fit->ok())
+    method << "; csp_c: least squares of profile thickness = c*Tc^2*(1/d_fw + 1/d_hw) (Eq. 1 from "
+              "both cutoffs, d capped at Tc/2), bootstrap over stations";
+  j["method"] = method.str();
+  ojson fit = {{"status", calibrate::to_string(k_fit.status)},
+               {"algorithm", k_fit.algorithm},
+               {"optimizer_result", k_fit.optimizer_result},
+               {"k_closed_form", k_fit.k_closed_form},
+               {"k_bootstrap_sd", k_fit.k_bootstrap_sd},
+               {"bootstrap_samples", k_fit.bootstrap_samples},
+               {"seed", options.seed},
+               {"confidence", options.confidence},
+               {"evaluations", k_fit.evaluations},
+               {"bootstrap_evaluations", k_fit.bootstrap_evaluations},
+               {"cases_with_zero_volume", k_fit.n_zero_regressor},
+               {"timings_s",
+                {{"fit", k_fit.timings.fit_s},
+                 {"bootstrap", k_fit.timings.bootstrap_s},
+                 {"total", k_fit.timings.total_s}}}};
+  if (!k_fit.message.empty()) fit["note"] = k_fit.message;
+  provenance["fit"] = fit;
+  if (csp_fit) {
+    ojson csp = {{"status", calibrate::to_string(csp_fit->status)},
+                 {"stations", csp_fit->n_cases}};
+    if (csp_fit->ok()) {
+      csp["r2"] = std::isfinite(csp_fit->r2) ? ojson(csp_fit->r2) : ojson(nullptr);
+      csp["rmse_m"] = csp_fit->rmse;
+    } else {
+      csp["message"] = csp_fit->message;
+    }
+    provenance["csp_fit"] = csp;
+  }
+  j["provenance"] = provenance;
+  return j;
+}
+
+std::string utc_now_iso8601() {
+  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+}  // namespace smear::cli

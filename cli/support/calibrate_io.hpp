@@ -1,0 +1,105 @@
+// File formats of `smear calibrate` (docs/calibration.md): SWEEP.json in, case files, the
+// batch manifest and submit.sbatch out; SDEM results (CONTRACTS.md §D) and the CASES.csv
+// table in; calibration.json (CONTRACTS.md §B, schema "smear-calibration/1") out. Every
+// input failure is an InputError naming the file and the JSON path (or CSV row and column).
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "smear/calibrate/batch.hpp"
+#include "smear/calibrate/csp.hpp"
+#include "smear/calibrate/fit.hpp"
+#include "smear/calibrate/sweep.hpp"
+
+namespace smear::cli {
+
+/// Slurm settings written into submit.sbatch ("slurm" object of SWEEP.json).
+struct SlurmSettings {
+  std::string time = "04:00:00";  ///< --time per array task
+  int cpus_per_task = 2;          ///< --cpus-per-task (and OMP_NUM_THREADS)
+  std::string partition;          ///< --partition, omitted when empty
+  std::string mem;                ///< --mem, omitted when empty
+  int max_parallel = 0;           ///< the %N throttle of --array, 0: none
+};
+
+/// A validated SWEEP.json with its base case.
+struct SweepInput {
+  std::string sweep_file;
+  std::string name;            ///< batch name ("name", default the file stem)
+  std::string preset;          ///< preset name when the base is a preset, else ""
+  std::string base_case_file;  ///< the resolved case file
+  nlohmann::json base_case;    ///< its document
+  std::size_t clay_layer = 0;  ///< index of the source bed in "layers"
+  std::size_t upper_layer = 0; ///< index of the layer above it
+  calibrate::BaseCase base;
+  calibrate::SweepSpec spec;
+  SlurmSettings slurm;
+};
+
+/// Where presets are looked up, in order: <dir of smear>/../share/smear/cases,
+/// <installed_data_dir>/cases, <source_data_dir>/cases.
+struct DataDirs {
+  std::string installed_data_dir;
+  std::string source_data_dir;
+};
+
+/// The path of the preset <name>.json (a name of letters, digits, '-', '_'). Throws
+/// InputError listing the presets that exist when it is not found.
+std::string find_case_preset(const std::string& name, const DataDirs& dirs);
+
+/// Reads SWEEP.json: "name", "description", exactly one of "preset" (a name in data/cases/)
+/// and "base_case" (a path, relative to the sweep file), "design" ("paper" | "grid"),
+/// "phi_clay_deg", "clay_thickness_m", "phi_sand_deg", "throw_m" (arrays), "replicates",
+/// "min_upper_sand_thickness_m", "slurm" {"time", "cpus_per_task", "partition", "mem",
+/// "max_parallel"}.
+SweepInput load_sweep_file(const std::string& path, const DataDirs& dirs);
+
+/// The case document of one planned case: the base with the source bed's friction angle,
+/// the sand layers' friction angle, the clay and upper-sand thicknesses, the throw (and
+/// snapshot throws beyond it dropped), the packing seed and the name replaced.
+nlohmann::ordered_json make_case_document(const SweepInput& sweep, const calibrate::PlannedCase& c);
+
+/// The batch manifest (BATCH/manifest.json, schema "smear-calibration-batch/1").
+struct BatchManifest {
+  std::string name, preset, base_case_file, sweep_file, created, smear_version;
+  calibrate::BaseCase base;
+  std::vector<calibrate::PlannedCase> cases;
+  std::vector<std::string> notes;
+  std::vector<std::string> ids() const;
+};
+nlohmann::ordered_json manifest_to_json(const BatchManifest& m);
+BatchManifest load_manifest(const calibrate::BatchLayout& layout);
+
+/// submit.sbatch: a Slurm array job, task i runs `smear sdem run` for case i.
+std::string make_sbatch(const BatchManifest& m, const calibrate::BatchLayout& layout,
+                        const std::string& smear_exe, const SlurmSettings& slurm);
+
+/// One SDEM result (CONTRACTS.md §D) as a fit case (and its profile, when present).
+struct LoadedResult {
+  calibrate::SmearCase smear_case;
+  std::optional<calibrate::SmearProfile> profile;
+  double throw_m = 0.0;
+  bool continuous = false;
+};
+LoadedResult load_result_file(const std::string& path, const std::string& id);
+
+/// CASES.csv: a header with at least phi_clay_deg, phi_sand_deg, clay_thickness_m,
+/// fault_trace_length_m, smear_thickness_mean_m (any order; an "id" column is used as the
+/// label; other columns are ignored), then one case per line. Blank lines and lines
+/// starting with '#' are skipped. Errors name the file, the row, the line and the column.
+std::vector<calibrate::SmearCase> load_cases_csv(const std::string& path);
+
+/// calibration.json (CONTRACTS.md §B) from the k fit (and the CSP fit when it succeeded).
+nlohmann::ordered_json calibration_to_json(const calibrate::FitSummary& k_fit,
+                                           const std::vector<calibrate::SmearCase>& cases,
+                                           const calibrate::FitSummary* csp_fit,
+                                           const calibrate::FitOptions& options,
+                                           nlohmann::ordered_json provenance);
+
+/// Current UTC time as "2026-12-12T15:04:05Z".
+std::string utc_now_iso8601();
+
+}  // namespace smear::cli
