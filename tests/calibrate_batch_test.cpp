@@ -169,8 +169,12 @@ TEST(CalibratePool, RunsEveryCaseAndRecordsFailures) {
   EXPECT_EQ(report.failed, 2u);
   EXPECT_EQ(progress_calls, 7);
   for (const auto& [i, o] : report.outcomes) {
-    if (i == 2) EXPECT_NE(o.error.find("boom"), std::string::npos);
-    if (i == 5) EXPECT_EQ(o.error, "exit code 1");
+    if (i == 2) {
+      EXPECT_NE(o.error.find("boom"), std::string::npos);
+    }
+    if (i == 5) {
+      EXPECT_EQ(o.error, "exit code 1");
+    }
     EXPECT_EQ(o.ok, i != 2 && i != 5);
   }
 }

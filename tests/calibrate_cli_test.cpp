@@ -1,0 +1,299 @@
+// `smear calibrate plan|run|fit` through the real binary: CSV errors (exit 2 naming file,
+// row and column), a table fit whose calibration.json `smear predict` accepts, planning from
+// the paper preset, and `run` after a simulated crash doing only the missing cases (with a
+// fake runner script in place of `smear sdem run`).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "smear/calibrate/case.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CliResult {
+  int code = -1;
+  std::string out, err;
+};
+
+class CalibrateCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("smear_calibrate_cli_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string write(const std::string& name, const std::string& text) const {
+    const auto p = dir_ / name;
+    fs::create_directories(p.parent_path());
+    std::ofstream(p) << text;
+    return p.string();
+  }
+  static std::string slurp(const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  CliResult run(const std::string& args) const {
+    const auto out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
+    const std::string cmd = std::string("'") + SMEAR_EXE + "' " + args + " >'" + out.string() +
+                            "' 2>'" + err.string() + "'";
+    const int status = std::system(cmd.c_str());
+    CliResult r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(out);
+    r.err = slurp(err);
+    return r;
+  }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
+  static constexpr const char* kHeader =
+      "phi_clay_deg,phi_sand_deg,clay_thickness_m,fault_trace_length_m,smear_thickness_mean_m\n";
+  fs::path dir_;
+};
+
+/// Rows with T̄cs = k·V/Lf exactly.
+std::string exact_rows(double k) {
+  std::ostringstream os;
+  os.precision(12);
+  for (double phi : {5.0, 10.0, 15.0, 20.0, 25.0}) {
+    for (double tc : {0.05, 0.1}) {
+      smear::calibrate::SmearCase c{phi, 35.0, tc, (0.42 + tc) / std::sin(65 * std::numbers::pi / 180), 0, ""};
+      os << phi << ",35," << tc << "," << c.fault_trace_length_m << ","
+         << k * smear::calibrate::eq5_regressor_m(c) << "\n";
+    }
+  }
+  return os.str();
+}
+
+}  // namespace
+
+TEST_F(CalibrateCli, CsvErrorsNameFileRowAndColumn) {
+  struct Bad {
+    std::string text, expect;
+  };
+  const std::vector<Bad> bad = {
+      {"phi_clay_deg,phi_sand_deg,clay_thickness_m,smear_thickness_mean_m\n5,35,0.1,0.01\n",
+       "missing column(s) fault_trace_length_m"},
+      {std::string(kHeader) + "5,35,0.1,0.5,0.01\n5,35,0.1,0.5,nan\n",
+       "row 2 (line 3), column smear_thickness_mean_m: \"nan\" is not a finite number"},
+      {std::string(kHeader) + "5,35,0.1,0.5,-0.01\n",
+       "row 1 (line 2), column smear_thickness_mean_m: -0.01 is outside [0, inf"},
+      {std::string(kHeader) + "5,35,0.1,abc,0.01\n", "column fault_trace_length_m: \"abc\" is not a number"},
+      {std::string(kHeader) + "5,35,0.1,0,0.01\n", "column fault_trace_length_m: 0 is outside (0, inf"},
+      {std::string(kHeader) + "5,35,0.1,0.5\n", "row 1 (line 2): 4 fields, the header has 5"},
+      {std::string(kHeader) + "5,35,,0.5,0.01\n", "column clay_thickness_m: empty"},
+      {std::string(kHeader) + "95,35,0.1,0.5,0.01\n", "column phi_clay_deg: 95 is outside [0, 90)"},
+      {std::string(kHeader), "no data rows"},
+      {"", "empty file"},
+  };
+  for (std::size_t i = 0; i < bad.size(); ++i) {
+    const std::string csv = write("bad" + std::to_string(i) + ".csv", bad[i].text);
+    const auto r = run("calibrate fit --table '" + csv + "' --out '" + path("cal.json") + "'");
+    EXPECT_EQ(r.code, 2) << bad[i].text << r.err;
+    EXPECT_NE(r.err.find(csv), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(bad[i].expect), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(path("cal.json")));
+  }
+  const auto r = run("calibrate fit --table '" + path("nope.csv") + "' --out '" + path("cal.json") + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("cannot read"), std::string::npos) << r.err;
+}
+
+TEST_F(CalibrateCli, DegenerateTablesExitTwo) {
+  auto r = run("calibrate fit --table '" + write("one.csv", std::string(kHeader) + "5,35,0.1,0.5,0.01\n") +
+               "' --out '" + path("cal.json") + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("too_few_cases"), std::string::npos) << r.err;
+  r = run("calibrate fit --table '" +
+          write("zero.csv", std::string(kHeader) + "35,35,0.1,0.5,0.01\n40,35,0.1,0.5,0.0\n") +
+          "' --out '" + path("cal.json") + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("V = 0"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(path("cal.json")));
+  r = run("calibrate fit --out '" + path("cal.json") + "'");
+  EXPECT_EQ(r.code, 2);
+}
+
+TEST_F(CalibrateCli, TableFitWritesACalibrationThatPredictReads) {
+  const std::string csv = write("cases.csv", std::string("# exact Eq. 5 data, k = 1.3\n") +
+                                                 kHeader + exact_rows(1.3));
+  const auto r = run("calibrate fit --table '" + csv + "' --out '" + path("cal.json") + "' --plot '" +
+                     path("fig4.png") + "' --bootstrap 200");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(slurp(path("cal.json")));
+  EXPECT_EQ(j["schema"], "smear-calibration/1");
+  EXPECT_NEAR(j["k"].get<double>(), 1.3, 1e-8);
+  EXPECT_EQ(j["n_cases"], 10);
+  EXPECT_EQ(j["cases"].size(), 10u);
+  EXPECT_NEAR(j["r2"].get<double>(), 1.0, 1e-9);
+  EXPECT_TRUE(j["cases"][0].contains("residual_m"));
+  EXPECT_EQ(j["provenance"]["source"], "table");
+  EXPECT_TRUE(j["provenance"].contains("date"));
+  EXPECT_TRUE(j["provenance"].contains("smear_version"));
+  EXPECT_GT(fs::file_size(path("fig4.png")), 1000u);
+
+  // The contract with `smear predict` (CONTRACTS.md §B): the file is accepted as is.
+  const std::string ex = std::string(SMEAR_SOURCE_DIR) + "/data/examples/";
+  const auto p = run("predict --strat '" + ex + "stratigraphy.json' --fault '" + ex +
+                     "fault.json' --calibration '" + path("cal.json") + "'");
+  ASSERT_EQ(p.code, 0) << p.err;
+  const auto pj = nlohmann::json::parse(p.out);
+  EXPECT_EQ(pj["calibrated"], true);
+  EXPECT_NEAR(pj["k"].get<double>(), 1.3, 1e-8);
+}
+
+TEST_F(CalibrateCli, PlanWritesCasesManifestAndSbatch) {
+  const std::string sweep = write("sweep.json", R"({"name": "fig4", "preset": "paper"})");
+  const std::string batch = path("batch");
+  auto r = run("calibrate plan '" + sweep + "' --out '" + batch + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("upper sand"), std::string::npos) << r.out;
+  const auto m = nlohmann::json::parse(slurp(batch + "/manifest.json"));
+  EXPECT_EQ(m["schema"], "smear-calibration-batch/1");
+  EXPECT_EQ(m["preset"], "paper");
+  ASSERT_EQ(m["cases"].size(), 10u);
+  std::set<std::string> ids;
+  for (const auto& c : m["cases"]) {
+    const std::string id = c["id"];
+    ids.insert(id);
+    const auto doc = nlohmann::json::parse(slurp(batch + "/cases/" + id + ".json"));
+    double sum = 0;
+    for (const auto& l : doc["layers"]) sum += l["thickness_m"].get<double>();
+    EXPECT_NEAR(sum, 0.3, 1e-12) << id;  // the box height is kept
+    EXPECT_EQ(doc["layers"][1]["friction_angle_deg"].get<double>(), c["phi_clay_deg"].get<double>());
+    EXPECT_EQ(doc["layers"][1]["thickness_m"].get<double>(), c["clay_thickness_m"].get<double>());
+    EXPECT_EQ(doc["box"]["height_m"].get<double>(), 0.3);
+  }
+  EXPECT_EQ(ids.size(), 10u);
+  const std::string sb = slurp(batch + "/submit.sbatch");
+  EXPECT_NE(sb.find("#SBATCH --array=0-9"), std::string::npos) << sb;
+  EXPECT_NE(sb.find("sdem run"), std::string::npos);
+  EXPECT_NE(sb.find("SLURM_ARRAY_TASK_ID"), std::string::npos);
+
+  r = run("calibrate plan '" + sweep + "' --out '" + batch + "'");  // never over a planned batch
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("already holds a planned batch"), std::string::npos) << r.err;
+
+  const std::string bad = write("bad.json", R"({"preset": "paper", "clay_thickness_m": [0.1, 0.3]})");
+  r = run("calibrate plan '" + bad + "' --out '" + path("b2") + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("clay_thickness_m: 0.3"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(path("b2/manifest.json")));
+  const std::string typo = write("typo.json", R"({"preset": "paper", "phi_clay": [5]})");
+  r = run("calibrate plan '" + typo + "' --out '" + path("b3") + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("phi_clay"), std::string::npos) << r.err;
+  const std::string nopreset = write("np.json", R"({"preset": "nosuchpreset"})");
+  r = run("calibrate plan '" + nopreset + "' --out '" + path("b4") + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("available: "), std::string::npos) << r.err;
+}
+
+TEST_F(CalibrateCli, RunAfterCrashDoesOnlyTheMissingCasesThenFits) {
+  const std::string sweep = write("sweep.json", R"({"name": "t", "preset": "paper",
+      "phi_clay_deg": [5, 15, 25], "clay_thickness_m": [0.05, 0.1]})");
+  const std::string batch = path("batch");
+  ASSERT_EQ(run("calibrate plan '" + sweep + "' --out '" + batch + "'").code, 0);
+  const auto m = nlohmann::json::parse(slurp(batch + "/manifest.json"));
+  ASSERT_EQ(m["cases"].size(), 4u);  // φc 5, 15, 25 at 0.1 m + Tc 0.05 m at 5°
+  // A fake result for every case (T̄cs = 1.5·V/Lf), and a runner that copies it unless the
+  // case is listed in crash.txt (then it dies like a killed run, leaving no result).
+  for (const auto& c : m["cases"]) {
+    smear::calibrate::SmearCase sc{c["phi_clay_deg"], c["phi_sand_deg"], c["clay_thickness_m"], 0.6, 0, ""};
+    sc.smear_thickness_mean_m = 1.5 * smear::calibrate::eq5_regressor_m(sc);
+    nlohmann::json res = {{"throw_m", 0.42}, {"fault_trace_length_m", 0.6},
+                          {"smear_thickness_mean_m", sc.smear_thickness_mean_m},
+                          {"clay_thickness_m", sc.clay_thickness_m}, {"phi_clay_deg", sc.phi_clay_deg},
+                          {"phi_sand_deg", sc.phi_sand_deg}, {"continuous", true},
+                          {"profile", {{{"d_over_lf", 0.25}, {"thickness_m", 0.004}},
+                                       {{"d_over_lf", 0.5}, {"thickness_m", 0.003}},
+                                       {{"d_over_lf", 0.75}, {"thickness_m", 0.004}}}}};
+    write("fake/" + c["id"].get<std::string>() + ".json", res.dump());
+  }
+  const std::string runner = write("runner.sh",
+      "#!/bin/sh\n# fake `smear sdem run CASE --out DIR`\n"
+      "id=$(basename \"$1\" .json)\n"
+      "echo \"$id\" >> '" + path("ran.txt") + "'\n"
+      "if grep -qx \"$id\" '" + path("crash.txt") + "' 2>/dev/null; then echo dying >&2; kill -9 $$; fi\n"
+      "mkdir -p \"$3\" && cp '" + path("fake") + "'/\"$id\".json \"$3/result.json\"\n");
+  fs::permissions(runner, fs::perms::owner_all);
+  const std::string id1 = m["cases"][1]["id"], id3 = m["cases"][3]["id"];
+  write("crash.txt", id1 + "\n" + id3 + "\n");
+
+  auto r = run("calibrate run '" + batch + "' --jobs 2 --runner '" + runner + "'");
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("2 done, 2 failed"), std::string::npos) << r.err;
+  ASSERT_TRUE(fs::exists(batch + "/failed/" + id1 + ".json"));
+  const auto failure = nlohmann::json::parse(slurp(batch + "/failed/" + id1 + ".json"));
+  EXPECT_NE(failure["error"].get<std::string>().find("signal 9"), std::string::npos);
+  EXPECT_NE(failure["log_tail"].get<std::string>().find("dying"), std::string::npos);
+
+  r = run("calibrate run '" + batch + "' --dry-run");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_EQ(r.out, id1 + "\n" + id3 + "\n");
+
+  // A fit now uses the 2 results it has and says what is missing.
+  r = run("calibrate fit '" + batch + "' --out '" + path("partial.json") + "' --bootstrap 50");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("2 of 4 cases have no result"), std::string::npos) << r.err;
+
+  fs::remove(path("crash.txt"));
+  fs::remove(path("ran.txt"));
+  r = run("calibrate run '" + batch + "' --runner '" + runner + "'");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(slurp(path("ran.txt")), id1 + "\n" + id3 + "\n");  // only what was missing
+  EXPECT_FALSE(fs::exists(batch + "/failed/" + id1 + ".json"));
+
+  fs::remove(path("ran.txt"));
+  r = run("calibrate run '" + batch + "' --runner '" + runner + "'");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_FALSE(fs::exists(path("ran.txt")));  // nothing left to do
+
+  r = run("calibrate fit '" + batch + "' --out '" + path("cal.json") + "' --plot '" + path("f.svg") + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(slurp(path("cal.json")));
+  EXPECT_NEAR(j["k"].get<double>(), 1.5, 1e-8);
+  EXPECT_EQ(j["n_cases"], 4);
+  EXPECT_EQ(j["provenance"]["preset"], "paper");
+  EXPECT_EQ(j["provenance"]["missing_cases"].size(), 0u);
+  EXPECT_TRUE(j.contains("csp_c"));
+  EXPECT_TRUE(fs::exists(path("f.svg")));
+
+  // Shards: 1/2 and 2/2 list disjoint halves.
+  r = run("calibrate run '" + batch + "' --shard 3/2");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("I must be in [1, N]"), std::string::npos) << r.err;
+}
+
+TEST_F(CalibrateCli, BadResultFileIsNamed) {
+  const std::string sweep = write("sweep.json", R"({"preset": "paper", "phi_clay_deg": [5, 15],
+      "clay_thickness_m": [0.1]})");
+  const std::string batch = path("batch");
+  ASSERT_EQ(run("calibrate plan '" + sweep + "' --out '" + batch + "'").code, 0);
+  const auto m = nlohmann::json::parse(slurp(batch + "/manifest.json"));
+  const std::string id = m["cases"][0]["id"];
+  write("batch/runs/" + id + "/result.json",
+        R"({"phi_clay_deg": 5, "phi_sand_deg": 35, "clay_thickness_m": 0.1,
+            "fault_trace_length_m": 0.6, "smear_thickness_mean_m": -0.002})");
+  const auto r = run("calibrate fit '" + batch + "' --out '" + path("cal.json") + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(id + "/result.json"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("smear_thickness_mean_m"), std::string::npos) << r.err;
+}
