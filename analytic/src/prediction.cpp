@@ -11,6 +11,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "smear/analytic/clay_smear_potential.hpp"
 #include "smear/analytic/column.hpp"
 #include "smear/analytic/fault_seal_pressure.hpp"
@@ -33,9 +37,54 @@ std::string fmt(double v, int precision = 4) {
   return os.str();
 }
 
-/// One clay cutoff on the fault (for Eq. 1): depth interval and the precomputed c·Tc² and cap.
-struct Cutoff {
-  double top_m, base_m, c_tc2, cap_m;
+/// The clay cutoffs on the fault (for Eq. 1) as arrays: depth interval, c·Tc²·sin δ and the
+/// cap Tc/2 expressed in depth (cap·sin δ), so that CSP = Σ c·Tc²/max(d, Tc/2) with the
+/// along-fault distance d = Δz/sin δ needs no per-term multiply.
+struct CutoffTable {
+  std::vector<double> top_m, base_m, c_tc2_sin, cap_depth_m;
+  void reserve(std::size_t n) {
+    top_m.reserve(n);
+    base_m.reserve(n);
+    c_tc2_sin.reserve(n);
+    cap_depth_m.reserve(n);
+  }
+  void add(double top, double base, double c_tc2, double cap_depth) {
+    top_m.push_back(top);
+    base_m.push_back(base);
+    c_tc2_sin.push_back(c_tc2);
+    cap_depth_m.push_back(cap_depth);
+  }
+  /// Eq. 1 summed over every cutoff at depth z. Four partial sums keep the divisions
+  /// independent (the order of the additions differs from a plain loop only in rounding).
+  double csp_at(double z) const {
+    const std::size_t n = top_m.size();
+    auto term = [&](std::size_t k) {
+      return c_tc2_sin[k] / std::max(std::max(top_m[k] - z, z - base_m[k]), cap_depth_m[k]);
+    };
+    std::size_t k = 0;
+    double sum = 0.0;
+#if defined(__SSE2__)
+    // Two cutoffs per instruction: the divisions dominate the station loop.
+    const __m128d vz = _mm_set1_pd(z);
+    __m128d acc0 = _mm_setzero_pd(), acc1 = _mm_setzero_pd();
+    auto pair = [&](std::size_t j) {
+      const __m128d above = _mm_sub_pd(_mm_loadu_pd(&top_m[j]), vz);
+      const __m128d below = _mm_sub_pd(vz, _mm_loadu_pd(&base_m[j]));
+      const __m128d d = _mm_max_pd(_mm_max_pd(above, below), _mm_loadu_pd(&cap_depth_m[j]));
+      return _mm_div_pd(_mm_loadu_pd(&c_tc2_sin[j]), d);
+    };
+    for (; k + 4 <= n; k += 4) {
+      acc0 = _mm_add_pd(acc0, pair(k));
+      acc1 = _mm_add_pd(acc1, pair(k + 2));
+    }
+    for (; k + 2 <= n; k += 2) acc0 = _mm_add_pd(acc0, pair(k));
+    alignas(16) double lanes[2];
+    _mm_store_pd(lanes, _mm_add_pd(acc0, acc1));
+    sum = lanes[0] + lanes[1];
+#endif
+    for (; k < n; ++k) sum += term(k);
+    return sum;
+  }
 };
 
 /// One bed's smear profile placed on the fault.
@@ -143,6 +192,8 @@ Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibrat
   // 3. Clay source beds.
   const bool by_position = same_names_in_order(fw_layers, hw_layers);
   std::vector<PlacedProfile> profiles;
+  profiles.reserve(fw_layers.size());
+  out.beds.reserve(fw_layers.size());
   std::size_t clay_beds = 0;
   for (std::size_t i = 0; i < fw_layers.size(); ++i) {
     const Layer& lf = fw_layers[i];
@@ -221,47 +272,60 @@ Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibrat
     out.notes.push_back("no clay source beds (no footwall layer is clay): no smear predicted");
   }
 
-  // Cutoffs for Eq. 1: every clay layer of either wall.
-  std::vector<Cutoff> cutoffs;
+  // Cutoffs for Eq. 1: every clay layer of either wall, stored as arrays for the loop below.
+  CutoffTable cutoffs;
   cutoffs.reserve(fw_layers.size() + hw_layers.size());
   auto add_cutoffs = [&](const Column& col, const std::vector<Layer>& layers) {
     for (std::size_t i = 0; i < layers.size(); ++i) {
       if (layers[i].lithology != Lithology::clay) continue;
       const double t = layers[i].thickness_m;
-      cutoffs.push_back({col.layer_top_m(i), col.layer_base_m(i),
-                         calibration.csp_c * t * t, csp_distance_cap_m(t)});
+      cutoffs.add(col.layer_top_m(i), col.layer_base_m(i), calibration.csp_c * t * t / inv_sin_dip,
+                  csp_distance_cap_m(t) / inv_sin_dip);
     }
   };
   add_cutoffs(fw, fw_layers);
   add_cutoffs(hw, hw_layers);
+  // Depth extent of each smear profile, to skip beds that do not reach a station.
+  std::vector<double> profile_base_m;
+  profile_base_m.reserve(profiles.size());
+  for (const auto& p : profiles) {
+    profile_base_m.push_back(p.origin_m + p.profile.trace_length_m / inv_sin_dip);
+  }
 
-  // 4. Stations.
+  // 4. Stations. Depths increase, so each wall is walked with forward-only cursors.
   const int n = fault.stations;
   out.stations.resize(static_cast<std::size_t>(n));
   const double dz = (z_bot - z_top) / (n - 1);
-  const double rho_contrast_g = (fault.water_density_kg_m3 - fault.hydrocarbon_density_kg_m3) *
-                                standard_gravity_m_s2;
+  // h = AFPD/((ρw − ρhc)·g) with AFPD in bar: one factor for every station.
+  const double metres_per_bar =
+      column_height_m(1.0, fault.water_density_kg_m3, fault.hydrocarbon_density_kg_m3);
+  Column::Cursor fw_here, fw_above, hw_here, hw_below, fw_shale, hw_shale;
   bool low_sgr = false;
   for (int s = 0; s < n; ++s) {
     Station& st = out.stations[static_cast<std::size_t>(s)];
     const double z = s == n - 1 ? z_bot : z_top + dz * s;
     st.depth_m = z;
     st.distance_m = (z - z_top) * inv_sin_dip;
-    st.juxtaposition = juxtaposition_of(fw.lithology_at(z), hw.lithology_at(z));
-    // SGR: mean of the footwall window [z − throw, z] and the hanging-wall window
-    // [z, z + throw]; identical when both walls hold the same sequence.
-    st.sgr_pct = 0.5 * (fw.sgr_pct(z - throw_m, z) + hw.sgr_pct(z, z + throw_m));
-    double csp = 0.0;
-    for (const auto& c : cutoffs) {
-      const double d = std::max(0.0, std::max(c.top_m - z, z - c.base_m)) * inv_sin_dip;
-      csp += c.c_tc2 / std::max(d, c.cap_m);
+    const std::size_t i_fw = fw.layer_at(z, fw_here), i_hw = hw.layer_at(z, hw_here);
+    st.juxtaposition = juxtaposition_of(fw.lithology_of(i_fw), hw.lithology_of(i_hw));
+    // SGR (Yielding et al. 1997): mean of the footwall window [z − throw, z] and the
+    // hanging-wall window [z, z + throw]; identical when both walls hold the same sequence.
+    if (throw_m > 0.0) {
+      const double fw_sgr = fw.shale_integral(z, fw_shale) - fw.shale_integral(z - throw_m, fw_above);
+      const double hw_sgr = hw.shale_integral(z + throw_m, hw_below) - hw.shale_integral(z, hw_shale);
+      st.sgr_pct = 50.0 * (fw_sgr + hw_sgr) / throw_m;
+    } else {
+      st.sgr_pct = 50.0 * (fw.vshale_of(i_fw) + hw.vshale_of(i_hw));
     }
-    st.csp = csp;
+    st.csp = cutoffs.csp_at(z);
     double thickness = 0.0;
-    for (const auto& p : profiles) thickness += p.profile.thickness_m((z - p.origin_m) * inv_sin_dip);
+    for (std::size_t b = 0; b < profiles.size(); ++b) {
+      if (z < profiles[b].origin_m || z > profile_base_m[b]) continue;
+      thickness += profiles[b].profile.thickness_m((z - profiles[b].origin_m) * inv_sin_dip);
+    }
     st.smear_thickness_m = thickness;
     st.afpd_bar = across_fault_pressure_difference_bar(st.sgr_pct, std::max(fault.max_burial_m, z));
-    st.column_height_m = st.afpd_bar * 1.0e5 / rho_contrast_g;
+    st.column_height_m = st.afpd_bar * metres_per_bar;
     low_sgr = low_sgr || st.sgr_pct < kBretanMinSgrPct;
   }
   if (low_sgr) {

@@ -26,9 +26,4 @@ SmearProfile SmearProfile::make(double mean_thickness_m, double fault_trace_leng
   return p;
 }
 
-double SmearProfile::thickness_m(double s_m) const {
-  if (!(amplitude_m2 > 0.0) || s_m < 0.0 || s_m > trace_length_m) return 0.0;
-  return amplitude_m2 * (1.0 / std::max(s_m, cap_m) + 1.0 / std::max(trace_length_m - s_m, cap_m));
-}
-
 }  // namespace smear::analytic

@@ -62,6 +62,25 @@ class Column {
   };
   NonClay non_clay_between(double a_m, double b_m) const;
 
+  /// Forward-only lookup position for depths visited in increasing order (the station loop):
+  /// each lookup costs amortised O(1) instead of a binary search.
+  struct Cursor {
+    std::size_t layer = 0;
+  };
+  /// layer_at(z) for a non-decreasing sequence of z through the same cursor.
+  std::size_t layer_at(double depth_m, Cursor& cursor) const {
+    while (cursor.layer + 1 < base_.size() && depth_m >= base_[cursor.layer]) ++cursor.layer;
+    return cursor.layer;
+  }
+  /// shale_integral(z) for a non-decreasing sequence of z through the same cursor.
+  double shale_integral(double depth_m, Cursor& cursor) const {
+    if (depth_m <= top_) return vshale_[0] * (depth_m - top_);
+    const std::size_t i = layer_at(depth_m, cursor);
+    return (i > 0 ? cum_[i - 1].shale : 0.0) + vshale_[i] * (depth_m - layer_top_m(i));
+  }
+  Lithology lithology_of(std::size_t layer) const { return lithology_[layer]; }
+  double vshale_of(std::size_t layer) const { return vshale_[layer]; }
+
  private:
   struct Cumulative {
     double shale = 0.0;      // ∫ Vsh dz

@@ -38,7 +38,12 @@ struct SmearProfile {
   static SmearProfile make(double mean_thickness_m, double fault_trace_length_m,
                            double clay_thickness_m);
   /// T(s) [m] at along-fault distance s [m] from the top of the footwall cutoff.
-  double thickness_m(double s_m) const;
+  double thickness_m(double s_m) const {
+    if (!(amplitude_m2 > 0.0) || s_m < 0.0 || s_m > trace_length_m) return 0.0;
+    const double from_top = s_m > cap_m ? s_m : cap_m;
+    const double from_base = trace_length_m - s_m > cap_m ? trace_length_m - s_m : cap_m;
+    return amplitude_m2 * (1.0 / from_top + 1.0 / from_base);
+  }
 };
 
 }  // namespace smear::analytic
