@@ -39,7 +39,7 @@ std::vector<fs::path> preset_dirs(const DataDirs& dirs) {
 std::vector<double> number_list(const JsonNode& root, const std::string& key, const Range& range) {
   std::vector<double> out;
   if (!root.has(key)) return out;
-  for (const auto& e : root.array(key, 1)) out.push_back(e.as_number(range));
+  for (const auto& e : root.array(key)) out.push_back(e.as_number(range));
   return out;
 }
 
@@ -141,6 +141,11 @@ SweepInput load_sweep_file(const std::string& path, const DataDirs& dirs) {
   in.spec.clay_thickness_m = number_list(root, "clay_thickness_m", Range::open_closed(0, 10));
   in.spec.phi_sand_deg = number_list(root, "phi_sand_deg", Range::closed(0, 89));
   in.spec.throw_m = number_list(root, "throw_m", Range::open_closed(0, 10));
+  // A key given as [] means "not varied": the base value only (an absent key: the default).
+  if (root.has("phi_clay_deg") && in.spec.phi_clay_deg.empty())
+    in.spec.phi_clay_deg = {in.base.phi_clay_deg};
+  if (root.has("clay_thickness_m") && in.spec.clay_thickness_m.empty())
+    in.spec.clay_thickness_m = {in.base.clay_thickness_m};
   in.spec.replicates = static_cast<int>(root.integer_or("replicates", 1, 1, 1000));
   in.spec.min_upper_sand_thickness_m =
       root.number_or("min_upper_sand_thickness_m", 2.0 * loaded.config.radius_max_m,

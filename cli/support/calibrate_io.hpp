@@ -52,7 +52,8 @@ std::string find_case_preset(const std::string& name, const DataDirs& dirs);
 
 /// Reads SWEEP.json: "name", "description", exactly one of "preset" (a name in data/cases/)
 /// and "base_case" (a path, relative to the sweep file), "design" ("paper" | "grid"),
-/// "phi_clay_deg", "clay_thickness_m", "phi_sand_deg", "throw_m" (arrays), "replicates",
+/// "phi_clay_deg", "clay_thickness_m", "phi_sand_deg", "throw_m" (arrays; absent: the
+/// default of SweepSpec, [] for φc or Tc: the base value only), "replicates",
 /// "min_upper_sand_thickness_m", "slurm" {"time", "cpus_per_task", "partition", "mem",
 /// "max_parallel"}.
 SweepInput load_sweep_file(const std::string& path, const DataDirs& dirs);
