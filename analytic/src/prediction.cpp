@@ -310,13 +310,9 @@ Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibrat
     st.juxtaposition = juxtaposition_of(fw.lithology_of(i_fw), hw.lithology_of(i_hw));
     // SGR (Yielding et al. 1997): mean of the footwall window [z − throw, z] and the
     // hanging-wall window [z, z + throw]; identical when both walls hold the same sequence.
-    if (throw_m > 0.0) {
-      const double fw_sgr = fw.shale_integral(z, fw_shale) - fw.shale_integral(z - throw_m, fw_above);
-      const double hw_sgr = hw.shale_integral(z + throw_m, hw_below) - hw.shale_integral(z, hw_shale);
-      st.sgr_pct = 50.0 * (fw_sgr + hw_sgr) / throw_m;
-    } else {
-      st.sgr_pct = 50.0 * (fw.vshale_of(i_fw) + hw.vshale_of(i_hw));
-    }
+    // Same arithmetic as Column::sgr_pct (station_sgr.hpp relies on bit-identical values).
+    st.sgr_pct = 0.5 * (fw.sgr_pct(z - throw_m, z, fw_above, fw_shale) +
+                        hw.sgr_pct(z, z + throw_m, hw_shale, hw_below));
     st.csp = cutoffs.csp_at(z);
     double thickness = 0.0;
     for (std::size_t b = 0; b < profiles.size(); ++b) {

@@ -78,6 +78,11 @@ class Column {
     const std::size_t i = layer_at(depth_m, cursor);
     return (i > 0 ? cum_[i - 1].shale : 0.0) + vshale_[i] * (depth_m - layer_top_m(i));
   }
+  /// sgr_pct(a, b) through two cursors (one per window end), bit-identical to it.
+  double sgr_pct(double a_m, double b_m, Cursor& at_a, Cursor& at_b) const {
+    if (!(b_m > a_m)) return 100.0 * vshale_[layer_at(a_m, at_a)];
+    return 100.0 * (shale_integral(b_m, at_b) - shale_integral(a_m, at_a)) / (b_m - a_m);
+  }
   Lithology lithology_of(std::size_t layer) const { return lithology_[layer]; }
   double vshale_of(std::size_t layer) const { return vshale_[layer]; }
 
