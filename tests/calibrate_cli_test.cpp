@@ -297,3 +297,31 @@ TEST_F(CalibrateCli, BadResultFileIsNamed) {
   EXPECT_NE(r.err.find(id + "/result.json"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("smear_thickness_mean_m"), std::string::npos) << r.err;
 }
+
+TEST_F(CalibrateCli, MeasuredFrictionMapIsUsedAndRecorded) {
+  const std::string csv = write("cases.csv", std::string(kHeader) + exact_rows(1.3));
+  const std::string identity = write("id.json", R"({"source": "identity", "points": [
+      {"assigned_deg": 0, "measured_deg": 0}, {"assigned_deg": 40, "measured_deg": 40}]})");
+  auto r = run("calibrate fit --table '" + csv + "' --out '" + path("cal.json") +
+               "' --bootstrap 20 --measured-friction '" + identity + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto j = nlohmann::json::parse(slurp(path("cal.json")));
+  EXPECT_NEAR(j["k"].get<double>(), 1.3, 1e-8);
+  EXPECT_EQ(j["provenance"]["friction_angles"]["source"], "identity");
+  EXPECT_TRUE(j["cases"][0].contains("phi_clay_assigned_deg"));
+  // Stronger measured clay (every φc + 2°) means smaller V, so a larger k.
+  const std::string shifted = write("sh.json", R"({"points": [
+      {"assigned_deg": 0, "measured_deg": 2}, {"assigned_deg": 30, "measured_deg": 32},
+      {"assigned_deg": 35, "measured_deg": 35}]})");
+  r = run("calibrate fit --table '" + csv + "' --out '" + path("cal2.json") +
+          "' --bootstrap 20 --measured-friction '" + shifted + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  j = nlohmann::json::parse(slurp(path("cal2.json")));
+  EXPECT_GT(j["k"].get<double>(), 1.35);
+  const std::string narrow = write("narrow.json", R"({"points": [
+      {"assigned_deg": 10, "measured_deg": 10}, {"assigned_deg": 40, "measured_deg": 40}]})");
+  r = run("calibrate fit --table '" + csv + "' --out '" + path("cal3.json") +
+          "' --measured-friction '" + narrow + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("phi_clay_deg 5 is outside the measured range"), std::string::npos) << r.err;
+}

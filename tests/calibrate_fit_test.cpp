@@ -266,3 +266,29 @@ TEST(CalibrateCsp, DegenerateProfiles) {
   prof.fault_trace_length_m = 0.0;
   EXPECT_EQ(cal::fit_csp_constant({prof}).status, cal::FitStatus::invalid_input);
 }
+
+#include "smear/calibrate/friction_map.hpp"
+
+TEST(CalibrateFrictionMap, InterpolatesAndRefusesToExtrapolate) {
+  cal::FrictionMap m{{5, 15, 25, 35}, {7, 14, 24, 34}, "biaxial"};
+  EXPECT_EQ(m.validate(), "");
+  EXPECT_EQ(*m.measured(5), 7.0);
+  EXPECT_DOUBLE_EQ(*m.measured(10), 10.5);
+  EXPECT_DOUBLE_EQ(*m.measured(30), 29.0);
+  EXPECT_EQ(*m.measured(35), 34.0);
+  EXPECT_FALSE(m.measured(4.9));
+  EXPECT_FALSE(m.measured(36));
+  std::vector<cal::SmearCase> cases{{5, 35, 0.1, 0.5, 0.01, "a"}, {40, 35, 0.1, 0.5, 0.0, "b"}};
+  std::string err;
+  EXPECT_FALSE(cal::apply_friction_map(cases, m, &err));
+  EXPECT_NE(err.find("case 1 (b): phi_clay_deg 40"), std::string::npos) << err;
+  cases.pop_back();
+  const auto mapped = cal::apply_friction_map(cases, m, &err);
+  ASSERT_TRUE(mapped);
+  EXPECT_EQ((*mapped)[0].phi_clay_deg, 7.0);
+  EXPECT_EQ((*mapped)[0].phi_sand_deg, 34.0);
+  cal::FrictionMap bad{{5, 5}, {1, 2}, ""};
+  EXPECT_NE(bad.validate().find("assigned_deg[1]"), std::string::npos);
+  bad = {{5}, {1, 2}, ""};
+  EXPECT_FALSE(bad.validate().empty());
+}

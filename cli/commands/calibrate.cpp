@@ -200,7 +200,7 @@ void run_batch(const RunOptions& o) {
 
 // ---------------------------------------------------------------- fit
 struct FitCliOptions {
-  std::string batch, table, out, plot, algorithm = "LD_LBFGS";
+  std::string batch, table, out, plot, algorithm = "LD_LBFGS", measured_friction;
   int bootstrap = 2000;
   long long seed = 1;
 };
@@ -274,8 +274,29 @@ void run_fit(const FitCliOptions& o) {
     base_tc = m.base.clay_thickness_m;
     base_phis = m.base.phi_sand_deg;
   }
-  provenance["friction_angles"] =
-      "as given in the inputs (result.json phi_clay_deg / phi_sand_deg, or the table columns)";
+  std::vector<cal::SmearCase> assigned;
+  if (!o.measured_friction.empty()) {
+    const cal::FrictionMap map = load_friction_map(o.measured_friction);
+    std::string why;
+    auto mapped = cal::apply_friction_map(cases, map, &why);
+    if (!mapped) throw InputError(o.measured_friction + ": " + why);
+    assigned = cases;
+    cases = std::move(*mapped);
+    ojson points = ojson::array();
+    for (std::size_t i = 0; i < map.assigned_deg.size(); ++i)
+      points.push_back({{"assigned_deg", map.assigned_deg[i]}, {"measured_deg", map.measured_deg[i]}});
+    provenance["friction_angles"] = {
+        {"used", "biaxially measured angles of the SDEM material settings (SDEM.md section 5), "
+                 "interpolated linearly from the assigned ones"},
+        {"file", fs::absolute(o.measured_friction).lexically_normal().string()},
+        {"source", map.source},
+        {"points", points}};
+    if (base_phic) base_phic = map.measured(*base_phic);
+    if (base_phis) base_phis = map.measured(*base_phis);
+  } else {
+    provenance["friction_angles"] =
+        "as given in the inputs (result.json phi_clay_deg / phi_sand_deg, or the table columns)";
+  }
   provenance["date"] = utc_now_iso8601();
   provenance["smear_version"] = version_string();
 
@@ -293,7 +314,8 @@ void run_fit(const FitCliOptions& o) {
     csp = cal::fit_csp_constant(profiles, options);
     std::cerr << csp->brief_report() << "\n";
   }
-  const ojson doc = calibration_to_json(fit, cases, csp ? &*csp : nullptr, options, provenance);
+  const ojson doc = calibration_to_json(fit, cases, assigned.empty() ? nullptr : &assigned,
+                                         csp ? &*csp : nullptr, options, provenance);
   if (!o.plot.empty()) {
     figures::CalibrationPlotInput pin;
     pin.cases = cases;
@@ -353,6 +375,9 @@ void add_calibrate_command(CLI::App& root) {
       ->check(CLI::Range(0, 10000000));
   f->add_option("--seed", fit->seed, "seed of the bootstrap")->check(CLI::Range(0LL, (1LL << 62)));
   f->add_option("--algorithm", fit->algorithm, "NLopt algorithm (LD_LBFGS, LD_MMA, LN_COBYLA, ...)");
+  f->add_option("--measured-friction", fit->measured_friction,
+                "JSON of biaxially measured friction angles per assigned angle (SDEM.md §5); "
+                "Eq. 5 then uses the measured angles");
   f->callback([fit] { run_fit(*fit); });
 }
 

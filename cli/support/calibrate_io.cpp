@@ -468,8 +468,27 @@ std::vector<calibrate::SmearCase> load_cases_csv(const std::string& path) {
   return cases;
 }
 
+calibrate::FrictionMap load_friction_map(const std::string& path) {
+  const JsonNode root = JsonNode::load_file(path);
+  root.require_object();
+  root.allow_only({"source", "description", "points"});
+  calibrate::FrictionMap m;
+  m.source = root.string_or("source", path);
+  const auto points = root.array("points", 1);
+  for (const auto& p : points) {
+    p.require_object();
+    p.allow_only({"assigned_deg", "measured_deg", "note"});
+    m.assigned_deg.push_back(p.number("assigned_deg", Range::half_open(0, 90)));
+    m.measured_deg.push_back(p.number("measured_deg", Range::half_open(0, 90)));
+    if (m.assigned_deg.size() > 1 && !(m.assigned_deg.back() > m.assigned_deg[m.assigned_deg.size() - 2]))
+      p.at("assigned_deg").fail("assigned angles must increase");
+  }
+  return m;
+}
+
 ojson calibration_to_json(const calibrate::FitSummary& k_fit,
                           const std::vector<calibrate::SmearCase>& cases,
+                          const std::vector<calibrate::SmearCase>* assigned,
                           const calibrate::FitSummary* csp_fit,
                           const calibrate::FitOptions& options, ojson provenance) {
   ojson j;
@@ -492,6 +511,10 @@ ojson calibration_to_json(const calibrate::FitSummary& k_fit,
                     {"smear_thickness_mean_m", r.measured_m},
                     {"predicted_m", r.predicted_m},
                     {"residual_m", r.residual_m}});
+    if (assigned && i < assigned->size()) {
+      list.back()["phi_clay_assigned_deg"] = (*assigned)[i].phi_clay_deg;
+      list.back()["phi_sand_assigned_deg"] = (*assigned)[i].phi_sand_deg;
+    }
   }
   j["cases"] = list;
   if (csp_fit && csp_fit->ok()) {

@@ -12,6 +12,7 @@
 #include "smear/calibrate/batch.hpp"
 #include "smear/calibrate/csp.hpp"
 #include "smear/calibrate/fit.hpp"
+#include "smear/calibrate/friction_map.hpp"
 #include "smear/calibrate/sweep.hpp"
 
 namespace smear::cli {
@@ -93,9 +94,17 @@ LoadedResult load_result_file(const std::string& path, const std::string& id);
 /// starting with '#' are skipped. Errors name the file, the row, the line and the column.
 std::vector<calibrate::SmearCase> load_cases_csv(const std::string& path);
 
+/// MEASURED_FRICTION.json: {"source": "...", "points": [{"assigned_deg": 5,
+/// "measured_deg": 4.3}, ...]} (assigned angles increasing): the biaxially measured friction
+/// angles of the SDEM material settings (SDEM.md §5).
+calibrate::FrictionMap load_friction_map(const std::string& path);
+
 /// calibration.json (CONTRACTS.md §B) from the k fit (and the CSP fit when it succeeded).
+/// `assigned`, when given, holds the cases with their assigned angles (before a friction
+/// map); each case entry then carries both.
 nlohmann::ordered_json calibration_to_json(const calibrate::FitSummary& k_fit,
                                            const std::vector<calibrate::SmearCase>& cases,
+                                           const std::vector<calibrate::SmearCase>* assigned,
                                            const calibrate::FitSummary* csp_fit,
                                            const calibrate::FitOptions& options,
                                            nlohmann::ordered_json provenance);
