@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 namespace smear::calibrate {
@@ -30,6 +31,14 @@ std::string fmt(double v) {
   return buf;
 }
 
+/// The value printed with 12 significant digits and read back, so that 1.5 × 0.1 is written
+/// as 0.15 in case files rather than 0.15000000000000002.
+double tidy(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.12g", v);
+  return std::strtod(buf, nullptr);
+}
+
 struct Params {
   double phi_clay, phi_sand, tc, throw_m;
 };
@@ -54,7 +63,7 @@ SweepPlan plan_sweep(const BaseCase& base, const SweepSpec& spec) {
                                                              : spec.phi_clay_deg;
   std::vector<double> tc = spec.clay_thickness_m;
   if (tc.empty())
-    for (double f : default_clay_thickness_factors()) tc.push_back(f * base.clay_thickness_m);
+    for (double f : default_clay_thickness_factors()) tc.push_back(tidy(f * base.clay_thickness_m));
   const std::vector<double> phis =
       spec.phi_sand_deg.empty() ? std::vector<double>{base.phi_sand_deg} : spec.phi_sand_deg;
   const std::vector<double> thr =
@@ -119,7 +128,7 @@ SweepPlan plan_sweep(const BaseCase& base, const SweepSpec& spec) {
   }
   for (std::size_t i = 0; i < sets.size(); ++i) {
     const Params& p = sets[i];
-    const double upper = column - p.tc;
+    const double upper = tidy(column - p.tc);
     if (!(upper > spec.min_upper_sand_thickness_m)) {
       std::ostringstream os;
       os << "clay_thickness_m: " << p.tc << " leaves an upper sand of " << upper

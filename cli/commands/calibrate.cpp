@@ -89,7 +89,7 @@ void run_plan(const PlanOptions& o) {
   const double box_height = sweep.base_case.at("box").at("height_m").get<double>();
   for (auto& n : m.notes)
     if (n.find("upper sand") != std::string::npos)
-      n += "; box.height_m stays " + std::to_string(box_height) + " m";
+      n += "; box.height_m stays " + (std::ostringstream() << box_height).str() + " m";
 
   for (const auto& [id, text] : documents) write_file_atomic(layout.case_file(id).string(), text);
   const std::string exe = cal::self_executable().string();

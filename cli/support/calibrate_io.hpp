@@ -32,7 +32,7 @@ struct SweepInput {
   std::string name;            ///< batch name ("name", default the file stem)
   std::string preset;          ///< preset name when the base is a preset, else ""
   std::string base_case_file;  ///< the resolved case file
-  nlohmann::json base_case;    ///< its document
+  nlohmann::ordered_json base_case;  ///< its document (key order kept)
   std::size_t clay_layer = 0;  ///< index of the source bed in "layers"
   std::size_t upper_layer = 0; ///< index of the layer above it
   calibrate::BaseCase base;
