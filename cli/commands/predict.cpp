@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "support/json_input.hpp"
 #include "support/model_input.hpp"
+#include "support/predict_extras.hpp"  // issue 6 (helper geologist): --samples, --plot
 #include "support/prediction_output.hpp"
 
 #ifndef SMEAR_INSTALL_DATA_DIR
@@ -22,6 +23,7 @@ namespace {
 struct PredictOptions {
   std::string strat, fault, calibration, out, csv;
   bool uncalibrated = false;
+  PredictExtras extras;  // issue 6: --samples/--seed/--threads/--plot (support/predict_extras.hpp)
 };
 
 void require_writable_dir(const std::string& option, const std::string& path) {
@@ -51,12 +53,17 @@ void run_predict(const PredictOptions& o) {
       std::filesystem::absolute(o.out) == std::filesystem::absolute(o.csv)) {
     throw InputError("--out and --csv name the same file: " + o.out);
   }
-  const auto strat = load_stratigraphy(JsonNode::load_file(o.strat));
-  const auto fault = load_fault(JsonNode::load_file(o.fault));
+  // Issue 6: plain numbers, or with --samples distributions (then the base case at the means).
+  const LoadedModel model = load_predict_model(o.extras, o.strat, o.fault);
+  const auto& strat = model.strat;
+  const auto& fault = model.fault;
   const auto calibration = choose_calibration(o);
   const auto prediction = analytic::predict(strat, fault, calibration);
 
-  const std::string json = prediction_json_text(prediction, fault);
+  nlohmann::ordered_json doc = prediction_to_json(prediction, fault);
+  // Issue 6: with --samples, p10_/p50_/p90_ keys and probability_continuous.
+  const auto distribution = add_probabilistic_keys(o.extras, model, calibration, prediction, doc);
+  const std::string json = doc.dump(2) + "\n";  // as prediction_json_text
   // Both outputs go to temporary files first and are renamed into place together.
   std::optional<AtomicOutput> json_out, csv_out;
   auto write_tmp = [](AtomicOutput& out, const std::string& path, const std::string& text) {
@@ -75,6 +82,7 @@ void run_predict(const PredictOptions& o) {
   }
   if (json_out) json_out->commit();
   if (csv_out) csv_out->commit();
+  write_predict_plot(o.extras, model, prediction, distribution);  // issue 6: --plot
   if (o.out.empty()) std::cout << json << std::flush;
 }
 
@@ -102,6 +110,7 @@ void add_predict_command(CLI::App& root) {
       ->type_name("R.json");
   cmd->add_option("--csv", opts->csv, "Also write the station table as CSV")
       ->type_name("stations.csv");
+  add_predict_extras(*cmd, opts->extras);  // issue 6: --samples, --seed, --threads, --plot
   cmd->footer(
       "Example:\n"
       "  smear predict --strat data/examples/stratigraphy.json \\\n"

@@ -26,9 +26,14 @@ void set_color(cairo_t* cr, Color c) { cairo_set_source_rgba(cr, c.r, c.g, c.b, 
 std::string tick_label(double v, double step) {
   if (std::abs(v) < step * 1e-9) v = 0.0;
   std::ostringstream os;
-  int decimals = step >= 1 ? 0 : static_cast<int>(std::ceil(-std::log10(step) - 1e-9));
+  // Enough decimals to show the step exactly (a step of 0.25 needs 2, not 1).
+  int decimals = 0;
+  while (decimals < 6 && std::abs(step * std::pow(10.0, decimals) -
+                                  std::round(step * std::pow(10.0, decimals))) > 1e-6) {
+    ++decimals;
+  }
   os.setf(std::ios::fixed);
-  os.precision(std::clamp(decimals, 0, 6));
+  os.precision(decimals);
   os << v;
   return os.str();
 }

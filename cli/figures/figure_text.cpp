@@ -1,0 +1,79 @@
+#include "figures/figure_text.hpp"
+
+#include <cairo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace smear::cli::figures {
+
+std::string format_tick(double v, double step) {
+  if (std::abs(v) < step * 1e-9) v = 0.0;
+  std::ostringstream os;
+  // Enough decimals to show the step exactly (a step of 0.25 needs 2, not 1).
+  int decimals = 0;
+  while (decimals < 6 && std::abs(step * std::pow(10.0, decimals) -
+                                  std::round(step * std::pow(10.0, decimals))) > 1e-6) {
+    ++decimals;
+  }
+  os.setf(std::ios::fixed);
+  os.precision(decimals);
+  os << v;
+  return os.str();
+}
+
+std::string format_value(double v) {
+  if (!std::isfinite(v)) return "n/a";
+  char buf[32];
+  const double a = std::abs(v);
+  if (a == 0) return "0";
+  if (a >= 1000) std::snprintf(buf, sizeof buf, "%.0f", v);
+  else if (a >= 100) std::snprintf(buf, sizeof buf, "%.1f", v);
+  else if (a >= 1e-3) std::snprintf(buf, sizeof buf, "%.3g", v);
+  else std::snprintf(buf, sizeof buf, "%.2e", v);
+  return buf;
+}
+
+double text_width(Canvas& canvas, const std::string& s, double size) {
+  cairo_t* cr = canvas.cr();
+  cairo_save(cr);
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, size);
+  cairo_text_extents_t ext;
+  cairo_text_extents(cr, s.c_str(), &ext);
+  cairo_restore(cr);
+  return ext.x_advance;
+}
+
+std::string fit_text(Canvas& canvas, const std::string& s, double size, double max_width_pt) {
+  if (text_width(canvas, s, size) <= max_width_pt) return s;
+  std::string t = s;
+  while (!t.empty()) {
+    // Drop one UTF-8 code point from the end: its continuation bytes, then its lead byte.
+    while (!t.empty() && (static_cast<unsigned char>(t.back()) & 0xC0) == 0x80) t.pop_back();
+    if (!t.empty()) t.pop_back();
+    if (text_width(canvas, t + "\u2026", size) <= max_width_pt) return t + "\u2026";
+  }
+  return "";
+}
+
+void legend_row(Canvas& canvas, double x, double y,
+                const std::vector<std::pair<std::string, Color>>& entries, double size) {
+  cairo_t* cr = canvas.cr();
+  for (const auto& [label, c] : entries) {
+    cairo_save(cr);
+    cairo_set_source_rgba(cr, c.r, c.g, c.b, c.a);
+    cairo_rectangle(cr, x, y - size * 0.85, 14, size);
+    cairo_fill_preserve(cr);
+    cairo_set_source_rgba(cr, 0, 0, 0, 0.5);
+    cairo_set_line_width(cr, 0.5);
+    cairo_stroke(cr);
+    cairo_restore(cr);
+    canvas.text(x + 18, y, label, size);
+    x += 18 + text_width(canvas, label, size) + 14;
+  }
+}
+
+}  // namespace smear::cli::figures

@@ -1,0 +1,25 @@
+// Small text and legend helpers shared by the fault-seal figures (profile_plot,
+// triangle_plot).
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "figures/canvas.hpp"
+
+namespace smear::cli::figures {
+
+/// A tick label for value v on an axis with tick spacing `step` (as Panel::draw_axes does).
+std::string format_tick(double v, double step);
+/// A number for a label: 3–4 significant digits, no exponent for ordinary magnitudes.
+std::string format_value(double v);
+/// `s` shortened with "…" until it is at most `max_width_pt` wide at font size `size`.
+std::string fit_text(Canvas& canvas, const std::string& s, double size, double max_width_pt);
+/// Width of `s` at font size `size` [pt].
+double text_width(Canvas& canvas, const std::string& s, double size);
+/// A horizontal row of colour boxes with labels starting at (x, y) (y = text baseline).
+void legend_row(Canvas& canvas, double x, double y,
+                const std::vector<std::pair<std::string, Color>>& entries, double size = 9);
+
+}  // namespace smear::cli::figures
