@@ -81,7 +81,8 @@ LoadedSdemCase load_sdem_case(const JsonNode& root) {
 
   if (auto s = root.find("settling")) {
     s->require_object();
-    s->allow_only({"friction_angle_deg", "cohesion_pa", "max_time_s", "kinetic_ratio"});
+    s->allow_only({"friction_angle_deg", "cohesion_pa", "min_time_s", "max_time_s", "kinetic_ratio"});
+    c.settling_min_time_s = s->number_or("min_time_s", 0.0, Range::closed(0, 1000));
     c.settling_friction_deg = s->number_or("friction_angle_deg", 5.0, Range::closed(0, 89));
     c.settling_cohesion_pa = s->number_or("cohesion_pa", 0.0, Range::closed(0, 1e9));
     c.settling_max_time_s = s->number_or("max_time_s", c.settling_max_time_s, Range::open_closed(0, 1000));

@@ -1,6 +1,8 @@
 // The paper's sandbox fault experiment on the SDEM engine (sandbox.hpp; SDEM.md §2).
 #include "smear/sdem/sandbox.hpp"
 
+#include "smear/sdem/deposition.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -386,7 +388,7 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
     po.distribution = c.size_distribution;
     po.material = kSettlingMaterial;
     po.seed = c.seed;
-    ParticleState packing = generate_packing(po);
+    ParticleState packing = deposit_packing(po);
     double top = 0;
     for (std::size_t i = 0; i < packing.size(); ++i)
       top = std::max(top, packing.y[i] + packing.radius[i]);
@@ -459,17 +461,30 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
     bool settled = false;
     const auto t0 = Clock::now();
     const double sim0 = d.settle_time_s;
+    // The packing starts at rest, so "static" only counts once gravity has loaded the
+    // column: after settling_min_time_s (0 = 12 H / c, c = √(kn / (ρ·density_scaling)) the
+    // compressional wave speed, i.e. three round trips of a wave through the column).
+    const double wave_speed =
+        std::sqrt(c.normal_stiffness_pa / (c.density_kg_m3 * c.engine.density_scaling));
+    const double min_time = std::min(c.settling_max_time_s, c.settling_min_time_s > 0
+                                                                ? c.settling_min_time_s
+                                                                : 12.0 * c.box_height_m / wave_speed);
     while (d.settle_time_s < c.settling_max_time_s - 1e-12) {
       so.max_time_s = std::min(chunk, c.settling_max_time_s - d.settle_time_s);
       const std::uint64_t before = sim->step_count();
-      SettleSummary s = settle(*sim, so);
-      d.settle_time_s += s.time_s;
+      if (d.settle_time_s < min_time) {
+        // step through the minimum time in whole chunks of simulated time
+        const auto n = std::uint64_t(std::ceil(std::min(chunk, min_time - d.settle_time_s) / sim->dt()));
+        sim->step(std::max<std::uint64_t>(1, n));
+        d.settle_time_s += double(sim->step_count() - before) * sim->dt();
+      } else {
+        SettleSummary s = settle(*sim, so);
+        d.settle_time_s += s.time_s;
+        if (s.settled) settled = true;
+      }
       d.settling_steps += sim->step_count() - before;
       ++d.control_count;
-      if (s.settled) {
-        settled = true;
-        break;
-      }
+      if (settled) break;
       const double rate = (d.settle_time_s - sim0) /
                           std::max(1e-9, std::chrono::duration<double>(Clock::now() - t0).count());
       report("settling", 0, (c.settling_max_time_s - d.settle_time_s) / std::max(rate, 1e-12), false);
@@ -572,7 +587,12 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
         ++d.next_snapshot;
       }
       if (d.fault_steps >= total_fault_steps) break;
-      const std::uint64_t n = std::min(steps_per_control, total_fault_steps - d.fault_steps);
+      std::uint64_t n = std::min(steps_per_control, total_fault_steps - d.fault_steps);
+      if (d.next_snapshot < c.snapshot_throws_m.size()) {  // land exactly on the next snapshot
+        const auto snap_step = std::uint64_t(std::ceil(
+            c.snapshot_throws_m[d.next_snapshot] / std::sin(dip) / c.fault_speed_m_s / dt - 1e-9));
+        if (snap_step > d.fault_steps) n = std::min(n, snap_step - d.fault_steps);
+      }
       sim->step(n);
       d.fault_steps += n;
       ++d.control_count;
@@ -587,11 +607,15 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
         const double col = 2 * c.radius_max_m;
         const double x_right = c.box_width_m + slip * std::cos(dip);
         const int ncol = int(std::floor(x_right / col));
-        std::vector<double> colmax(ncol + 2, -1e9);
+        std::vector<double> colmax(ncol + 2, -1e9), colvx(ncol + 2, 0.0), colvy(ncol + 2, 0.0);
         for (std::size_t i = 0; i < st.size(); ++i) {
           int k = int(std::floor(st.x[i] / col)) + 1;
           if (k < 1 || k > ncol) continue;
-          colmax[k] = std::max(colmax[k], st.y[i] + st.radius[i]);
+          if (st.y[i] + st.radius[i] > colmax[k]) {
+            colmax[k] = st.y[i] + st.radius[i];
+            colvx[k] = st.vx[i];
+            colvy[k] = st.vy[i];
+          }
         }
         colmax[0] = colmax[1];
         colmax[ncol + 1] = colmax[ncol];
@@ -610,7 +634,8 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
           while (added < deficit_area) {
             const double r = draw_radius(c, rng);
             y += r;
-            sim->add_particle(xc, y, r, kFirstLayerMaterial, tag);
+            // new grains move with the surface they land on (no free fall at g/density_scaling)
+            sim->add_particle(xc, y, r, kFirstLayerMaterial, tag, colvx[k], colvy[k]);
             y += r + 0.05 * c.radius_min_m;
             added += kPi * r * r;
           }

@@ -63,6 +63,7 @@ struct SandboxCase {
   double settling_friction_deg = 5.0;
   double settling_cohesion_pa = 0.0;
   double settling_max_time_s = 4.0;
+  double settling_min_time_s = 0.0;     ///< 0 = 12·H/c (c = √(kn/ρ_inertial)); see sandbox.cpp
   double settling_kinetic_ratio = 1e-6;
   // layers, top to bottom
   std::vector<SandboxLayer> layers;
