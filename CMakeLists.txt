@@ -48,6 +48,9 @@ endif()
 if(SMEAR_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+if(SMEAR_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 
 # Installable package: find_package(smear) gives smear::analytic, smear::sdem, smear::calibrate.
 install(EXPORT smearTargets NAMESPACE smear:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/smear)

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Whole-process time of `smear predict` on the 20-layer, 200-station benchmark case
+# (bench/data/bench20_*.json): median over N runs (default 50), JSON written to a file.
+#   bash bench/predict_process.sh [SMEAR_EXE] [N]
+# Uses hyperfine when installed (its median), else a loop with `date +%s%N`.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+exe="${1:-build/cli/smear}"
+runs="${2:-50}"
+[ -x "$exe" ] || { echo "predict_process: $exe not found (build first)" >&2; exit 2; }
+strat=bench/data/bench20_stratigraphy.json
+fault=bench/data/bench20_fault.json
+out="$(mktemp -d)"
+trap 'rm -rf "$out"' EXIT
+cmd="$exe predict --strat $strat --fault $fault --uncalibrated --out $out/r.json --csv $out/s.csv"
+$cmd  # fail early on bad input
+echo "command: $cmd"
+echo "load average: $(cut -d' ' -f1-3 /proc/loadavg)"
+if command -v hyperfine >/dev/null 2>&1; then
+  hyperfine -N --warmup 5 --runs "$runs" --export-json "$out/h.json" "$cmd" >/dev/null
+  python3 - "$out/h.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))["results"][0]
+t = sorted(r["times"])
+print(f"hyperfine: {len(t)} runs, median {1e3*r['median']:.2f} ms, mean {1e3*r['mean']:.2f} ms, "
+      f"min {1e3*t[0]:.2f} ms, max {1e3*t[-1]:.2f} ms")
+PY
+else
+  times=()
+  for _ in $(seq 5); do $cmd; done
+  for _ in $(seq "$runs"); do
+    t0=$(date +%s%N); $cmd; t1=$(date +%s%N)
+    times+=($(( (t1 - t0) / 1000 )))
+  done
+  printf '%s\n' "${times[@]}" | sort -n | awk '{a[NR]=$1} END {m = (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2;
+    printf "date loop: %d runs, median %.2f ms, min %.2f ms, max %.2f ms\n", NR, m/1000, a[1]/1000, a[NR]/1000}'
+fi
