@@ -1,0 +1,113 @@
+// CASE.json loader (CONTRACTS.md §C): the presets load, defaults are filled in, and bad
+// input names the file, the JSON path and the allowed range.
+#include "support/sdem_case.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+using smear::cli::InputError;
+using smear::cli::JsonNode;
+using smear::cli::load_sdem_case;
+using smear::cli::load_sdem_case_file;
+
+namespace {
+
+const std::string kCases = std::string(SMEAR_SOURCE_DIR) + "/data/cases/";
+
+const char* kMinimal = R"({
+  "box": {"width_m": 0.6, "height_m": 0.3},
+  "particles": {"radius_min_m": 0.002, "radius_max_m": 0.02, "target_count": 1000,
+                "density_kg_m3": 3000},
+  "layers": [
+    {"lithology": "sand", "thickness_m": 0.1, "friction_angle_deg": 35, "cohesion_pa": 100},
+    {"lithology": "clay", "thickness_m": 0.1, "friction_angle_deg": 5, "cohesion_pa": 100},
+    {"lithology": "sand", "thickness_m": 0.1, "friction_angle_deg": 30}],
+  "fault": {"x_m": 0.3, "dip_deg": 65, "speed_m_s": 0.01, "throw_m": 0.2}
+})";
+
+std::string error_of(const std::string& text) {
+  try {
+    load_sdem_case(JsonNode::parse(text, "c.json"));
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string replaced(std::string s, const std::string& from, const std::string& to) {
+  auto p = s.find(from);
+  EXPECT_NE(p, std::string::npos) << from;
+  return s.replace(p, from.size(), to);
+}
+
+TEST(SdemCase, EveryPresetLoads) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(kCases)) {
+    if (e.path().extension() != ".json") continue;
+    auto c = load_sdem_case_file(e.path().string());
+    EXPECT_EQ(c.config.name, e.path().stem().string());
+    EXPECT_EQ(c.config.source_layer(), 1) << e.path();
+    ++n;
+  }
+  EXPECT_GE(n, 4);
+}
+
+TEST(SdemCase, PaperPresetHasThePapersNumbers) {
+  auto c = load_sdem_case_file(kCases + "paper.json").config;
+  EXPECT_EQ(c.target_count, 120000u);
+  EXPECT_DOUBLE_EQ(c.radius_min_m, 0.0002);
+  EXPECT_DOUBLE_EQ(c.radius_max_m, 0.002);
+  EXPECT_DOUBLE_EQ(c.density_kg_m3, 3000);
+  EXPECT_DOUBLE_EQ(c.settling_friction_deg, 5);
+  EXPECT_DOUBLE_EQ(c.settling_cohesion_pa, 0);
+  EXPECT_DOUBLE_EQ(c.layers[1].friction_angle_deg, 5);
+  EXPECT_EQ(c.layers[1].lithology, smear::sdem::Lithology::clay);
+  EXPECT_DOUBLE_EQ(c.fault_dip_deg, 65);
+  EXPECT_DOUBLE_EQ(c.fault_speed_m_s, 0.01);
+  EXPECT_DOUBLE_EQ(c.target_throw_m, 0.42);
+  EXPECT_EQ(c.snapshot_throws_m, (std::vector<double>{0, 0.05, 0.20, 0.42}));
+  // n(r) ∝ r⁻²: <π r²> = π a b, so 120,000 discs fill 0.6 × 0.3 m at ~82% solid fraction
+  EXPECT_NEAR(120000 * c.mean_disc_area_m2() / (0.6 * 0.3), 0.84, 0.01);
+  auto sand = load_sdem_case_file(kCases + "paper-sand.json").config;
+  EXPECT_EQ(sand.layers[1].lithology, smear::sdem::Lithology::sand);
+  EXPECT_TRUE(sand.layers[1].marker);
+  EXPECT_DOUBLE_EQ(sand.layers[1].friction_angle_deg, 35);
+}
+
+TEST(SdemCase, DefaultsAndRescaleNote) {
+  auto l = load_sdem_case(JsonNode::parse(kMinimal, "min.json"));
+  EXPECT_EQ(l.config.name, "min");
+  EXPECT_DOUBLE_EQ(l.config.base_friction_deg, 30);  // bottom layer's φ
+  EXPECT_EQ(l.config.snapshot_throws_m, (std::vector<double>{0, 0.2}));
+  EXPECT_TRUE(l.config.sedimentation);
+  EXPECT_TRUE(l.notes.empty());
+  auto r = load_sdem_case(JsonNode::parse(replaced(kMinimal, "\"thickness_m\": 0.1, \"friction_angle_deg\": 30",
+                                                   "\"thickness_m\": 0.2, \"friction_angle_deg\": 30"),
+                                          "min.json"));
+  ASSERT_EQ(r.notes.size(), 1u);
+  EXPECT_NE(r.notes[0].find("rescaled"), std::string::npos);
+}
+
+TEST(SdemCase, BadInputNamesPathAndRange) {
+  EXPECT_EQ(error_of(replaced(kMinimal, "\"friction_angle_deg\": 5", "\"friction_angle_deg\": 95")),
+            "c.json: layers[1].friction_angle_deg: 95 is outside [0, 89]");
+  EXPECT_EQ(error_of(replaced(kMinimal, "\"dip_deg\": 65", "\"dip_deg\": 65, \"dipp\": 1")).rfind(
+                "c.json: fault.dipp: unknown key", 0),
+            0u);
+  EXPECT_EQ(error_of(replaced(kMinimal, "\"x_m\": 0.3", "\"x_m\": 0.7")),
+            "c.json: fault.x_m: 0.7 is outside (0, 0.6)");
+  EXPECT_EQ(error_of(replaced(kMinimal, "\"lithology\": \"clay\"", "\"lithology\": \"shale\"")),
+            "c.json: layers[1].lithology: \"shale\" is not one of: sand, clay");
+  EXPECT_EQ(error_of(replaced(kMinimal, "\"target_count\": 1000", "\"target_count\": 1000.5")),
+            "c.json: particles.target_count: 1000.5 is not an integer");
+  EXPECT_EQ(error_of(replaced(kMinimal, "\"throw_m\": 0.2}", "\"throw_m\": 0.2}, \"snapshot_throws_m\": [0.1, 0.05]")),
+            "c.json: snapshot_throws_m[1]: snapshot throws must be increasing");
+  EXPECT_EQ(error_of(replaced(kMinimal, "\"radius_max_m\": 0.02", "\"radius_max_m\": 0.001")),
+            "c.json: particles.radius_max_m: 0.001 is outside [0.002, 1]");
+  EXPECT_EQ(error_of(replaced(kMinimal, "\"speed_m_s\": 0.01", "\"speed_m_s\": \"fast\"")),
+            "c.json: fault.speed_m_s: expected a number, got a string");
+  EXPECT_NE(error_of("[1, 2]").find("expected an object"), std::string::npos);
+}
+
+}  // namespace
