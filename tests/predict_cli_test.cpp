@@ -227,6 +227,8 @@ TEST_F(PredictCli, EveryClassOfBadInputExits2WithFilePathAndRange) {
        {"@: layers[0]: expected an object, got a number"}},
       {"not JSON", R"({"layers": [)", nullptr, nullptr, {"@: not valid JSON"}},
       {"not JSON fault", nullptr, "throw = 5", nullptr, {"@: not valid JSON"}},
+      {"number overflow (fuzzer finding)", nullptr, R"({"throw_m":1e400})", nullptr,
+       {"@: not valid JSON: number overflow parsing '1e400'"}},
       {"calibration schema", nullptr, nullptr, R"({"schema":"other/2","k":1})",
        {"@: schema: \"other/2\" is not \"smear-calibration/1\""}},
       {"calibration k", nullptr, nullptr, R"({"schema":"smear-calibration/1","k":0})",

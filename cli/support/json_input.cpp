@@ -72,6 +72,12 @@ JsonNode JsonNode::parse(std::string_view text, const std::string& file) {
     auto pos = what.find("parse error");
     throw InputError(file + ": not valid JSON: " +
                      (pos == std::string::npos ? what : what.substr(pos)));
+  } catch (const nlohmann::json::exception& e) {
+    // e.g. out_of_range.406 "number overflow parsing '1e400'" (found by the fuzzer).
+    const std::string_view what = e.what();
+    const auto pos = what.find("] ");
+    throw InputError(file + ": not valid JSON: " +
+                     std::string(pos == std::string_view::npos ? what : what.substr(pos + 2)));
   }
   const nlohmann::json* node = root.get();
   return JsonNode(root, node, std::make_shared<const std::string>(file), "");
