@@ -1,0 +1,105 @@
+// `smear triangle`: the triangle (juxtaposition) diagram of a 1-D stratigraphy for throws
+// 0..M (Knipe 1997), with SGR and smear-thickness contours (cli/figures/triangle_plot.hpp).
+// Parses, validates, calls the library, writes; nothing else.
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "commands.hpp"
+#include "figures/canvas.hpp"
+#include "figures/triangle_plot.hpp"
+#include "support/json_input.hpp"
+#include "support/model_input.hpp"
+#include "support/uncertain_input.hpp"
+
+#ifndef SMEAR_INSTALL_DATA_DIR
+#define SMEAR_INSTALL_DATA_DIR ""
+#endif
+#ifndef SMEAR_SOURCE_DATA_DIR
+#define SMEAR_SOURCE_DATA_DIR ""
+#endif
+
+namespace smear::cli {
+namespace {
+
+struct TriangleOptions {
+  std::string strat, fault, out, calibration;
+  double max_throw_m = 0;
+  std::size_t throws = 241;
+  bool uncalibrated = false;
+};
+
+void run_triangle(const TriangleOptions& o) {
+  namespace fs = std::filesystem;
+  if (!figures::Canvas::supported(o.out)) {
+    throw InputError("--out " + o.out + ": unsupported figure format (use .png, .svg or .pdf)");
+  }
+  fs::path parent = fs::path(o.out).parent_path();
+  if (parent.empty()) parent = ".";
+  std::error_code ec;
+  if (!fs::is_directory(parent, ec)) {
+    throw InputError("--out " + o.out + ": directory " + parent.string() + " does not exist");
+  }
+  if (!(o.max_throw_m > 0) || !std::isfinite(o.max_throw_m) || o.max_throw_m > 1e5) {
+    std::ostringstream v;
+    v << o.max_throw_m;
+    throw InputError("--max-throw " + v.str() + " is outside (0, 100000] m");
+  }
+  const auto strat = load_stratigraphy(JsonNode::load_file(o.strat), deterministic_number_reader());
+  analytic::Fault fault;
+  if (!o.fault.empty()) fault = load_fault(JsonNode::load_file(o.fault), deterministic_number_reader());
+  analytic::Calibration calibration;
+  if (!o.uncalibrated) {
+    if (!o.calibration.empty()) {
+      calibration = load_calibration_file(o.calibration);
+    } else if (auto path = find_default_calibration(SMEAR_INSTALL_DATA_DIR, SMEAR_SOURCE_DATA_DIR)) {
+      calibration = load_calibration_file(*path);
+    }
+  }
+  figures::TrianglePlotInput in;
+  in.strat = &strat;
+  in.fault = &fault;
+  in.mark_fault_throw = !o.fault.empty();
+  in.calibration = &calibration;
+  in.max_throw_m = o.max_throw_m;
+  in.throws = o.throws;
+  in.depths = 481;
+  in.title = fs::path(o.strat).filename().string();
+  figures::draw_triangle_plot(o.out, in);
+}
+
+void add_triangle_command(CLI::App& root) {
+  auto opts = std::make_shared<TriangleOptions>();
+  auto* cmd = root.add_subcommand(
+      "triangle",
+      "Triangle (juxtaposition) diagram of a stratigraphy for throws 0..M (Knipe 1997) with "
+      "SGR and smear-thickness contours");
+  cmd->add_option("--strat", opts->strat, "Stratigraphy JSON (docs/predict.md)")
+      ->required()
+      ->type_name("S.json");
+  cmd->add_option("--max-throw", opts->max_throw_m, "Largest throw of the diagram [m]")
+      ->required()
+      ->type_name("M");
+  cmd->add_option("--out", opts->out, "Figure file: .png, .svg or .pdf")->required()->type_name("tri.png");
+  cmd->add_option("--fault", opts->fault,
+                  "Fault JSON: depth of the column top, dip, SSFc, and its throw as a marker")
+      ->type_name("F.json");
+  cmd->add_option("--throws", opts->throws, "Throw samples of the contour grid (default 241)")
+      ->check(CLI::Range(std::size_t{2}, std::size_t{2000}))
+      ->type_name("N");
+  auto* cal = cmd->add_option("--calibration", opts->calibration,
+                              "Calibration JSON giving k of Eq. 5 (default as smear predict)")
+                  ->type_name("C.json");
+  cmd->add_flag("--uncalibrated", opts->uncalibrated, "Use k = 1")->excludes(cal);
+  cmd->footer(
+      "Example:\n"
+      "  smear triangle --strat data/examples/multibed_stratigraphy.json --max-throw 120 \\\n"
+      "                 --fault data/examples/multibed_fault.json --out tri.png\n"
+      "Exit codes: 0 done, 2 bad input, 1 internal failure. Figures: docs/figures.md.");
+  cmd->callback([opts] { run_triangle(*opts); });
+}
+
+CommandRegistration registration{"triangle", 20, &add_triangle_command};
+
+}  // namespace
+}  // namespace smear::cli

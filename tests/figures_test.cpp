@@ -1,0 +1,267 @@
+// Figures of issue 6: `smear predict --plot` and `smear triangle` write real PNG/SVG/PDF files
+// of the expected pixel size, refuse bad requests with exit 2 and leave nothing behind; the
+// triangle diagram's analytic pieces (juxtaposition polygons, SGR and smear thickness at a
+// point) agree with predict().
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "figures/contour.hpp"
+#include "figures/profile_plot.hpp"
+#include "figures/triangle_plot.hpp"
+#include "smear/analytic/prediction.hpp"
+#include "smear/analytic/triangle.hpp"
+
+namespace fs = std::filesystem;
+using namespace smear::analytic;
+
+namespace {
+
+struct CliResult {
+  int code = -1;
+  std::string err;
+};
+
+class FiguresCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("smear_figures_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  static std::string example(const std::string& name) {
+    return std::string(SMEAR_SOURCE_DIR) + "/data/examples/" + name;
+  }
+  CliResult run(const std::string& args) const {
+    const auto err = dir_ / "stderr.txt";
+    const std::string cmd = std::string("'") + SMEAR_EXE + "' " + args + " >/dev/null 2>'" +
+                            err.string() + "'";
+    const int status = std::system(cmd.c_str());
+    CliResult r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::ifstream in(err);
+    std::stringstream s;
+    s << in.rdbuf();
+    r.err = s.str();
+    return r;
+  }
+  static std::string head(const std::string& file, std::size_t n) {
+    std::ifstream in(file, std::ios::binary);
+    std::string s(n, '\0');
+    in.read(s.data(), static_cast<std::streamsize>(n));
+    s.resize(static_cast<std::size_t>(in.gcount()));
+    return s;
+  }
+  /// Width and height from a PNG's IHDR chunk (bytes 16–23, big endian).
+  static std::pair<std::uint32_t, std::uint32_t> png_size(const std::string& file) {
+    const std::string h = head(file, 24);
+    EXPECT_EQ(h.size(), 24u);
+    EXPECT_EQ(h.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+    EXPECT_EQ(h.substr(12, 4), "IHDR");
+    auto be32 = [&](std::size_t o) {
+      return (std::uint32_t(std::uint8_t(h[o])) << 24) | (std::uint32_t(std::uint8_t(h[o + 1])) << 16) |
+             (std::uint32_t(std::uint8_t(h[o + 2])) << 8) | std::uint32_t(std::uint8_t(h[o + 3]));
+    };
+    return {be32(16), be32(20)};
+  }
+  bool no_temporaries() const {
+    for (const auto& e : fs::directory_iterator(dir_)) {
+      if (e.path().filename().string().find(".tmp-") != std::string::npos) return false;
+    }
+    return true;
+  }
+  fs::path dir_;
+};
+
+TEST_F(FiguresCli, PredictPlotPngHasTheExpectedSize) {
+  const auto png = path("profile.png");
+  const auto r = run("predict --strat " + example("stratigraphy.json") + " --fault " +
+                     example("fault.json") + " --uncalibrated --out " + path("r.json") +
+                     " --plot " + png);
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_TRUE(fs::exists(png));
+  EXPECT_GT(fs::file_size(png), 10000u);
+  const auto [w, h] = png_size(png);
+  // 2 device pixels per point; one bed row in the table: 578 + 14 + 14 = 606 pt.
+  EXPECT_EQ(w, static_cast<std::uint32_t>(2 * smear::cli::figures::kProfileWidthPt));
+  EXPECT_EQ(h, 2u * 606u);
+  EXPECT_TRUE(fs::exists(path("r.json")));
+  EXPECT_TRUE(no_temporaries());
+}
+
+TEST_F(FiguresCli, PredictPlotWithSamplesAndVectorFormats) {
+  const auto svg = path("profile.svg"), pdf = path("profile.pdf");
+  const std::string base = "predict --strat " + example("multibed_stratigraphy.json") +
+                           " --fault " + example("multibed_fault.json") + " --uncalibrated ";
+  ASSERT_EQ(run(base + "--samples 200 --out " + path("a.json") + " --plot " + svg).code, 0);
+  ASSERT_EQ(run(base + "--out " + path("b.json") + " --plot " + pdf).code, 0);
+  EXPECT_NE(head(svg, 200).find("<svg"), std::string::npos);
+  EXPECT_EQ(head(pdf, 5), "%PDF-");
+  EXPECT_GT(fs::file_size(svg), 10000u);
+  EXPECT_GT(fs::file_size(pdf), 5000u);
+}
+
+TEST_F(FiguresCli, PredictPlotBadExtensionIsExit2AndWritesNothing) {
+  const auto r = run("predict --strat " + example("stratigraphy.json") + " --fault " +
+                     example("fault.json") + " --out " + path("r.json") + " --plot " +
+                     path("profile.gif"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("profile.gif"), std::string::npos);
+  EXPECT_FALSE(fs::exists(path("r.json")));
+  EXPECT_FALSE(fs::exists(path("profile.gif")));
+  const auto r2 = run("predict --strat " + example("stratigraphy.json") + " --fault " +
+                      example("fault.json") + " --plot " + path("missing/dir/p.png"));
+  EXPECT_EQ(r2.code, 2);
+  EXPECT_NE(r2.err.find("does not exist"), std::string::npos);
+}
+
+TEST_F(FiguresCli, TrianglePngSvgPdf) {
+  const auto png = path("tri.png");
+  auto r = run("triangle --strat " + example("multibed_stratigraphy.json") +
+               " --max-throw 120 --fault " + example("multibed_fault.json") + " --out " + png);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto [w, h] = png_size(png);
+  EXPECT_EQ(w, static_cast<std::uint32_t>(2 * smear::cli::figures::kTriangleWidthPt));
+  EXPECT_EQ(h, static_cast<std::uint32_t>(2 * smear::cli::figures::kTriangleHeightPt));
+  EXPECT_GT(fs::file_size(png), 20000u);
+  r = run("triangle --strat " + example("stratigraphy.json") + " --max-throw 60 --throws 31 --out " +
+          path("tri.svg"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(head(path("tri.svg"), 200).find("<svg"), std::string::npos);
+  r = run("triangle --strat " + example("growth_stratigraphy.json") + " --max-throw 40 --out " +
+          path("tri.pdf"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(head(path("tri.pdf"), 5), "%PDF-");
+  EXPECT_TRUE(no_temporaries());
+}
+
+TEST_F(FiguresCli, TriangleBadInputIsExit2) {
+  auto r = run("triangle --strat " + example("stratigraphy.json") + " --max-throw 0 --out " +
+               path("t.png"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--max-throw"), std::string::npos);
+  r = run("triangle --strat " + example("stratigraphy.json") + " --max-throw 50 --out " +
+          path("t.bmp"));
+  EXPECT_EQ(r.code, 2);
+  r = run("triangle --strat " + example("stratigraphy.json") + " --out " + path("t.png"));
+  EXPECT_EQ(r.code, 2);  // --max-throw is required
+  std::ofstream(path("bad.json")) << R"({"layers": [{"thickness_m": -3, "lithology": "sand"}]})";
+  r = run("triangle --strat " + path("bad.json") + " --max-throw 50 --out " + path("t.png"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("layers[0].thickness_m"), std::string::npos);
+  EXPECT_FALSE(fs::exists(path("t.png")));
+}
+
+// ---- the diagram's analytic pieces ---------------------------------------------------------
+
+Stratigraphy example_strat() {
+  Stratigraphy s;
+  s.footwall = {{"upper sand", 20, Lithology::sand, 35, 0, 0.1},
+                {"clay A", 10, Lithology::clay, 12, 0, 0.8},
+                {"lower sand", 30, Lithology::sand, 35, 0, 0.15}};
+  s.hanging_wall = s.footwall;
+  return s;
+}
+
+TEST(Triangle, PolygonsTileTheDiagram) {
+  for (bool growth : {false, true}) {
+    Stratigraphy s = example_strat();
+    if (growth) s.hanging_wall[0].thickness_m = 28;
+    const auto polys = juxtaposition_polygons(s, 1200, 80);
+    double area = 0;
+    for (const auto& p : polys) area += p.area_m2();
+    EXPECT_NEAR(area, 80.0 * 60.0, 1e-9 * 4800) << growth;
+  }
+}
+
+TEST(Triangle, JuxtapositionClassesByHand) {
+  const auto polys = juxtaposition_polygons(example_strat(), 1200, 80);
+  // Point-in-convex-polygon by the sign of the cross products.
+  auto find = [&](double t, double z) -> const JuxtapositionPolygon* {
+    for (const auto& p : polys) {
+      bool pos = true, neg = true;
+      for (std::size_t k = 0; k < p.throw_m.size(); ++k) {
+        const std::size_t l = (k + 1) % p.throw_m.size();
+        const double c = (p.throw_m[l] - p.throw_m[k]) * (z - p.depth_m[k]) -
+                         (p.depth_m[l] - p.depth_m[k]) * (t - p.throw_m[k]);
+        pos = pos && c >= 0;
+        neg = neg && c <= 0;
+      }
+      if (pos || neg) return &p;
+    }
+    return nullptr;
+  };
+  // Throw 5: footwall clay 1220–1230, hanging-wall clay 1225–1235 -> clay-clay at 1227.
+  ASSERT_NE(find(5, 1227), nullptr);
+  EXPECT_EQ(find(5, 1227)->juxtaposition, Juxtaposition::clay_clay);
+  // Throw 5 at 1222: footwall clay against the hanging-wall upper sand (1205–1225).
+  EXPECT_EQ(find(5, 1222)->juxtaposition, Juxtaposition::sand_clay);
+  // Throw 50 at 1250: footwall lower sand against the hanging-wall upper sand (1250–1270).
+  EXPECT_EQ(find(50, 1255)->juxtaposition, Juxtaposition::sand_sand);
+  EXPECT_EQ(find(50, 1255)->hanging_wall_layer, 0u);
+  EXPECT_EQ(find(50, 1255)->footwall_layer, 2u);
+}
+
+TEST(Triangle, PointValuesEqualPredictAtItsStations) {
+  const Stratigraphy s = example_strat();
+  Fault f;
+  f.depth_top_m = 1200;
+  f.dip_deg = 70;
+  f.stations = 40;
+  for (double t : {0.0, 12.0, 50.0}) {
+    f.throw_m = t;
+    const Prediction p = predict(s, f, {});
+    for (const auto& st : p.stations) {
+      EXPECT_EQ(sgr_at_pct(s, 1200, t, st.depth_m), st.sgr_pct);
+      EXPECT_EQ(smear_thickness_at_m(s, f, {}, t, st.depth_m), st.smear_thickness_m);
+    }
+  }
+}
+
+TEST(Triangle, GridMarksBreachedSmearsBeyondSsfCritical) {
+  const Stratigraphy s = example_strat();
+  Fault f;
+  f.depth_top_m = 1200;
+  f.dip_deg = 70;
+  f.ssf_critical = 4;  // Tc = 10 m: breached beyond a throw of 40 m
+  const TriangleGrid g = triangle_grid(s, f, {}, 80, 81, 61);  // 1 m throw steps, 1 m depth steps
+  const std::size_t j = 25;  // depth 1225, inside the clay
+  ASSERT_DOUBLE_EQ(g.depths_m[j], 1225);
+  EXPECT_GT(g.smear_thickness_m[g.index(30, j)], 0);
+  EXPECT_EQ(g.breached[g.index(30, j)], 0);
+  EXPECT_EQ(g.breached[g.index(41, j)], 1);
+  EXPECT_EQ(g.smear_thickness_m[g.index(0, j)], 0);  // no throw, no smear
+  // SGR inside a uniform sand far from the clay, short throw: 100·Vsh.
+  EXPECT_NEAR(g.sgr_pct[g.index(2, 5)], 10.0, 1e-9);
+}
+
+TEST(Contour, StraightLevelOfALinearField) {
+  // f(x, y) = x on a 5x3 grid: the 1.5 level is the vertical line x = 1.5.
+  const std::vector<double> xs{0, 1, 2, 3, 4}, ys{0, 1, 2};
+  std::vector<double> v;
+  for (double y : ys) {
+    (void)y;
+    for (double x : xs) v.push_back(x);
+  }
+  const auto segs = smear::cli::figures::contour_segments(xs, ys, v, 1.5);
+  ASSERT_EQ(segs.size(), 2u);
+  for (const auto& s : segs) {
+    EXPECT_DOUBLE_EQ(s.x0, 1.5);
+    EXPECT_DOUBLE_EQ(s.x1, 1.5);
+  }
+  EXPECT_TRUE(smear::cli::figures::contour_segments(xs, ys, v, 9).empty());
+}
+
+}  // namespace
