@@ -2,7 +2,8 @@
 # Whole-process time of `smear predict` on the 20-layer, 200-station benchmark case
 # (bench/data/bench20_*.json): median over N runs (default 50), JSON written to a file.
 #   bash bench/predict_process.sh [SMEAR_EXE] [N]
-# Uses hyperfine when installed (its median), else a loop with `date +%s%N`.
+# Uses hyperfine when installed (its median), else (or with NO_HYPERFINE=1) a loop with
+# `date +%s%N`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 exe="${1:-build/cli/smear}"
@@ -16,7 +17,7 @@ cmd="$exe predict --strat $strat --fault $fault --uncalibrated --out $out/r.json
 $cmd  # fail early on bad input
 echo "command: $cmd"
 echo "load average: $(cut -d' ' -f1-3 /proc/loadavg)"
-if command -v hyperfine >/dev/null 2>&1; then
+if [ -z "${NO_HYPERFINE:-}" ] && command -v hyperfine >/dev/null 2>&1; then
   hyperfine -N --warmup 5 --runs "$runs" --export-json "$out/h.json" "$cmd" >/dev/null
   python3 - "$out/h.json" <<'PY'
 import json, sys
@@ -24,6 +25,8 @@ r = json.load(open(sys.argv[1]))["results"][0]
 t = sorted(r["times"])
 print(f"hyperfine: {len(t)} runs, median {1e3*r['median']:.2f} ms, mean {1e3*r['mean']:.2f} ms, "
       f"min {1e3*t[0]:.2f} ms, max {1e3*t[-1]:.2f} ms")
+print(f"hyperfine: CPU time per run (mean) user {1e3*r['user']:.2f} ms + system {1e3*r['system']:.2f} ms "
+      f"= {1e3*(r['user']+r['system']):.2f} ms")
 PY
 else
   times=()
