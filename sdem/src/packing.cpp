@@ -100,6 +100,41 @@ ParticleState generate_packing(const PackingOptions& o) {
   return s;
 }
 
+ParticleState place_random(std::vector<double> radii, double width, double height,
+                           std::uint64_t seed, std::uint16_t material) {
+  std::sort(radii.begin(), radii.end(), std::greater<double>());
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  const double r_max = radii.empty() ? 1.0 : radii.front();
+  const double cell = 2.0 * r_max;
+  const long ncx = static_cast<long>(width / cell) + 1, ncy = static_cast<long>(height / cell) + 1;
+  std::vector<std::vector<std::uint32_t>> grid(static_cast<std::size_t>(ncx * ncy));
+  ParticleState s;
+  for (double r : radii) {
+    bool placed = false;
+    for (int attempt = 0; attempt < 20000 && !placed; ++attempt) {
+      const double x = r + uni(rng) * (width - 2 * r), y = r + uni(rng) * (height - 2 * r);
+      const long cx = static_cast<long>(x / cell), cy = static_cast<long>(y / cell);
+      bool ok = true;
+      for (long yy = std::max(0L, cy - 1); ok && yy <= std::min(ncy - 1, cy + 1); ++yy)
+        for (long xx = std::max(0L, cx - 1); ok && xx <= std::min(ncx - 1, cx + 1); ++xx)
+          for (std::uint32_t j : grid[static_cast<std::size_t>(yy * ncx + xx)]) {
+            const double dx = s.x[j] - x, dy = s.y[j] - y, rr = s.radius[j] + r;
+            if (dx * dx + dy * dy < rr * rr) {
+              ok = false;
+              break;
+            }
+          }
+      if (!ok) continue;
+      s.push_back(x, y, r, material, 0);
+      grid[static_cast<std::size_t>(cy * ncx + cx)].push_back(static_cast<std::uint32_t>(s.size() - 1));
+      placed = true;
+    }
+    if (!placed) throw std::runtime_error("place_random: the discs do not fit in the box");
+  }
+  return s;
+}
+
 std::vector<Wall> box_walls(double width_m, double height_m, std::uint16_t material, bool open_top) {
   std::vector<Wall> w;
   w.push_back({0, 0, width_m, 0, material, 0, 0});                // base

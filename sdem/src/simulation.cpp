@@ -957,6 +957,8 @@ void Simulation::set_affine_field(double lxx, double lxy, double lyx, double lyy
   a[0] = lxx; a[1] = lxy; a[2] = lyx; a[3] = lyy; a[4] = x0; a[5] = y0; a[6] = v0x; a[7] = v0y;
 }
 
+void Simulation::set_regulation(bool on) { impl_->opt.regulation = on; }
+
 void Simulation::set_love_weber_porosity(double n0) {
   if (!(n0 >= 0 && n0 < 0.9)) bad("porosity_n0", n0, "must be in [0, 0.9)");
   impl_->opt.porosity_n0 = n0;

@@ -36,6 +36,11 @@ struct PackingOptions {
 /// [0, box_width_m] (random sequential addition, largest first). Particles at rest.
 ParticleState generate_packing(const PackingOptions& options);
 
+/// Places discs of the given radii (largest first) at random without overlap inside
+/// [0, width] × [0, height]. Throws std::runtime_error when they do not fit.
+ParticleState place_random(std::vector<double> radii, double width, double height,
+                           std::uint64_t seed, std::uint16_t material);
+
 /// The four walls of a box [0, width] × [0, height] (base, right, top, left), all of one
 /// material. With `open_top` the top is left out.
 std::vector<Wall> box_walls(double width_m, double height_m, std::uint16_t material,

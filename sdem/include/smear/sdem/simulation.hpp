@@ -152,6 +152,8 @@ class Simulation {
   /// Velocity field v = L·(x − x0) + v0 used by DampingMode::local_affine (biaxial tests).
   void set_affine_field(double lxx, double lxy, double lyx, double lyy, double x0, double y0,
                         double v0x = 0.0, double v0y = 0.0);
+  /// Turns the Mohr–Coulomb regulation on or off from the next step on.
+  void set_regulation(bool on);
   /// Porosity n0 used in the Love–Weber area Ap = π r²/(1 − n0) from now on.
   void set_love_weber_porosity(double n0);
 

@@ -1,0 +1,258 @@
+// `smear sdem settle | biaxial | plot-biaxial`: the SDEM engine from the command line.
+// The group itself (sdem_group) is shared with other files that add `sdem` sub-commands.
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "commands.hpp"
+#include "commands/sdem_group.hpp"
+#include "figures/canvas.hpp"
+#include "smear/sdem/biaxial.hpp"
+#include "smear/sdem/checkpoint.hpp"
+#include "smear/sdem/packing.hpp"
+#include "smear/sdem/vtk_writer.hpp"
+#include "support/json_input.hpp"
+#include "support/sdem_config.hpp"
+
+namespace smear::cli {
+
+CLI::App* sdem_group(CLI::App& root) {
+  for (CLI::App* sub : root.get_subcommands([](CLI::App* a) { return a->get_name() == "sdem"; }))
+    return sub;
+  auto* g = root.add_subcommand("sdem", "Stress-based discrete element engine (2D discs)");
+  g->require_subcommand(1);
+  return g;
+}
+
+namespace {
+
+struct SettleArgs {
+  std::string config, out;
+};
+
+void run_settle(const SettleArgs& a) {
+  const SettleConfig c = load_settle_config(a.config);
+  std::error_code ec;
+  std::filesystem::create_directories(a.out, ec);
+  if (ec) throw InputError(a.out + ": cannot create the output directory: " + ec.message());
+  sdem::ParticleState s = sdem::generate_packing(c.packing);
+  std::cerr << "sdem settle: " << s.size() << " particles in a " << c.packing.box_width_m
+            << " m wide box\n";
+  double top = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) top = std::max(top, s.y[i] + s.radius[i]);
+  sdem::Material wall = c.material;
+  wall.name = "box walls";
+  wall.tangential_stiffness_ratio = 0;
+  sdem::Simulation sim(std::move(s), {c.material, wall},
+                       sdem::box_walls(c.packing.box_width_m, 1.5 * top, 1, true), c.engine);
+  // settle in chunks to report progress
+  sdem::SettleOptions chunk = c.settling;
+  sdem::SettleSummary sum;
+  const auto t0 = std::chrono::steady_clock::now();
+  double done = 0;
+  while (done < c.settling.max_time_s) {
+    chunk.max_time_s = std::min(0.1, c.settling.max_time_s - done);
+    sum = sdem::settle(sim, chunk);
+    done += sum.time_s;
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::cerr << "  t = " << sim.time() << " s of at most " << c.settling.max_time_s
+              << " s, KE = " << sum.kinetic_energy_j << " J/m, " << wall_s << " s wall, at most "
+              << wall_s / done * (c.settling.max_time_s - done) << " s left\n";
+    if (sum.settled) break;
+  }
+  sum.time_s = sim.time();
+  sum.steps = sim.step_count();
+  std::cerr << "sdem settle: " << sum.one_line() << "\n";
+  const std::string dir = a.out;
+  sim.save_checkpoint(dir + "/state.ckpt");
+  sdem::write_vtp(sim.state(), dir + "/state.vtp");
+  sdem::write_walls_vtp(sim.walls(), dir + "/walls.vtp");
+  nlohmann::json j;
+  j["schema"] = "smear-sdem-settle/1";
+  j["settled"] = sum.settled;
+  j["particles"] = sim.state().size();
+  j["porosity"] = sum.porosity;
+  j["surface_height_m"] = sum.surface_height_m;
+  j["kinetic_energy_j_per_m"] = sum.kinetic_energy_j;
+  j["time_s"] = sim.time();
+  j["steps"] = sim.step_count();
+  j["dt_s"] = sim.dt();
+  j["density_scaling"] = sim.options().density_scaling;
+  j["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  j["state"] = "state.ckpt";
+  j["input"] = nlohmann::json::parse(JsonNode::load_file(a.config).raw().dump());
+  write_file_atomic(dir + "/settle.json", j.dump(2) + "\n");
+  if (!sum.settled) std::cerr << "sdem settle: warning: not static within max_time_s\n";
+}
+
+struct BiaxialArgs {
+  double phi = 25, cohesion = 0;
+  std::vector<double> confining;
+  std::size_t particles = 0;
+  int threads = 0;
+  std::uint64_t seed = 1;
+  double inertial_number = 0;
+  double strain = 0;
+  bool no_regulation = false;
+  int smoothing = -1, correction = -1, interval = -1;
+  std::string out;
+};
+
+void run_biaxial_cmd(const BiaxialArgs& a) {
+  sdem::BiaxialOptions o;
+  o.friction_angle_deg = a.phi;
+  o.cohesion_pa = a.cohesion;
+  if (a.particles) o.particles = a.particles;
+  o.threads = a.threads;
+  o.seed = a.seed;
+  if (a.inertial_number > 0) o.inertial_number = a.inertial_number;
+  if (a.strain > 0) o.final_axial_strain = a.strain;
+  if (a.no_regulation) o.engine.regulation = false;
+  if (a.smoothing >= 0) o.engine.regulation_smoothing_passes = a.smoothing;
+  if (a.correction >= 0) o.engine.regulation_correction_passes = a.correction;
+  if (a.interval >= 0) o.engine.regulation_interval = a.interval;
+  std::vector<double> conf = a.confining.empty() ? std::vector<double>{10e3} : a.confining;
+  try {
+    for (double s3 : conf) {
+      o.confining_pa = s3;
+      o.validate();
+    }
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("smear sdem biaxial: ") + e.what());
+  }
+  // check the output location before the long run
+  {
+    const auto parent = std::filesystem::path(a.out).parent_path();
+    if (!parent.empty() && !std::filesystem::is_directory(parent))
+      throw InputError(a.out + ": the output directory does not exist");
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<sdem::BiaxialResult> runs;
+  for (std::size_t k = 0; k < conf.size(); ++k) {
+    o.confining_pa = conf[k];
+    const auto tr = std::chrono::steady_clock::now();
+    double last_report = 0;
+    auto progress = [&](double eps, double final_eps) {
+      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - tr).count();
+      if (el - last_report < 5.0) return;
+      last_report = el;
+      std::cerr << "  sigma3 = " << conf[k] << " Pa: axial strain " << eps << " of " << final_eps
+                << ", about " << el / eps * (final_eps - eps) << " s left for this test\n";
+    };
+    runs.push_back(sdem::run_biaxial(o, progress));
+    std::cerr << "sdem biaxial: " << runs.back().summary << "\n";
+  }
+  std::unique_ptr<sdem::EnvelopeFit> env;
+  if (runs.size() >= 2) {
+    std::vector<double> p, q;
+    for (const auto& r : runs) {
+      p.push_back(r.peak_p_pa);
+      q.push_back(r.peak_q_pa);
+    }
+    env = std::make_unique<sdem::EnvelopeFit>(sdem::fit_mohr_coulomb_envelope(p, q));
+    std::cerr << "sdem biaxial: envelope phi = " << env->friction_angle_deg
+              << " deg, c = " << env->cohesion_pa << " Pa (r2 " << env->r2 << ")\n";
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  write_file_atomic(a.out, biaxial_result_json(o, runs, env.get(), wall));
+}
+
+struct PlotArgs {
+  std::vector<std::string> inputs;
+  std::string out;
+};
+
+void run_plot(const PlotArgs& a) {
+  if (!figures::Canvas::supported(a.out)) throw InputError(a.out + ": use a .png, .svg or .pdf name");
+  std::vector<BiaxialCurves> all;
+  for (const auto& f : a.inputs) all.push_back(load_biaxial_curves(f));
+  figures::Canvas canvas(a.out, 820, 380);
+  figures::Panel left(canvas, 60, 40, 330, 290), right(canvas, 470, 40, 330, 290);
+  double e_max = 0.01, v_lo = 0, v_hi = 0.01;
+  for (const auto& c : all)
+    for (std::size_t k = 0; k < c.strain.size(); ++k)
+      for (std::size_t i = 0; i < c.strain[k].size(); ++i) {
+        e_max = std::max(e_max, c.strain[k][i]);
+        v_lo = std::min(v_lo, c.volumetric[k][i]);
+        v_hi = std::max(v_hi, c.volumetric[k][i]);
+      }
+  left.set_limits(0, e_max * 100, 0, 1.0);
+  left.set_labels("axial strain [%]", "(s1 - s3)/(s1 + s3)");
+  left.set_title("stress ratio (dashed: sin of the assigned phi)");
+  left.draw_axes();
+  right.set_limits(0, e_max * 100, v_lo * 100, v_hi * 100);
+  right.set_labels("axial strain [%]", "volumetric strain [%] (compression +)");
+  right.set_title("volume change");
+  right.draw_axes();
+  const figures::Color colours[] = {figures::palette::blue, figures::palette::orange,
+                                    figures::palette::green, figures::palette::clay,
+                                    figures::palette::purple, figures::palette::grey};
+  std::vector<std::pair<std::string, figures::Color>> legend;
+  int ci = 0;
+  for (const auto& c : all) {
+    for (std::size_t k = 0; k < c.strain.size(); ++k) {
+      const figures::Color col = colours[ci % 6];
+      std::vector<double> e(c.strain[k].size()), v(c.strain[k].size());
+      for (std::size_t i = 0; i < e.size(); ++i) {
+        e[i] = 100 * c.strain[k][i];
+        v[i] = 100 * c.volumetric[k][i];
+      }
+      left.line(e, c.ratio[k], col);
+      right.line(e, v, col);
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "phi %.0f, s3 %.0f kPa", c.friction_angle_assigned_deg,
+                    c.confining_pa[k] / 1000);
+      legend.push_back({buf, col});
+      if (k == 0) {
+        const double s = std::sin(c.friction_angle_assigned_deg * 3.14159265358979 / 180);
+        left.line({0, e_max * 100}, {s, s}, col, 1.0, true);
+      }
+      ++ci;
+    }
+  }
+  left.legend(legend);
+  canvas.save();
+}
+
+void add_sdem_commands(CLI::App& root) {
+  CLI::App* g = sdem_group(root);
+
+  auto settle_args = std::make_shared<SettleArgs>();
+  auto* settle = g->add_subcommand("settle", "Generate a polydisperse packing and settle it under gravity");
+  settle->add_option("config", settle_args->config, "CONFIG.json (box, particles, material, settling, engine)")
+      ->required();
+  settle->add_option("--out", settle_args->out, "output directory (state.ckpt, state.vtp, walls.vtp, settle.json)")
+      ->required();
+  settle->callback([settle_args] { run_settle(*settle_args); });
+
+  auto b = std::make_shared<BiaxialArgs>();
+  auto* bx = g->add_subcommand("biaxial", "Biaxial compression test: the measured friction angle and cohesion");
+  bx->add_option("--phi", b->phi, "assigned friction angle [deg]")->check(CLI::Range(0.0, 60.0));
+  bx->add_option("--cohesion", b->cohesion, "assigned cohesion [Pa]")->check(CLI::Range(0.0, 1e9));
+  bx->add_option("--confining", b->confining, "confining stress sigma3 [Pa]; repeat for an envelope fit (default 10000)")
+      ->check(CLI::Range(1.0, 1e9));
+  bx->add_option("--particles", b->particles, "number of discs (default 1200)")->check(CLI::Range(100, 1000000));
+  bx->add_option("--threads", b->threads, "OpenMP threads (0 = all; results do not depend on it)")->check(CLI::Range(0, 256));
+  bx->add_option("--seed", b->seed, "specimen seed");
+  bx->add_option("--inertial-number", b->inertial_number, "sets the strain rate (default 1e-3)")->check(CLI::Range(1e-6, 0.1));
+  bx->add_option("--strain", b->strain, "final axial strain (default 0.12)")->check(CLI::Range(0.01, 0.4));
+  bx->add_flag("--no-regulation", b->no_regulation, "switch the Mohr-Coulomb regulation off (for comparison)");
+  bx->add_option("--smoothing-passes", b->smoothing, "stress smoothing passes")->check(CLI::Range(0, 16));
+  bx->add_option("--correction-passes", b->correction, "Jacobi correction passes per step")->check(CLI::Range(1, 16));
+  bx->add_option("--regulation-interval", b->interval, "regulate every k-th step")->check(CLI::Range(1, 100));
+  bx->add_option("--out", b->out, "result file R.json")->required();
+  bx->callback([b] { run_biaxial_cmd(*b); });
+
+  auto p = std::make_shared<PlotArgs>();
+  auto* pl = g->add_subcommand("plot-biaxial", "Stress-strain figure of one or more biaxial R.json files");
+  pl->add_option("inputs", p->inputs, "R.json files")->required()->check(CLI::ExistingFile);
+  pl->add_option("--out", p->out, "figure (.png, .svg, .pdf)")->required();
+  pl->callback([p] { run_plot(*p); });
+}
+
+CommandRegistration registration{"sdem", 40, &add_sdem_commands};
+
+}  // namespace
+}  // namespace smear::cli

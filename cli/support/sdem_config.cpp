@@ -1,0 +1,179 @@
+#include "support/sdem_config.hpp"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+namespace smear::cli {
+
+void read_engine_options(const JsonNode& e, sdem::SimulationOptions& o) {
+  e.require_object();
+  e.allow_only({"time_step_safety", "damping", "damping_coefficient", "contact_damping_ratio",
+                "density_scaling", "regulation", "smoothing_passes", "correction_passes",
+                "regulation_interval", "plastic_overlap_cap", "rotations", "threads"});
+  o.time_step_safety = e.number_or("time_step_safety", o.time_step_safety, Range::open_closed(0, 1));
+  o.damping = sdem::damping_mode_from_string(e.choice_or(
+      "damping", sdem::to_string(o.damping), {"none", "local_absolute", "local_affine", "local_mean"}));
+  o.damping_coefficient = e.number_or("damping_coefficient", o.damping_coefficient, Range::half_open(0, 1));
+  o.contact_damping_ratio = e.number_or("contact_damping_ratio", o.contact_damping_ratio, Range::closed(0, 1));
+  o.density_scaling = e.number_or("density_scaling", o.density_scaling, Range::closed(1, 1e8));
+  o.regulation = e.boolean_or("regulation", o.regulation);
+  o.regulation_smoothing_passes =
+      static_cast<int>(e.integer_or("smoothing_passes", o.regulation_smoothing_passes, 0, 16));
+  o.regulation_correction_passes =
+      static_cast<int>(e.integer_or("correction_passes", o.regulation_correction_passes, 1, 16));
+  o.regulation_interval = static_cast<int>(e.integer_or("regulation_interval", o.regulation_interval, 1, 100));
+  o.plastic_overlap_cap = e.number_or("plastic_overlap_cap", o.plastic_overlap_cap, Range::closed(0, 0.5));
+  o.rotations = e.boolean_or("rotations", o.rotations);
+  o.threads = static_cast<int>(e.integer_or("threads", o.threads, 0, 256));
+}
+
+SettleConfig load_settle_config(const std::string& path) {
+  const JsonNode root = JsonNode::load_file(path);
+  root.require_object();
+  root.allow_only({"box", "particles", "material", "settling", "engine"});
+  SettleConfig c;
+  const JsonNode box = root.at("box");
+  box.require_object();
+  box.allow_only({"width_m", "height_m"});
+  c.packing.box_width_m = box.number("width_m", Range::open_closed(0, 100));
+  c.packing.fill_height_m = box.number("height_m", Range::open_closed(0, 100));
+  const JsonNode p = root.at("particles");
+  p.require_object();
+  p.allow_only({"radius_min_m", "radius_max_m", "size_distribution", "target_count", "density_kg_m3", "seed"});
+  c.packing.radius_min_m = p.number("radius_min_m", Range::open_closed(0, 1));
+  c.packing.radius_max_m = p.number("radius_max_m", Range::closed(c.packing.radius_min_m, 1));
+  if (c.packing.radius_max_m * 4 > c.packing.box_width_m)
+    p.at("radius_max_m").fail("must be below box.width_m / 4");
+  c.packing.distribution = sdem::size_distribution_from_string(
+      p.choice_or("size_distribution", "inverse_square", {"uniform", "inverse_square"}));
+  c.packing.target_count = static_cast<std::size_t>(p.integer_or("target_count", 0, 0, 5'000'000));
+  c.material.density_kg_m3 = p.number_or("density_kg_m3", 3000.0, Range::closed(1, 1e5));
+  c.packing.seed = static_cast<std::uint64_t>(p.integer_or("seed", 1, 0, 9'007'199'254'740'991LL));
+  c.material.name = "settling";
+  c.material.friction_angle_deg = 5;
+  c.material.cohesion_pa = 0;
+  c.material.normal_stiffness_pa = 1e7;
+  if (auto m = root.find("material")) {
+    m->require_object();
+    m->allow_only({"friction_angle_deg", "cohesion_pa", "normal_stiffness_pa", "tangential_stiffness_ratio"});
+    c.material.friction_angle_deg = m->number_or("friction_angle_deg", 5.0, Range::closed(0, 89));
+    c.material.cohesion_pa = m->number_or("cohesion_pa", 0.0, Range::closed(0, 1e9));
+    c.material.normal_stiffness_pa = m->number_or("normal_stiffness_pa", 1e7, Range::closed(1, 1e13));
+    c.material.tangential_stiffness_ratio =
+        m->number_or("tangential_stiffness_ratio", 0.5, Range::closed(0, 2));
+  }
+  if (auto s = root.find("settling")) {
+    s->require_object();
+    s->allow_only({"max_time_s", "kinetic_ratio"});
+    c.settling.max_time_s = s->number_or("max_time_s", c.settling.max_time_s, Range::open_closed(0, 1000));
+    c.settling.kinetic_ratio = s->number_or("kinetic_ratio", c.settling.kinetic_ratio, Range::open_closed(0, 1));
+  }
+  if (auto e = root.find("engine")) read_engine_options(*e, c.engine);
+  return c;
+}
+
+std::string biaxial_result_json(const sdem::BiaxialOptions& o,
+                                const std::vector<sdem::BiaxialResult>& runs,
+                                const sdem::EnvelopeFit* env, double wall_time_s) {
+  using nlohmann::json;
+  json out;
+  out["schema"] = "smear-biaxial/1";
+  out["friction_angle_assigned_deg"] = o.friction_angle_deg;
+  out["cohesion_assigned_pa"] = o.cohesion_pa;
+  // headline numbers: the envelope when several σ3 were run, else the single test
+  const auto& first = runs.front();
+  double phi_peak_mean = 0, phi_res_mean = 0, band_mean = 0;
+  for (const auto& r : runs) {
+    phi_peak_mean += r.friction_angle_peak_deg;
+    phi_res_mean += r.friction_angle_residual_deg;
+    band_mean += r.shear_band_angle_deg;
+  }
+  const double n = static_cast<double>(runs.size());
+  out["friction_angle_measured_deg"] = env ? env->friction_angle_deg : phi_peak_mean / n;
+  out["friction_angle_peak_mean_deg"] = phi_peak_mean / n;
+  out["friction_angle_residual_deg"] = phi_res_mean / n;
+  if (env) {
+    out["cohesion_measured_pa"] = env->cohesion_pa;
+    out["envelope"] = {{"friction_angle_deg", env->friction_angle_deg},
+                       {"cohesion_pa", env->cohesion_pa}, {"r2", env->r2},
+                       {"method", "least squares q = p sin(phi) + c cos(phi) on peak (p, q)"}};
+  }
+  out["shear_band_angle_deg"] = band_mean / n;
+  out["shear_band_expected_deg"] = 45.0 + 0.5 * o.friction_angle_deg;
+  out["shear_band_method"] =
+      "per-particle shear strain from the least-squares displacement gradient (peak to end, "
+      "neighbours within 2.5 mean diameters); orientation scan for the 3-diameter band holding "
+      "the most shear strain; dip from the sigma3 (horizontal) direction";
+  out["peak_stress_ratio"] = first.peak_stress_ratio;
+  out["particles"] = first.particles;
+  out["dt_s"] = first.dt_s;
+  std::uint64_t steps = 0;
+  for (const auto& r : runs) steps += r.steps;
+  out["steps"] = steps;
+  out["wall_time_s"] = wall_time_s;
+  out["settings"] = {{"particles", o.particles}, {"radius_min_m", o.radius_min_m},
+                     {"radius_max_m", o.radius_max_m}, {"density_kg_m3", o.density_kg_m3},
+                     {"stiffness_over_confining", o.stiffness_over_confining},
+                     {"inertial_number", o.inertial_number},
+                     {"final_axial_strain", o.final_axial_strain}, {"seed", o.seed},
+                     {"regulation", o.engine.regulation},
+                     {"smoothing_passes", o.engine.regulation_smoothing_passes},
+                     {"correction_passes", o.engine.regulation_correction_passes},
+                     {"regulation_interval", o.engine.regulation_interval},
+                     {"damping", sdem::to_string(o.engine.damping)},
+                     {"damping_coefficient", o.engine.damping_coefficient},
+                     {"density_scaling", o.engine.density_scaling},
+                     {"rotations", o.engine.rotations}, {"threads", o.threads}};
+  json arr = json::array();
+  for (const auto& r : runs) {
+    json j;
+    j["confining_pa"] = r.confining_pa;
+    j["friction_angle_peak_deg"] = r.friction_angle_peak_deg;
+    j["friction_angle_residual_deg"] = r.friction_angle_residual_deg;
+    j["peak_stress_ratio"] = r.peak_stress_ratio;
+    j["peak_axial_strain"] = r.peak_axial_strain;
+    j["peak_p_pa"] = r.peak_p_pa;
+    j["peak_q_pa"] = r.peak_q_pa;
+    j["shear_band_angle_deg"] = r.shear_band_angle_deg;
+    j["shear_band_score"] = r.shear_band_score;
+    j["porosity_initial"] = r.porosity_initial;
+    j["dt_s"] = r.dt_s;
+    j["steps"] = r.steps;
+    j["consolidation_steps"] = r.consolidation_steps;
+    j["strain_rate_per_s"] = r.strain_rate_per_s;
+    j["max_overlap_ratio"] = r.max_overlap_ratio;
+    j["wall_time_s"] = r.wall_time_s;
+    json curve = json::array();
+    for (const auto& c : r.curve)
+      curve.push_back({{"axial_strain", c.axial_strain}, {"volumetric_strain", c.volumetric_strain},
+                       {"sigma1_pa", c.sigma1_pa}, {"sigma3_pa", c.sigma3_pa}});
+    j["stress_strain"] = curve;
+    arr.push_back(j);
+  }
+  out["runs"] = arr;
+  return out.dump(2) + "\n";
+}
+
+BiaxialCurves load_biaxial_curves(const std::string& path) {
+  const JsonNode root = JsonNode::load_file(path);
+  root.require_object();
+  BiaxialCurves c;
+  c.friction_angle_assigned_deg = root.number("friction_angle_assigned_deg", Range::closed(0, 90));
+  for (const JsonNode& run : root.array("runs", 1)) {
+    c.confining_pa.push_back(run.number("confining_pa", Range::positive()));
+    std::vector<double> e, r, v;
+    for (const JsonNode& pt : run.array("stress_strain", 2)) {
+      const double s1 = pt.number("sigma1_pa"), s3 = pt.number("sigma3_pa");
+      e.push_back(pt.number("axial_strain"));
+      v.push_back(pt.number("volumetric_strain"));
+      r.push_back(s1 + s3 != 0 ? (s1 - s3) / (s1 + s3) : 0.0);
+    }
+    c.strain.push_back(std::move(e));
+    c.ratio.push_back(std::move(r));
+    c.volumetric.push_back(std::move(v));
+  }
+  return c;
+}
+
+}  // namespace smear::cli

@@ -1,0 +1,54 @@
+// JSON mapping for `smear sdem settle CONFIG.json` and the biaxial result file.
+//
+// CONFIG.json (every key optional except "box" and "particles"; unknown keys are errors):
+// {
+//   "box":       {"width_m": 0.1, "height_m": 0.05},            // fill height of the packing
+//   "particles": {"radius_min_m": 0.0002, "radius_max_m": 0.002,
+//                 "size_distribution": "inverse_square",          // or "uniform"
+//                 "target_count": 0,                              // 0 = fill height_m
+//                 "density_kg_m3": 3000, "seed": 1},
+//   "material":  {"friction_angle_deg": 5, "cohesion_pa": 0,
+//                 "normal_stiffness_pa": 1e7, "tangential_stiffness_ratio": 0.5},
+//   "settling":  {"max_time_s": 4, "kinetic_ratio": 1e-7},
+//   "engine":    {"time_step_safety": 0.2, "damping": "local_mean", "damping_coefficient": 0.7,
+//                 "contact_damping_ratio": 0, "density_scaling": 1, "regulation": true,
+//                 "smoothing_passes": 4, "correction_passes": 1, "threads": 0}
+// }
+#pragma once
+
+#include <string>
+
+#include "smear/sdem/biaxial.hpp"
+#include "smear/sdem/packing.hpp"
+#include "smear/sdem/simulation.hpp"
+#include "support/json_input.hpp"
+
+namespace smear::cli {
+
+struct SettleConfig {
+  sdem::PackingOptions packing;
+  sdem::Material material;
+  sdem::SettleOptions settling;
+  sdem::SimulationOptions engine;
+};
+
+/// Reads and validates CONFIG.json; throws InputError naming file, JSON path and range.
+SettleConfig load_settle_config(const std::string& path);
+
+/// Fills `engine` from an "engine" object (keys as above).
+void read_engine_options(const JsonNode& node, sdem::SimulationOptions& engine);
+
+/// R.json of `smear sdem biaxial` (schema "smear-biaxial/1").
+std::string biaxial_result_json(const sdem::BiaxialOptions& options,
+                                const std::vector<sdem::BiaxialResult>& runs,
+                                const sdem::EnvelopeFit* envelope, double wall_time_s);
+
+/// The curves of an R.json file for plotting: per run (σ3, ε, σ1, σ3, εv).
+struct BiaxialCurves {
+  double friction_angle_assigned_deg = 0;
+  std::vector<double> confining_pa;
+  std::vector<std::vector<double>> strain, ratio, volumetric;
+};
+BiaxialCurves load_biaxial_curves(const std::string& path);
+
+}  // namespace smear::cli

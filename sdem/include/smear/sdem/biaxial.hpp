@@ -1,0 +1,100 @@
+// The biaxial compression test of SDEM.md §4.3–4.4: the check that an assigned friction
+// angle φ and cohesion c are what the assembly shows.
+//
+// Specimen: N discs (radii uniform in [r_min, r_max], seeded) placed at random in a box of
+// aspect 1:2 and consolidated isotropically to the confining stress σ3 by four servo-
+// controlled frictionless walls (no gravity). Shear: both platens move towards the centre
+// at the axial strain rate ε̇ (quasi-static: ε̇ = I·√(σ3/ρ)/d̄, I the inertial number),
+// the lateral walls are servo-controlled at σ3; local damping acts on the velocity
+// relative to the affine field of the walls.
+//
+// Measured (compression positive): σ1 = platen force / current width, σ3 = lateral force /
+// current height, sin φm = (σ1 − σ3)/(σ1 + σ3) at the peak and on the residual plateau
+// (mean over the last third of the strain); with several confining stresses the envelope
+// q = p sin φ + c cos φ is fitted to the peak (p, q) (least squares). The shear band angle:
+// incremental displacements from the peak to the end give a per-particle shear strain
+// (least-squares displacement gradient over neighbours within 2.5 d̄); a scan over
+// orientations finds the line whose normal projection concentrates the most shear strain
+// in one band 3 d̄ wide; its dip from the σ3 direction (horizontal) is reported, to compare
+// with θ = 45° + φ/2 (paper Eq. 3).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "smear/sdem/simulation.hpp"
+
+namespace smear::sdem {
+
+struct BiaxialOptions {
+  double friction_angle_deg = 25.0;
+  double cohesion_pa = 0.0;
+  double confining_pa = 10e3;
+  std::size_t particles = 1200;
+  double radius_min_m = 0.0005;
+  double radius_max_m = 0.001;
+  double density_kg_m3 = 2650.0;
+  /// kn relative to the confining stress (overlap ≈ 2σ3/kn·r).
+  double stiffness_over_confining = 1000.0;
+  double inertial_number = 1e-3;  ///< sets the axial strain rate (quasi-static ≤ 1e-3)
+  double final_axial_strain = 0.12;
+  double record_interval_strain = 0.0025;
+  std::uint64_t seed = 1;
+  int threads = 0;
+  /// Engine settings (regulation, damping). Defaults: regulation on, local_affine damping.
+  SimulationOptions engine = default_engine();
+  static SimulationOptions default_engine();
+  void validate() const;
+};
+
+struct BiaxialPoint {
+  double axial_strain = 0, volumetric_strain = 0;  ///< compression positive
+  double sigma1_pa = 0, sigma3_pa = 0;             ///< compression positive
+};
+
+struct BiaxialResult {
+  double confining_pa = 0;
+  std::vector<BiaxialPoint> curve;
+  double peak_stress_ratio = 0;  ///< σ1/σ3 at the peak of (σ1 − σ3)/(σ1 + σ3)
+  double peak_axial_strain = 0;
+  double friction_angle_peak_deg = 0;
+  double friction_angle_residual_deg = 0;
+  double peak_p_pa = 0, peak_q_pa = 0;  ///< (σ1 + σ3)/2, (σ1 − σ3)/2 at the peak
+  double shear_band_angle_deg = 0;
+  double shear_band_score = 0;  ///< fraction of shear strain inside the band (localisation)
+  double porosity_initial = 0;
+  std::size_t particles = 0;
+  double dt_s = 0;
+  std::uint64_t steps = 0;               ///< all steps (consolidation + compression)
+  std::uint64_t consolidation_steps = 0;
+  double strain_rate_per_s = 0;
+  double wall_time_s = 0;
+  double max_overlap_ratio = 0;
+  std::string summary;
+};
+
+/// Progress callback: (axial strain reached, final strain).
+using BiaxialProgress = std::function<void(double, double)>;
+
+/// Runs one biaxial test. Throws std::invalid_argument for bad options.
+BiaxialResult run_biaxial(const BiaxialOptions& options, const BiaxialProgress& progress = {});
+
+struct EnvelopeFit {
+  double friction_angle_deg = 0;
+  double cohesion_pa = 0;
+  double r2 = 0;
+};
+
+/// Least-squares fit of q = p sin φ + c cos φ to peak (p, q) pairs (≥ 2 points).
+EnvelopeFit fit_mohr_coulomb_envelope(const std::vector<double>& p, const std::vector<double>& q);
+
+/// Band orientation from positions and a per-particle shear strain (see file comment):
+/// returns {dip from horizontal in [0, 90] deg, score}.
+std::pair<double, double> shear_band_orientation(const std::vector<double>& x,
+                                                 const std::vector<double>& y,
+                                                 const std::vector<double>& shear_strain,
+                                                 double band_width);
+
+}  // namespace smear::sdem
