@@ -1,6 +1,8 @@
 // Probabilistic prediction: distributions (moments, validation), percentiles, the
 // Monte-Carlo driver (determinism, zero width) and `smear predict --samples` end to end.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -12,10 +14,13 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "smear/analytic/distribution.hpp"
 #include "smear/analytic/percentile.hpp"
 #include "smear/analytic/station_sgr.hpp"
 #include "smear/analytic/uncertainty.hpp"
+#include "support/uncertain_input.hpp"
 
 namespace {
 
@@ -463,6 +468,275 @@ TEST(FieldTarget, SetGetAndDescribe) {
   EXPECT_EQ(dip.describe(), "fault.dip_deg");
   EXPECT_THROW(set_field(s, f, FieldTarget::of_layer(Side::footwall, 9, LayerField::vshale), 0),
                std::out_of_range);
+}
+
+// ---- distribution objects in JSON -----------------------------------------------------------
+
+using smear::cli::InputError;
+using smear::cli::JsonNode;
+using smear::cli::Range;
+
+std::string error_of(const std::string& json, const Range& range) {
+  try {
+    smear::cli::read_distribution(JsonNode::parse(json, "f.json").at("x"), range);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(DistributionJson, ReadsEveryKind) {
+  auto read = [](const std::string& json, const Range& r) {
+    std::vector<std::string> notes;
+    return smear::cli::read_distribution(JsonNode::parse(json, "f.json").at("x"), r, &notes);
+  };
+  const Range any = Range::any();
+  EXPECT_EQ(read(R"({"x": 3.5})", any).constant_value(), 3.5);
+  EXPECT_NEAR(read(R"({"x": {"dist": "triangular", "min": 8, "mode": 10, "max": 14}})", any).mean(),
+              32.0 / 3, 1e-12);
+  EXPECT_EQ(read(R"({"x": {"dist": "uniform", "min": 1, "max": 3}})", any).mean(), 2);
+  EXPECT_EQ(read(R"({"x": {"dist": "normal", "mean": 1, "sigma": 2}})", any).variance(), 4);
+  EXPECT_NEAR(read(R"({"x": {"dist": "beta", "alpha": 2, "beta": 2, "min": 0, "max": 1}})", any).mean(),
+              0.5, 1e-12);
+  EXPECT_EQ(read(R"({"x": {"dist": "lognormal", "mu": 0, "sigma": 0}})", any).constant_value(), 1);
+  EXPECT_EQ(read(R"({"x": {"dist": "truncated_normal", "mean": 5, "sigma": 1, "min": 4, "max": 6}})", any)
+                .mean(),
+            5);
+  // A normal with a small tail outside the range is cut to it (and stays inside).
+  const auto d = read(R"({"x": {"dist": "normal", "mean": 0.15, "sigma": 0.05}})", Range::closed(0, 1));
+  EXPECT_EQ(d.lower(), 0.0);
+  EXPECT_EQ(d.upper(), 1.0);
+}
+
+TEST(DistributionJson, BadDistributionsNameFileAndPath) {
+  const Range vsh = Range::closed(0, 1);
+  auto has = [](const std::string& msg, const std::string& part) {
+    return msg.find(part) != std::string::npos;
+  };
+  std::string m = error_of(R"({"x": {"dist": "uniform", "min": 0.6, "max": 0.4}})", vsh);
+  EXPECT_TRUE(has(m, "f.json: x")) << m;
+  EXPECT_TRUE(has(m, "min 0.6 is greater than max 0.4")) << m;
+  m = error_of(R"({"x": {"dist": "normal", "mean": 0.5, "sigma": -0.1}})", vsh);
+  EXPECT_TRUE(has(m, "f.json: x.sigma")) << m;
+  m = error_of(R"({"x": {"dist": "gaussian", "mean": 0.5, "sigma": 0.1}})", vsh);
+  EXPECT_TRUE(has(m, "f.json: x.dist")) << m;
+  EXPECT_TRUE(has(m, "unknown distribution")) << m;
+  m = error_of(R"({"x": {"dist": "uniform", "min": 0.1, "max": 0.4, "mode": 0.2}})", vsh);
+  EXPECT_TRUE(has(m, "x.mode")) << m;
+  EXPECT_TRUE(has(m, "unknown key")) << m;
+  m = error_of(R"({"x": {"dist": "uniform", "min": 0.5, "max": 1.2}})", vsh);
+  EXPECT_TRUE(has(m, "x.max")) << m;
+  EXPECT_TRUE(has(m, "[0, 1]")) << m;
+  m = error_of(R"({"x": {"dist": "triangular", "min": 0, "mode": 5, "max": 9}})",
+               Range::open_closed(0, 1e5));
+  EXPECT_TRUE(has(m, "x.min: min 0 is outside")) << m;
+  m = error_of(R"({"x": {"dist": "normal", "mean": 0.05, "sigma": 0.1}})", vsh);
+  EXPECT_TRUE(has(m, "lies outside the field's allowed range [0, 1]")) << m;
+  m = error_of(R"({"x": {"dist": "triangular", "min": 3, "mode": 9, "max": 4}})", Range::any());
+  EXPECT_TRUE(has(m, "x.mode")) << m;
+  m = error_of(R"({"x": {"min": 3, "max": 4}})", Range::any());
+  EXPECT_TRUE(has(m, "x.dist: required key is missing")) << m;
+  m = error_of(R"({"x": "ten"})", Range::any());
+  EXPECT_TRUE(has(m, "expected a number or a distribution")) << m;
+  m = error_of(R"({"x": {"dist": "uniform", "min": 3}})", Range::any());
+  EXPECT_TRUE(has(m, "x.max: required key is missing")) << m;
+  m = error_of(R"({"x": {"dist": "beta", "alpha": 0, "beta": 2, "min": 0, "max": 1}})", vsh);
+  EXPECT_TRUE(has(m, "x.alpha")) << m;
+  m = error_of(R"({"x": {"dist": "normal", "mean": 2, "sigma": 0}})", vsh);
+  EXPECT_TRUE(has(m, "outside the field's allowed range")) << m;
+}
+
+const char* kStrat = R"({"layers": [
+  {"name": "upper sand", "thickness_m": 20, "lithology": "sand",
+   "friction_angle_deg": {"dist": "normal", "mean": 35, "sigma": 2}, "vshale": 0.1},
+  {"name": "clay A", "thickness_m": {"dist": "triangular", "min": 8, "mode": 10, "max": 14},
+   "lithology": "clay", "friction_angle_deg": {"dist": "uniform", "min": 8, "max": 16}, "vshale": 0.8},
+  {"name": "lower sand", "thickness_m": 30, "lithology": "sand", "friction_angle_deg": 35,
+   "vshale": {"dist": "beta", "alpha": 3, "beta": 12, "min": 0, "max": 1}}]})";
+const char* kFault = R"({"throw_m": {"dist": "normal", "mean": 50, "sigma": 8}, "dip_deg": 70,
+  "depth_top_m": 1200, "max_burial_m": 2500, "ssf_critical": {"dist": "uniform", "min": 4, "max": 7},
+  "stations": 60})";
+
+TEST(UncertainModel, FastPathFindsTheFieldsAndMatchesTheReloadPath) {
+  const JsonNode s = JsonNode::parse(kStrat, "s.json"), f = JsonNode::parse(kFault, "f.json");
+  const auto fast = smear::cli::load_uncertain_model(s, f);
+  const auto slow = smear::cli::load_uncertain_model(s, f, true);
+  EXPECT_FALSE(fast.reloads_each_sample);
+  EXPECT_TRUE(slow.reloads_each_sample);
+  ASSERT_EQ(fast.inputs.size(), 6u);
+  EXPECT_EQ(fast.inputs[1].label, "s.json: layers[1].thickness_m");
+  ASSERT_EQ(fast.inputs[1].targets.size(), 2u);  // both walls share the sequence
+  EXPECT_EQ(fast.inputs[1].targets[0].describe(), "footwall[1].thickness_m");
+  EXPECT_EQ(fast.inputs[1].targets[1].describe(), "hanging_wall[1].thickness_m");
+  EXPECT_EQ(fast.inputs[4].targets[0].describe(), "fault.throw_m");
+  EXPECT_NEAR(fast.base_strat.footwall[1].thickness_m, 32.0 / 3, 1e-12);
+  MonteCarloOptions opt;
+  opt.samples = 1500;
+  opt.seed = 5;
+  const auto a = predict_distribution(fast.base_strat, fast.base_fault, {}, fast.sampler, opt);
+  const auto b = predict_distribution(slow.base_strat, slow.base_fault, {}, slow.sampler, opt);
+  EXPECT_TRUE(same(a, b));
+}
+
+TEST(UncertainModel, DerivedFieldsTakeTheReloadPath) {
+  // No friction angle: it is derived from the uncertain vshale by the loader.
+  const JsonNode s = JsonNode::parse(R"({"layers": [
+    {"thickness_m": 20, "lithology": "sand", "friction_angle_deg": 34, "vshale": 0.1},
+    {"thickness_m": 8, "lithology": "clay", "vshale": {"dist": "uniform", "min": 0.3, "max": 0.6}},
+    {"thickness_m": 20, "lithology": "sand", "friction_angle_deg": 34, "vshale": 0.1}]})",
+                                     "s.json");
+  const JsonNode f = JsonNode::parse(R"({"throw_m": 20, "stations": 20})", "f.json");
+  const auto m = smear::cli::load_uncertain_model(s, f);
+  EXPECT_TRUE(m.reloads_each_sample);
+  MonteCarloOptions opt;
+  opt.samples = 300;
+  const auto d = predict_distribution(m.base_strat, m.base_fault, {}, m.sampler, opt);
+  EXPECT_LT(d.beds[0].smear_thickness_mean_m.p10, d.beds[0].smear_thickness_mean_m.p90);
+}
+
+TEST(UncertainModel, OverlappingDensitiesAreRejected) {
+  const JsonNode s = JsonNode::parse(R"({"layers": [{"thickness_m": 20, "lithology": "sand"}]})", "s.json");
+  const JsonNode f = JsonNode::parse(
+      R"({"throw_m": 20, "water_density_kg_m3": {"dist": "uniform", "min": 1000, "max": 1100},
+          "hydrocarbon_density_kg_m3": {"dist": "uniform", "min": 800, "max": 1050}})",
+      "f.json");
+  EXPECT_THROW(smear::cli::load_uncertain_model(s, f), InputError);
+}
+
+// ---- smear predict --samples end to end ---------------------------------------------------
+
+class PredictSamplesCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("smear_uncertainty_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string path(const std::string& n) const { return (dir_ / n).string(); }
+  std::string write(const std::string& n, const std::string& text) const {
+    std::ofstream(path(n)) << text;
+    return path(n);
+  }
+  static std::string slurp(const std::string& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  /// Exit code; stderr into err_.
+  int run(const std::string& args) {
+    const std::string cmd = std::string("'") + SMEAR_EXE + "' " + args + " >/dev/null 2>'" +
+                            path("err.txt") + "'";
+    const int status = std::system(cmd.c_str());
+    err_ = slurp(path("err.txt"));
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  std::filesystem::path dir_;
+  std::string err_;
+};
+
+TEST_F(PredictSamplesCli, SameSeedSameBytesWhateverTheThreads) {
+  const auto s = write("s.json", kStrat), f = write("f.json", kFault);
+  const std::string base = "predict --uncalibrated --strat " + s + " --fault " + f + " --samples 3000 ";
+  ASSERT_EQ(run(base + "--seed 9 --out " + path("a.json")), 0) << err_;
+  ASSERT_EQ(run(base + "--seed 9 --out " + path("b.json")), 0) << err_;
+  ASSERT_EQ(run(base + "--seed 9 --threads 3 --out " + path("c.json")), 0) << err_;
+  ASSERT_EQ(run(base + "--seed 10 --out " + path("d.json")), 0) << err_;
+  const std::string a = slurp(path("a.json"));
+  EXPECT_FALSE(a.empty());
+  EXPECT_EQ(a, slurp(path("b.json")));
+  EXPECT_EQ(a, slurp(path("c.json")));
+  EXPECT_NE(a, slurp(path("d.json")));
+
+  const auto doc = nlohmann::json::parse(a);
+  const auto& bed = doc["beds"][0];
+  EXPECT_LE(bed["p10_smear_thickness_mean_m"].get<double>(), bed["p50_smear_thickness_mean_m"].get<double>());
+  EXPECT_LE(bed["p50_smear_thickness_mean_m"].get<double>(), bed["p90_smear_thickness_mean_m"].get<double>());
+  const double pc = bed["probability_continuous"].get<double>();
+  EXPECT_GT(pc, 0.0);
+  EXPECT_LT(pc, 1.0);
+  ASSERT_EQ(doc["stations"].size(), 60u);
+  for (const auto& st : doc["stations"]) {
+    EXPECT_LE(st["p10_sgr_pct"].get<double>(), st["p50_sgr_pct"].get<double>());
+    EXPECT_LE(st["p50_sgr_pct"].get<double>(), st["p90_sgr_pct"].get<double>());
+  }
+  EXPECT_EQ(doc["uncertainty"]["samples"].get<int>(), 3000);
+  EXPECT_EQ(doc["uncertainty"]["inputs"].size(), 6u);
+}
+
+TEST_F(PredictSamplesCli, ZeroWidthReproducesTheDeterministicRun) {
+  const auto s = write("s.json", R"({"layers": [
+    {"name": "upper sand", "thickness_m": 20, "lithology": "sand", "friction_angle_deg": 35, "vshale": 0.1},
+    {"name": "clay A", "thickness_m": {"dist": "triangular", "min": 10, "mode": 10, "max": 10},
+     "lithology": "clay", "friction_angle_deg": {"dist": "normal", "mean": 12, "sigma": 0}, "vshale": 0.8},
+    {"name": "lower sand", "thickness_m": 30, "lithology": "sand", "friction_angle_deg": 35, "vshale": 0.15}]})");
+  const auto f = write("f.json", R"({"throw_m": {"dist": "uniform", "min": 50, "max": 50}, "dip_deg": 70,
+    "depth_top_m": 1200, "max_burial_m": 2500, "ssf_critical": 4, "stations": 200})");
+  const std::string example = std::string(SMEAR_SOURCE_DIR) + "/data/examples/";
+  ASSERT_EQ(run("predict --uncalibrated --strat " + example + "stratigraphy.json --fault " + example +
+                "fault.json --out " + path("det.json")),
+            0)
+      << err_;
+  ASSERT_EQ(run("predict --uncalibrated --strat " + s + " --fault " + f +
+                " --samples 500 --out " + path("prob.json")),
+            0)
+      << err_;
+  const auto det = nlohmann::json::parse(slurp(path("det.json")));
+  auto prob = nlohmann::json::parse(slurp(path("prob.json")));
+  const auto& pb = prob["beds"][0];
+  const double t = det["beds"][0]["smear_thickness_mean_m"].get<double>();
+  EXPECT_EQ(pb["p10_smear_thickness_mean_m"].get<double>(), t);
+  EXPECT_EQ(pb["p50_smear_thickness_mean_m"].get<double>(), t);
+  EXPECT_EQ(pb["p90_smear_thickness_mean_m"].get<double>(), t);
+  EXPECT_EQ(pb["probability_continuous"].get<double>(), det["beds"][0]["continuous"].get<bool>() ? 1.0 : 0.0);
+  for (std::size_t i = 0; i < det["stations"].size(); ++i) {
+    const double sgr = det["stations"][i]["sgr_pct"].get<double>();
+    EXPECT_EQ(prob["stations"][i]["p10_sgr_pct"].get<double>(), sgr);
+    EXPECT_EQ(prob["stations"][i]["p90_sgr_pct"].get<double>(), sgr);
+  }
+  // Without the added keys the document is the deterministic one.
+  prob.erase("uncertainty");
+  for (auto& b : prob["beds"]) {
+    for (const char* k : {"p10_smear_thickness_mean_m", "p50_smear_thickness_mean_m",
+                          "p90_smear_thickness_mean_m", "probability_continuous"}) {
+      b.erase(k);
+    }
+  }
+  for (auto& st : prob["stations"]) {
+    for (const char* k : {"p10_sgr_pct", "p50_sgr_pct", "p90_sgr_pct"}) st.erase(k);
+  }
+  EXPECT_EQ(prob, det);
+}
+
+TEST_F(PredictSamplesCli, BadDistributionsAreExit2WithThePath) {
+  const auto f = write("f.json", R"({"throw_m": 30})");
+  struct Case {
+    std::string field, message;
+  };
+  const std::vector<Case> cases{
+      {R"({"dist": "uniform", "min": 12, "max": 8})", "layers[1].thickness_m"},
+      {R"({"dist": "normal", "mean": 10, "sigma": -1})", "layers[1].thickness_m.sigma"},
+      {R"({"dist": "weibull", "k": 2})", "layers[1].thickness_m.dist"},
+      {R"({"dist": "uniform", "min": 8, "max": 12, "sigma": 1})", "layers[1].thickness_m.sigma"},
+      {R"({"dist": "uniform", "min": -2, "max": 12})", "layers[1].thickness_m.min"},
+  };
+  for (const auto& c : cases) {
+    const auto s = write("s.json", R"({"layers": [{"thickness_m": 20, "lithology": "sand"},
+      {"thickness_m": )" + c.field + R"(, "lithology": "clay"}, {"thickness_m": 20, "lithology": "sand"}]})");
+    EXPECT_EQ(run("predict --strat " + s + " --fault " + f + " --samples 10 --out " + path("r.json")), 2)
+        << c.field;
+    EXPECT_NE(err_.find("s.json: " + c.message), std::string::npos) << err_;
+    EXPECT_FALSE(std::filesystem::exists(path("r.json")));
+  }
+  // A distribution without --samples is bad usage too, and says what to do.
+  const auto s = write("s.json", R"({"layers": [{"thickness_m": {"dist": "uniform", "min": 8, "max": 9},
+    "lithology": "sand"}]})");
+  EXPECT_EQ(run("predict --strat " + s + " --fault " + f), 2);
+  EXPECT_NE(err_.find("--samples"), std::string::npos) << err_;
+  EXPECT_EQ(run("predict --strat " + s + " --fault " + f + " --samples 0"), 2);
 }
 
 }  // namespace

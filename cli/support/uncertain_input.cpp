@@ -98,10 +98,14 @@ Distribution read_distribution(const JsonNode& node, const Range& range,
   } catch (const std::invalid_argument& e) {
     // The factory's message names the parameter: "sigma: -1 must be >= 0",
     // "min 3 is greater than max 2", ...
-    std::string msg = e.what();
-    const auto colon = msg.find(':');
-    const std::string key = colon == std::string::npos ? "" : msg.substr(0, colon);
-    if (!key.empty() && node.has(key)) node.at(key).fail(msg.substr(colon + 2));
+    // The message's first word is the parameter it is about: report it at that key.
+    const std::string msg = e.what();
+    const std::string key = msg.substr(0, msg.find_first_of(": "));
+    if (!key.empty() && node.has(key)) {
+      node.at(key).fail(msg.size() > key.size() && msg[key.size()] == ':'
+                            ? msg.substr(key.size() + 2)
+                            : msg);
+    }
     node.fail(name + ": " + msg);
   }
 
