@@ -22,9 +22,16 @@ struct Box {
 void set(cairo_t* cr, Color c) { cairo_set_source_rgba(cr, c.r, c.g, c.b, c.a); }
 
 /// Draws the grid `rgba(i, j)` as an image over the panel (pixel centres on the grid nodes).
+using Polygon = std::vector<std::pair<double, double>>;  // (throw, depth) vertices
+
+/// Draws the grid `color_of(i, j)` as an image over the panel (pixel centres on the grid
+/// nodes). With `clip` (a union of polygons in data coordinates), the image is cut to them
+/// and transparent pixels next to opaque ones take their colour first, so that the exact
+/// polygon edges, not the pixel staircase, bound the picture.
 template <class ColorOf>
 void draw_raster(Canvas& canvas, const Panel& panel, const Box& box,
-                 const analytic::TriangleGrid& g, ColorOf color_of, bool smooth) {
+                 const analytic::TriangleGrid& g, ColorOf color_of, bool smooth,
+                 const std::vector<Polygon>* clip = nullptr) {
   const int nx = static_cast<int>(g.throws_m.size()), ny = static_cast<int>(g.depths_m.size());
   cairo_surface_t* img = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, nx, ny);
   if (cairo_surface_status(img) != CAIRO_STATUS_SUCCESS) {
@@ -34,10 +41,36 @@ void draw_raster(Canvas& canvas, const Panel& panel, const Box& box,
   cairo_surface_flush(img);
   unsigned char* data = cairo_image_surface_get_data(img);
   const int stride = cairo_image_surface_get_stride(img);
+  std::vector<Color> colors(static_cast<std::size_t>(nx) * ny);
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      colors[static_cast<std::size_t>(j) * nx + i] =
+          color_of(static_cast<std::size_t>(i), static_cast<std::size_t>(j));
+    }
+  }
+  if (clip) {
+    const std::vector<Color> src = colors;
+    for (int j = 0; j < ny; ++j) {
+      for (int i = 0; i < nx; ++i) {
+        Color& c = colors[static_cast<std::size_t>(j) * nx + i];
+        if (c.a > 0) continue;
+        const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
+        for (int k = 0; k < 4; ++k) {
+          const int a = i + di[k], b = j + dj[k];
+          if (a < 0 || b < 0 || a >= nx || b >= ny) continue;
+          const Color& n = src[static_cast<std::size_t>(b) * nx + a];
+          if (n.a > 0) {
+            c = n;
+            break;
+          }
+        }
+      }
+    }
+  }
   for (int j = 0; j < ny; ++j) {
     auto* row = reinterpret_cast<uint32_t*>(data + j * stride);
     for (int i = 0; i < nx; ++i) {
-      const Color c = color_of(static_cast<std::size_t>(i), static_cast<std::size_t>(j));
+      const Color c = colors[static_cast<std::size_t>(j) * nx + i];
       // Pre-multiplied ARGB32.
       const auto ch = [&](double v) { return static_cast<uint32_t>(std::lround(std::clamp(v, 0.0, 1.0) * 255)); };
       row[i] = (ch(c.a) << 24) | (ch(c.r * c.a) << 16) | (ch(c.g * c.a) << 8) | ch(c.b * c.a);
@@ -48,6 +81,18 @@ void draw_raster(Canvas& canvas, const Panel& panel, const Box& box,
   cairo_save(cr);
   cairo_rectangle(cr, box.x, box.y, box.w, box.h);
   cairo_clip(cr);
+  if (clip) {
+    for (const auto& poly : *clip) {
+      if (poly.size() < 3) continue;
+      cairo_move_to(cr, panel.px(poly[0].first), panel.py(poly[0].second));
+      for (std::size_t k = 1; k < poly.size(); ++k) {
+        cairo_line_to(cr, panel.px(poly[k].first), panel.py(poly[k].second));
+      }
+      cairo_close_path(cr);
+    }
+    cairo_set_fill_rule(cr, CAIRO_FILL_RULE_WINDING);
+    cairo_clip(cr);
+  }
   const double dt = g.throws_m[1] - g.throws_m[0], dz = g.depths_m[1] - g.depths_m[0];
   const double x0 = panel.px(g.throws_m.front() - dt / 2), x1 = panel.px(g.throws_m.back() + dt / 2);
   const double y0 = panel.py(g.depths_m.front() - dz / 2), y1 = panel.py(g.depths_m.back() + dz / 2);
@@ -64,9 +109,23 @@ void draw_raster(Canvas& canvas, const Panel& panel, const Box& box,
 
 /// Contour lines of one level, and a label at the segment furthest right in the middle of
 /// the depth range (where labels of neighbouring levels do not pile up).
+void clip_to(cairo_t* cr, const Panel& panel, const std::vector<Polygon>& polys) {
+  for (const auto& poly : polys) {
+    if (poly.size() < 3) continue;
+    cairo_move_to(cr, panel.px(poly[0].first), panel.py(poly[0].second));
+    for (std::size_t k = 1; k < poly.size(); ++k) {
+      cairo_line_to(cr, panel.px(poly[k].first), panel.py(poly[k].second));
+    }
+    cairo_close_path(cr);
+  }
+  cairo_set_fill_rule(cr, CAIRO_FILL_RULE_WINDING);
+  cairo_clip(cr);
+}
+
 void draw_contour(Canvas& canvas, const Panel& panel, const Box& box,
                   const analytic::TriangleGrid& g, const std::vector<double>& values, double level,
-                  Color c, double width, const std::string& label, double label_fraction) {
+                  Color c, double width, const std::string& label, double label_fraction,
+                  const std::vector<Polygon>* clip = nullptr) {
   // Nudge the level off plateaus that sit exactly on it (e.g. SGR = 10 % in a Vsh 0.1 sand),
   // where rounding would otherwise draw speckles.
   double lo = values.front(), hi = values.front();
@@ -81,6 +140,7 @@ void draw_contour(Canvas& canvas, const Panel& panel, const Box& box,
   cairo_save(cr);
   cairo_rectangle(cr, box.x, box.y, box.w, box.h);
   cairo_clip(cr);
+  if (clip) clip_to(cr, panel, *clip);
   set(cr, c);
   cairo_set_line_width(cr, width);
   for (const auto& s : segs) {
@@ -112,6 +172,17 @@ void draw_contour(Canvas& canvas, const Panel& panel, const Box& box,
   cairo_fill(cr);
   cairo_restore(cr);
   canvas.text(X, Y + 1, label, 7.5, c, 0.5);
+}
+
+/// Where along the throw axis (fraction of the maximum) the k-th contour label goes: staggered
+/// so neighbouring labels do not stack, and kept away from the fault-throw marker at
+/// `marker_fraction` (negative: none).
+double label_anchor(double marker_fraction, int k) {
+  double f = 0.62 + 0.06 * (k % 3);
+  if (marker_fraction >= 0 && std::abs(f - marker_fraction) < 0.08) {
+    f = marker_fraction + (marker_fraction < 0.5 ? 0.12 : -0.12);
+  }
+  return std::clamp(f, 0.05, 0.95);
 }
 
 void outline_polygons(Canvas& canvas, const Panel& panel, const Box& box,
@@ -221,7 +292,8 @@ void draw_triangle_plot(const std::string& path, const TrianglePlotInput& in) {
   pa.line({0, M}, {top + hw_height, top + hw_height + M}, Color{0.2, 0.2, 0.2, 0.8}, 0.9, true);
   for (int level = 10; level <= 90; level += 10) {
     draw_contour(canvas, pa, ba, grid, grid.sgr_pct, level, Color{0.05, 0.15, 0.45, 1}, 0.9,
-                 std::to_string(level), 0.62 + 0.03 * ((level / 10) % 3));
+                 std::to_string(level),
+                 label_anchor(in.mark_fault_throw ? fault.throw_m / M : -1.0, level / 10));
   }
   if (in.mark_fault_throw) throw_marker(canvas, pa, fault.throw_m, top, base);
   legend_row(canvas, ba.x, ba.y + ba.h + 50,
@@ -265,19 +337,33 @@ void draw_triangle_plot(const std::string& path, const TrianglePlotInput& in) {
     return k;
   };
   const double bands = static_cast<double>(std::max<std::size_t>(band_edges.size(), 2) - 1);
+  // Each bed's smear interval in the (throw, depth) plane: from the top of its footwall
+  // cutoff to the base of its hanging-wall cutoff, which moves down with the throw.
+  std::vector<Polygon> smear_regions;
+  {
+    analytic::Fault f0 = fault;
+    f0.throw_m = 0;
+    f0.stations = 2;
+    for (const auto& b : analytic::predict(strat, f0, *in.calibration).beds) {
+      const double a = b.footwall_cutoff_top_m, c = b.hanging_wall_cutoff_base_m;
+      if (!(c > a)) continue;  // no hanging-wall cutoff: no smear at any throw
+      // Counter-clockwise in (t, z) so that the union clips with the winding rule.
+      smear_regions.push_back({{0, a}, {0, c}, {M, c + M}, {M, a}});
+    }
+  }
   draw_raster(
       canvas, pb, bb, grid,
       [&](std::size_t i, std::size_t j) {
         const std::size_t k = grid.index(i, j);
         const double v = grid.smear_thickness_m[k];
-        if (!(v > 0)) return Color{1, 1, 1, 1};
+        if (!(v > 0)) return Color{1, 1, 1, 0};
         Color c = colormap_viridis(static_cast<double>(band_of(v)) / bands);
         if (grid.breached[k]) {
           c = {0.35 * c.r + 0.65, 0.35 * c.g + 0.65, 0.35 * c.b + 0.65, 1};
         }
         return c;
       },
-      false);
+      false, &smear_regions);
   {
     std::vector<double> breached(grid.breached.begin(), grid.breached.end());
     draw_contour(canvas, pb, bb, grid, breached, 0.5, fault_colors::breached, 1.3, "", 0.5);
@@ -285,10 +371,39 @@ void draw_triangle_plot(const std::string& path, const TrianglePlotInput& in) {
   outline_polygons(canvas, pb, bb, polys, Color{0, 0, 0, 0.25}, 0.4);
   pb.draw_axes(false);
   if (t_max > 0) {
+    // Contour a copy of the field continued a few cells past the smear edges (where it
+    // jumps to zero), then clip to the smear intervals: the lines end on the exact edges
+    // instead of zig-zagging along them.
+    std::vector<double> extended = grid.smear_thickness_m;
+    const std::size_t nx = grid.throws_m.size(), ny = grid.depths_m.size();
+    for (int pass = 0; pass < 3; ++pass) {
+      const std::vector<double> src = extended;
+      for (std::size_t j = 0; j < ny; ++j) {
+        for (std::size_t i = 0; i < nx; ++i) {
+          double& v = extended[grid.index(i, j)];
+          if (v > 0) continue;
+          double sum = 0;
+          int n = 0;
+          auto take = [&](std::size_t a, std::size_t b) {
+            const double w = src[grid.index(a, b)];
+            if (w > 0) {
+              sum += w;
+              ++n;
+            }
+          };
+          if (i > 0) take(i - 1, j);
+          if (i + 1 < nx) take(i + 1, j);
+          if (j > 0) take(i, j - 1);
+          if (j + 1 < ny) take(i, j + 1);
+          if (n > 0) v = sum / n;
+        }
+      }
+    }
+    int label_index = 0;
     for (double lv : band_edges) {
       if (lv <= 0 || lv >= t_max) continue;
-      draw_contour(canvas, pb, bb, grid, grid.smear_thickness_m, lv, palette::black, 0.7,
-                   format_value(lv), 0.5);
+      draw_contour(canvas, pb, bb, grid, extended, lv, palette::black, 0.7, format_value(lv),
+                   label_anchor(fault.throw_m / M, label_index++), &smear_regions);
     }
     const double cx = bb.x + 30, cw = bb.w - 60, cy = bb.y + bb.h + 44;
     const std::size_t nb = band_edges.size();
