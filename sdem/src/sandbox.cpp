@@ -356,6 +356,32 @@ std::vector<std::uint8_t> source_mask_of(const ParticleState& s, int source_laye
   return m;
 }
 
+Simulation sandbox_initial_simulation(const SandboxCase& c, int threads) {
+  validate_case(c);
+  const double dip = c.fault_dip_deg * kPi / 180.0;
+  PackingOptions po;
+  po.box_width_m = c.box_width_m;
+  po.fill_height_m = c.box_height_m;
+  po.target_count = c.target_count;
+  po.radius_min_m = c.radius_min_m;
+  po.radius_max_m = c.radius_max_m;
+  po.distribution = c.size_distribution;
+  po.material = kSettlingMaterial;
+  po.seed = c.seed;
+  ParticleState packing = deposit_packing(po);
+  double top = 0;
+  for (std::size_t i = 0; i < packing.size(); ++i)
+    top = std::max(top, packing.y[i] + packing.radius[i]);
+  Geometry g;
+  g.wall_top_m = std::max(top, c.box_height_m + c.target_throw_m) + 4 * c.radius_max_m;
+  g.face_length_m = c.target_throw_m / std::sin(dip) + 0.1 * c.box_height_m + 4 * c.radius_max_m;
+  SimulationOptions so = c.engine;
+  so.gravity_x = 0;
+  so.gravity_y = -kGravity;
+  so.threads = threads;
+  return Simulation(std::move(packing), make_materials(c), make_walls(c, g), so);
+}
+
 SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
                           const SandboxCallbacks& cb) {
   validate_case(c);
@@ -379,28 +405,8 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
   } else {
     d = DriverState{};
     d.rng = c.seed ^ 0x5EDD1A7E5EDD1A7EULL;
-    PackingOptions po;
-    po.box_width_m = c.box_width_m;
-    po.fill_height_m = c.box_height_m;
-    po.target_count = c.target_count;
-    po.radius_min_m = c.radius_min_m;
-    po.radius_max_m = c.radius_max_m;
-    po.distribution = c.size_distribution;
-    po.material = kSettlingMaterial;
-    po.seed = c.seed;
-    ParticleState packing = deposit_packing(po);
-    double top = 0;
-    for (std::size_t i = 0; i < packing.size(); ++i)
-      top = std::max(top, packing.y[i] + packing.radius[i]);
-    Geometry g;
-    g.wall_top_m = std::max(top, c.box_height_m + c.target_throw_m) + 4 * c.radius_max_m;
-    g.face_length_m = target_slip + 0.1 * c.box_height_m + 4 * c.radius_max_m;
-    SimulationOptions so = c.engine;
-    so.gravity_x = 0;
-    so.gravity_y = -kGravity;
-    so.threads = run.threads;
-    d.particles_initial = packing.size();
-    sim = std::make_unique<Simulation>(std::move(packing), make_materials(c), make_walls(c, g), so);
+    sim = std::make_unique<Simulation>(sandbox_initial_simulation(c, run.threads));
+    d.particles_initial = sim->state().size();
   }
 
   double progress_wall_mark = 0, progress_step_mark = double(sim->step_count());

@@ -169,6 +169,11 @@ struct SandboxResult {
 SandboxResult run_sandbox(const SandboxCase& config, const SandboxRunOptions& run,
                           const SandboxCallbacks& callbacks = {});
 
+/// The run's starting point: the deposited packing (deposition.hpp) with the settling
+/// material, the box walls (left, footwall base, footwall face, hanging-wall base, right)
+/// and the material table (settling, frictionless wall, base wall, one per layer).
+Simulation sandbox_initial_simulation(const SandboxCase& config, int threads = 0);
+
 /// Source-bed mask of a state: 1 where the particle's tag belongs to `source_layer`.
 std::vector<std::uint8_t> source_mask_of(const ParticleState& s, int source_layer);
 

@@ -1,0 +1,187 @@
+// `smear sdem run CASE.json --out DIR [--threads N] [--resume]`: the paper's sandbox fault
+// experiment (docs/sdem-cases.md). Parses and validates the case, runs
+// smear::sdem::run_sandbox, and writes DIR/result.json, PNG snapshots (material, speed,
+// mean stress, a fault-zone close-up) and a VTK .vtp file per snapshot. Progress with the
+// time left goes to stderr. Checkpoints live in DIR/checkpoint/.
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "commands.hpp"
+#include "commands/sdem_group.hpp"
+#include "figures/canvas.hpp"
+#include "figures/particle_snapshot.hpp"
+#include "smear/sdem/sandbox.hpp"
+#include "smear/sdem/vtk_writer.hpp"
+#include "support/json_input.hpp"
+#include "support/sdem_case.hpp"
+#include "support/sdem_result.hpp"
+
+namespace smear::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RunOptions {
+  std::string case_file, out;
+  int threads = 0;
+  bool resume = false;
+  bool quiet = false;
+  bool no_pictures = false;
+};
+
+std::string hms(double s) {
+  if (!std::isfinite(s) || s < 0) return "?";
+  long t = long(std::lround(s));
+  char buf[32];
+  if (t >= 3600) std::snprintf(buf, sizeof buf, "%ldh%02ldm", t / 3600, (t / 60) % 60);
+  else if (t >= 60) std::snprintf(buf, sizeof buf, "%ldm%02lds", t / 60, t % 60);
+  else std::snprintf(buf, sizeof buf, "%lds", t);
+  return buf;
+}
+
+void draw_profile(const sdem::SandboxResult& r, const std::string& path) {
+  using namespace figures;
+  Canvas canvas(path, 520, 340);
+  Panel panel(canvas, 60, 30, 430, 250);
+  double tmax = 0;
+  std::vector<double> x, y;
+  for (const auto& s : r.smear.profile) {
+    x.push_back(s.d_over_lf);
+    y.push_back(100 * s.thickness_m);
+    tmax = std::max(tmax, 100 * s.thickness_m);
+  }
+  panel.set_limits(0, 1, 0, tmax > 0 ? 1.15 * tmax : 1);
+  panel.set_labels("d / Lf", "smear thickness [cm]");
+  char title[160];
+  std::snprintf(title, sizeof title, "throw %.1f cm, Lf %.1f cm, mean %.2f cm, %s",
+                100 * r.throw_m, 100 * r.smear.fault_trace_length_m, 100 * r.smear.thickness_mean_m,
+                r.smear.continuous ? "continuous" : "breached");
+  panel.set_title(title);
+  panel.draw_axes(true);
+  panel.line(x, y, palette::clay, 1.2);
+  panel.markers(x, y, palette::clay, 3.5, true);
+  canvas.save();
+}
+
+void run_command(const RunOptions& o) {
+  auto loaded = load_sdem_case_file(o.case_file);
+  const sdem::SandboxCase& config = loaded.config;
+  for (const auto& n : loaded.notes) std::cerr << "smear sdem run: note: " << n << "\n";
+  std::error_code ec;
+  fs::create_directories(o.out, ec);
+  if (ec || !fs::is_directory(o.out)) throw InputError("--out " + o.out + ": cannot create directory");
+  const fs::path dir(o.out);
+  const fs::path ckpt = dir / "checkpoint";
+  const std::string case_text = loaded.input.dump();
+  if (o.resume) {
+    std::ifstream f(ckpt / "case.json");
+    std::stringstream ss;
+    ss << f.rdbuf();
+    if (f && ss.str() != case_text)
+      throw InputError("--resume: " + (ckpt / "case.json").string() +
+                       " was written for a different case than " + o.case_file);
+    if (!f) std::cerr << "smear sdem run: note: no checkpoint in " << ckpt.string()
+                      << ", starting from the beginning\n";
+  } else {
+    fs::remove_all(ckpt, ec);
+  }
+  fs::create_directories(ckpt);
+  write_file_atomic((ckpt / "case.json").string(), case_text);
+
+  sdem::SandboxRunOptions run;
+  run.checkpoint_dir = ckpt.string();
+  run.resume = o.resume;
+  run.threads = o.threads;
+  const bool tty = isatty(2) != 0;
+  sdem::SandboxCallbacks cb;
+  if (!o.quiet) {
+    cb.progress = [&](const sdem::SandboxProgress& p) {
+      char line[256];
+      std::snprintf(line, sizeof line,
+                    "smear sdem run: %s: throw %.2f/%.2f cm, %zu particles, %.0f steps/s, time left %s",
+                    p.phase.c_str(), 100 * p.throw_m, 100 * p.target_throw_m, p.particles,
+                    p.steps_per_s, p.phase == "done" ? "0s" : hms(p.time_left_s).c_str());
+      std::cerr << (tty ? "\r" : "") << line << (tty ? "\033[K" : "\n") << std::flush;
+      if (tty && p.phase == "done") std::cerr << "\n";
+    };
+  }
+  cb.snapshot = [&](const sdem::SandboxSnapshot& s) {
+    char stem[64];
+    std::snprintf(stem, sizeof stem, "snapshot-%zu-throw-%04.1fcm", s.index, 100 * s.stats.throw_m);
+    const fs::path base = dir / stem;
+    sdem::write_vtp(*s.state, base.string() + ".vtp");
+    if (o.no_pictures) return;
+    using namespace figures;
+    SnapshotStyle style;
+    style.layer_count = s.config->layers.size();
+    char title[128];
+    std::snprintf(title, sizeof title, "%s, throw %.1f cm", s.config->name.c_str(), 100 * s.stats.throw_m);
+    style.title = std::string(title) + ": material";
+    draw_particle_snapshot(*s.state, *s.walls, *s.source_mask, style, base.string() + "-material.png");
+    style.field = SnapshotField::speed;
+    style.title = std::string(title) + ": particle speed";
+    draw_particle_snapshot(*s.state, *s.walls, *s.source_mask, style, base.string() + "-speed.png");
+    style.field = SnapshotField::mean_stress;
+    style.title = std::string(title) + ": mean stress p";
+    draw_particle_snapshot(*s.state, *s.walls, *s.source_mask, style, base.string() + "-stress.png");
+    // fault-zone close-up (the paper's Fig. 2C/3 window) around the basement fault's trace
+    const auto& c = *s.config;
+    const double dip = c.fault_dip_deg * 3.14159265358979323846 / 180.0;
+    const double h = c.box_height_m;
+    const double xc = c.fault_x_m - 0.5 * h / std::tan(dip) + 0.5 * s.stats.throw_m / std::tan(dip);
+    style.window = {xc - 0.45 * h, xc + 0.45 * h, std::max(-s.stats.throw_m, 0.1 * h - s.stats.throw_m), h};
+    style.width_pt = 700;
+    style.field = SnapshotField::speed;
+    style.title = std::string(title) + ": fault zone, particle speed";
+    draw_particle_snapshot(*s.state, *s.walls, *s.source_mask, style, base.string() + "-zone-speed.png");
+    style.field = SnapshotField::material;
+    style.title = std::string(title) + ": fault zone";
+    draw_particle_snapshot(*s.state, *s.walls, *s.source_mask, style, base.string() + "-zone-material.png");
+    style.field = SnapshotField::mean_stress;
+    style.title = std::string(title) + ": fault zone, mean stress p";
+    draw_particle_snapshot(*s.state, *s.walls, *s.source_mask, style, base.string() + "-zone-stress.png");
+  };
+
+  sdem::SandboxResult result;
+  try {
+    result = sdem::run_sandbox(config, run, cb);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(o.case_file + ": " + e.what());
+  }
+  const auto doc = sdem_result_json(result, config, loaded.input);
+  if (!o.no_pictures && !result.smear.profile.empty()) draw_profile(result, (dir / "profile.png").string());
+  write_file_atomic((dir / "result.json").string(), doc.dump(2) + "\n");
+  if (!o.quiet) {
+    std::cerr << "smear sdem run: done: throw " << result.throw_m << " m, Lf "
+              << result.smear.fault_trace_length_m << " m, mean smear thickness "
+              << result.smear.thickness_mean_m << " m, "
+              << (result.smear.continuous ? "continuous" : "not continuous") << " ("
+              << sdem::to_string(result.smear.status) << "), wall time " << hms(result.wall_time_s)
+              << "\n";
+  }
+}
+
+void add_sdem_run(CLI::App& root) {
+  CLI::App* group = sdem_group(root);
+  auto* cmd = group->add_subcommand("run", "Run the paper's sandbox fault experiment (CASE.json)");
+  auto o = std::make_shared<RunOptions>();
+  cmd->add_option("case", o->case_file, "Case file (data/cases/*.json)")->required();
+  cmd->add_option("--out", o->out, "Output directory (result.json, PNG, VTP, checkpoint/)")->required();
+  cmd->add_option("--threads", o->threads, "OpenMP threads (0 = all); results do not depend on it")
+      ->check(CLI::Range(0, 1024));
+  cmd->add_flag("--resume", o->resume, "Continue from DIR/checkpoint after an interruption");
+  cmd->add_flag("--quiet", o->quiet, "No progress lines on stderr");
+  cmd->add_flag("--no-pictures", o->no_pictures, "Write result.json and .vtp only (no PNG)");
+  cmd->callback([o] { run_command(*o); });
+}
+
+CommandRegistration registration{"sdem run", 41, &add_sdem_run};
+
+}  // namespace
+}  // namespace smear::cli
