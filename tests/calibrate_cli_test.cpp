@@ -325,3 +325,35 @@ TEST_F(CalibrateCli, MeasuredFrictionMapIsUsedAndRecorded) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("phi_clay_deg 5 is outside the measured range"), std::string::npos) << r.err;
 }
+
+TEST_F(CalibrateCli, RunsWithNoSmearMeasuredAreLeftOutAndListed) {
+  const std::string sweep = write("sweep.json", R"({"preset": "paper", "phi_clay_deg": [5, 15, 25],
+      "clay_thickness_m": []})");
+  const std::string batch = path("batch");
+  ASSERT_EQ(run("calibrate plan '" + sweep + "' --out '" + batch + "'").code, 0);
+  const auto m = nlohmann::json::parse(slurp(batch + "/manifest.json"));
+  ASSERT_EQ(m["cases"].size(), 3u);
+  for (int i = 0; i < 3; ++i) {
+    const double phi = m["cases"][i]["phi_clay_deg"];
+    smear::calibrate::SmearCase sc{phi, 35, 0.1, 0.6, 0, ""};
+    nlohmann::json res = {{"phi_clay_deg", phi}, {"phi_sand_deg", 35}, {"clay_thickness_m", 0.1},
+                          {"fault_trace_length_m", 0.6},
+                          {"smear_thickness_mean_m", 2.0 * smear::calibrate::eq5_regressor_m(sc)},
+                          {"smear_status", "ok"}};
+    if (i == 2) {
+      res["smear_status"] = "beds_in_contact";
+      res["smear_message"] = "throw < Tc";
+      res["fault_trace_length_m"] = 0.0;
+      res["smear_thickness_mean_m"] = 0.0;
+    }
+    write("batch/runs/" + m["cases"][i]["id"].get<std::string>() + "/result.json", res.dump());
+  }
+  const auto r = run("calibrate fit '" + batch + "' --out '" + path("cal.json") + "' --bootstrap 20");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("left out: no smear measured (beds_in_contact"), std::string::npos) << r.err;
+  const auto j = nlohmann::json::parse(slurp(path("cal.json")));
+  EXPECT_EQ(j["n_cases"], 2);
+  EXPECT_NEAR(j["k"].get<double>(), 2.0, 1e-8);
+  ASSERT_EQ(j["provenance"]["excluded_cases"].size(), 1u);
+  EXPECT_EQ(j["provenance"]["excluded_cases"][0]["smear_status"], "beds_in_contact");
+}

@@ -148,7 +148,7 @@ void run_batch(const RunOptions& o) {
   if (o.runner.empty()) {
     const fs::path exe = cal::self_executable();
     if (exe.empty()) throw std::runtime_error("cannot find the running smear (/proc/self/exe)");
-    runner = {exe.string(), "sdem", "run"};
+    runner = {exe.string(), "sdem", "run", "--resume"};
   } else {
     runner = {o.runner};
   }
@@ -236,7 +236,7 @@ void run_fit(const FitCliOptions& o) {
   } else {
     const cal::BatchLayout layout{fs::path(o.batch)};
     const BatchManifest m = load_manifest(layout);
-    ojson inputs = ojson::array(), missing = ojson::array();
+    ojson inputs = ojson::array(), missing = ojson::array(), excluded = ojson::array();
     std::error_code ec;
     for (const auto& c : m.cases) {
       const fs::path rf = layout.result_file(c.id);
@@ -245,6 +245,12 @@ void run_fit(const FitCliOptions& o) {
         continue;
       }
       LoadedResult r = load_result_file(rf.string(), c.id);
+      if (!r.usable) {
+        excluded.push_back({{"id", c.id}, {"smear_status", r.status}, {"smear_message", r.message}});
+        std::cerr << "calibrate fit: " << c.id << " left out: no smear measured (" << r.status
+                  << (r.message.empty() ? "" : ": " + r.message) << ")\n";
+        continue;
+      }
       cases.push_back(r.smear_case);
       if (r.profile) {
         if (!plot_profile || (c.phi_clay_deg == m.base.phi_clay_deg &&
@@ -259,12 +265,15 @@ void run_fit(const FitCliOptions& o) {
                 << " cases have no result yet and are left out (run `smear calibrate run "
                 << o.batch << "`)\n";
     if (cases.empty())
-      throw InputError(o.batch + ": no case has a result yet (run `smear calibrate run " + o.batch + "`)");
+      throw InputError(o.batch + ": no case has a usable result yet (" + std::to_string(missing.size()) +
+                       " without a result, " + std::to_string(excluded.size()) +
+                       " with no smear measured; run `smear calibrate run " + o.batch + "`)");
     provenance["source"] = "batch";
     provenance["batch"] = fs::absolute(o.batch).lexically_normal().string();
     provenance["batch_name"] = m.name;
     provenance["inputs"] = inputs;
     provenance["missing_cases"] = missing;
+    provenance["excluded_cases"] = excluded;
     provenance["preset"] = m.preset;
     provenance["base_case_file"] = m.base_case_file;
     provenance["batch_created"] = m.created;
@@ -358,7 +367,7 @@ void add_calibrate_command(CLI::App& root) {
   r->add_option("--timeout", run->timeout_s, "wall-clock limit per case [s] (default: none)")
       ->check(CLI::Range(0.0, 1e7));
   r->add_option("--runner", run->runner,
-                "program run instead of `smear sdem run`, as PROGRAM CASE.json --out DIR");
+                "program run instead of `smear sdem run --resume`, as PROGRAM CASE.json --out DIR");
   r->add_flag("--dry-run", run->dry_run, "list the cases that would run");
   r->callback([run] { run_batch(*run); });
 

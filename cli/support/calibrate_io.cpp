@@ -321,7 +321,7 @@ std::string make_sbatch(const BatchManifest& m, const calibrate::BatchLayout& la
      << "mkdir -p \"$BATCH/runs\" \"$BATCH/logs\"\n"
      << "export OMP_NUM_THREADS=\"${SLURM_CPUS_PER_TASK:-1}\"\n"
      << "echo \"$id: start $(date -u +%FT%TZ) on $(hostname)\"\n"
-     << "exec \"$SMEAR\" sdem run \"$BATCH/cases/$id.json\" --out \"$BATCH/runs/$id\"\n";
+     << "exec \"$SMEAR\" sdem run \"$BATCH/cases/$id.json\" --out \"$BATCH/runs/$id\" --resume\n";
   return os.str();
 }
 
@@ -331,6 +331,12 @@ LoadedResult load_result_file(const std::string& path, const std::string& id) {
   LoadedResult r;
   calibrate::SmearCase& c = r.smear_case;
   c.id = id;
+  r.status = root.string_or("smear_status", "ok");
+  r.message = root.string_or("smear_message", "");
+  if (r.status != "ok") {
+    r.usable = false;
+    return r;
+  }
   c.phi_clay_deg = root.number("phi_clay_deg", Range::half_open(0, 90));
   c.phi_sand_deg = root.number("phi_sand_deg", Range::half_open(0, 90));
   c.clay_thickness_m = root.number("clay_thickness_m", Range::positive());

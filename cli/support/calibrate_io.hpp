@@ -79,8 +79,14 @@ BatchManifest load_manifest(const calibrate::BatchLayout& layout);
 std::string make_sbatch(const BatchManifest& m, const calibrate::BatchLayout& layout,
                         const std::string& smear_exe, const SlurmSettings& slurm);
 
-/// One SDEM result (CONTRACTS.md §D) as a fit case (and its profile, when present).
+/// One SDEM result (CONTRACTS.md §D) as a fit case (and its profile, when present). A run
+/// whose measurement found no smear to measure ("smear_status" other than "ok", e.g.
+/// "beds_in_contact" when throw < Tc) is returned with `usable` false and its reason; its
+/// case fields are then not read.
 struct LoadedResult {
+  bool usable = true;
+  std::string status = "ok";  ///< "smear_status" of the result
+  std::string message;        ///< "smear_message"
   calibrate::SmearCase smear_case;
   std::optional<calibrate::SmearProfile> profile;
   double throw_m = 0.0;
