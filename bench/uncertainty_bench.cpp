@@ -6,6 +6,8 @@
 // Prints the wall time of the whole Monte-Carlo run, of predict() alone for the same number
 // of calls, of the sampler alone, and the reduction to percentiles. docs/performance-geologist.md
 // records the figures.
+#include <sys/resource.h>
+
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -21,6 +23,21 @@ namespace {
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
+
+/// CPU time of this process [s] (user + system): on a shared, loaded machine this is the
+/// fairer single-thread figure; wall time is printed beside it.
+double cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+struct Timer {
+  std::chrono::steady_clock::time_point wall = std::chrono::steady_clock::now();
+  double cpu = cpu_seconds();
+  double wall_s() const { return seconds_since(wall); }
+  double cpu_s() const { return cpu_seconds() - cpu; }
+};
 
 // 20 layers, alternating sand and clay, 10 clay source beds; 40 uncertain layer fields
 // (thickness and friction angle of every layer, both walls alike) + throw, dip and SSFc.
@@ -73,17 +90,26 @@ int main(int argc, char** argv) {
   const ModelSampler sampler = make_field_sampler(inputs);
   const Calibration cal;
 
-  // predict() alone, same number of calls, base case.
-  auto t0 = std::chrono::steady_clock::now();
+  // The straightforward Monte Carlo: full predict() (200 stations) per sample.
+  Timer naive;
   double sink = 0;
-  for (std::size_t i = 0; i < samples; ++i) {
-    const Prediction p = predict(strat, fault, cal);
-    sink += p.stations[i % p.stations.size()].sgr_pct;
+  {
+    Rng rng(1);
+    Stratigraphy s = strat;
+    Fault f = fault;
+    std::vector<double> sgr(static_cast<std::size_t>(fault.stations) * samples);
+    for (std::size_t i = 0; i < samples; ++i) {
+      sampler(rng.get(), s, f);
+      const Prediction p = predict(s, f, cal);
+      for (std::size_t k = 0; k < p.stations.size(); ++k) sgr[k * samples + i] = p.stations[k].sgr_pct;
+      sink += p.beds[0].smear_thickness_mean_m;
+    }
+    sink += sgr[samples / 2];
   }
-  const double t_predict = seconds_since(t0);
+  const double t_naive_wall = naive.wall_s(), t_naive_cpu = naive.cpu_s();
 
   // The sampler alone.
-  t0 = std::chrono::steady_clock::now();
+  Timer ts;
   {
     Rng rng(1);
     Stratigraphy s = strat;
@@ -91,35 +117,39 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < samples; ++i) sampler(rng.get(), s, f);
     sink += s.footwall[0].thickness_m;
   }
-  const double t_sampler = seconds_since(t0);
+  const double t_sampler = ts.cpu_s();
 
   MonteCarloOptions opt;
   opt.samples = samples;
   opt.seed = 1;
   opt.threads = 1;
-  t0 = std::chrono::steady_clock::now();
+  Timer tm;
   const PredictionDistribution one = predict_distribution(strat, fault, cal, sampler, opt);
-  const double t_mc1 = seconds_since(t0);
+  const double t_mc_wall = tm.wall_s(), t_mc_cpu = tm.cpu_s();
 
   std::printf("case: 20 layers (10 clay beds), %d stations, %zu uncertain inputs\n",
               fault.stations, inputs.size());
   std::printf("samples: %zu\n", samples);
-  std::printf("predict() alone x N:          %.3f s (%.2f us/call)\n", t_predict,
-              1e6 * t_predict / samples);
-  std::printf("sampler alone x N:            %.3f s (%.3f us/sample)\n", t_sampler,
+  std::printf("sampler alone:                          %.3f s CPU (%.2f us/sample)\n", t_sampler,
               1e6 * t_sampler / samples);
-  std::printf("predict_distribution, 1 thread: %.3f s (target <= 2 s)\n", t_mc1);
+  std::printf("straightforward loop (full predict, 200 stations): %.3f s CPU, %.3f s wall "
+              "(%.1f us/sample)\n",
+              t_naive_cpu, t_naive_wall, 1e6 * t_naive_cpu / samples);
+  std::printf("predict_distribution, 1 thread:        %.3f s CPU, %.3f s wall (%.1f us/sample; "
+              "target <= 2 s)\n",
+              t_mc_cpu, t_mc_wall, 1e6 * t_mc_cpu / samples);
+  std::printf("speed-up over the straightforward loop (CPU): %.2fx\n", t_naive_cpu / t_mc_cpu);
   if (threads > 1) {
     opt.threads = threads;
-    t0 = std::chrono::steady_clock::now();
+    Timer tn;
     const PredictionDistribution many = predict_distribution(strat, fault, cal, sampler, opt);
-    const double t_mcn = seconds_since(t0);
+    const double t_mcn = tn.wall_s();
     bool same = many.beds.size() == one.beds.size();
     for (std::size_t i = 0; same && i < one.stations.size(); ++i) {
       same = one.stations[i].sgr_pct.p50 == many.stations[i].sgr_pct.p50 &&
              one.stations[i].sgr_pct.p10 == many.stations[i].sgr_pct.p10;
     }
-    std::printf("predict_distribution, %d threads: %.3f s (identical result: %s)\n", threads,
+    std::printf("predict_distribution, %d threads:       %.3f s wall (identical result: %s)\n", threads,
                 t_mcn, same ? "yes" : "NO");
   }
   std::printf("bed '%s': P10/P50/P90 mean smear thickness %.4f / %.4f / %.4f m, P(continuous) %.3f\n",

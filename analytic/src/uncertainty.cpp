@@ -87,7 +87,9 @@ PredictionDistribution predict_distribution(const Stratigraphy& base_strat,
     Stratigraphy strat = base_strat;
     Fault fault = base_fault;
     StationSgr station_sgr;
-    std::vector<double> row(n_stations);
+    // Station values of this block, sample-major, transposed into the series-major store at
+    // the end of the block (contiguous writes instead of one cache miss per station).
+    std::vector<double> block_sgr(n_stations * kSamplesPerBlock);
     Rng rng(stream_seed(options.seed, block));
     const std::size_t first = block * kSamplesPerBlock;
     const std::size_t last = std::min(n, first + kSamplesPerBlock);
@@ -101,8 +103,8 @@ PredictionDistribution predict_distribution(const Stratigraphy& base_strat,
       Fault beds_only = fault;
       beds_only.stations = 2;
       const Prediction p = predict(strat, beds_only, calibration);
-      station_sgr.compute(strat, fault, row);
-      for (std::size_t s = 0; s < n_stations; ++s) sgr[s * n + k] = row[s];
+      station_sgr.compute(strat, fault,
+                          std::span<double>(block_sgr.data() + (k - first) * n_stations, n_stations));
       const bool aligned = p.beds.size() == n_beds &&
                            std::equal(p.beds.begin(), p.beds.end(), base.beds.begin(),
                                       [](const BedPrediction& a, const BedPrediction& b) {
@@ -130,6 +132,10 @@ PredictionDistribution predict_distribution(const Stratigraphy& base_strat,
           missing[b].fetch_add(1, std::memory_order_relaxed);
         }
       }
+    }
+    for (std::size_t s = 0; s < n_stations; ++s) {
+      double* out = sgr.data() + s * n + first;
+      for (std::size_t k = 0; k < last - first; ++k) out[k] = block_sgr[k * n_stations + s];
     }
     if (options.progress) {
       std::lock_guard<std::mutex> lock(progress_mutex);
