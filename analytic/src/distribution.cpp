@@ -140,8 +140,13 @@ Distribution Distribution::beta(double alpha, double beta, double min, double ma
   require_finite("beta", beta);
   require_finite("min", min);
   require_finite("max", max);
-  if (!(alpha > 0)) throw std::invalid_argument("alpha: " + num(alpha) + " must be > 0");
-  if (!(beta > 0)) throw std::invalid_argument("beta: " + num(beta) + " must be > 0");
+  // Below 0.05 GSL's gamma sampler can underflow both gammas to 0 (a 0/0 draw).
+  if (!(alpha >= 0.05 && alpha <= 1e6)) {
+    throw std::invalid_argument("alpha: " + num(alpha) + " is outside [0.05, 1e6]");
+  }
+  if (!(beta >= 0.05 && beta <= 1e6)) {
+    throw std::invalid_argument("beta: " + num(beta) + " is outside [0.05, 1e6]");
+  }
   require_min_le_max(min, max);
   Distribution d;
   d.kind_ = DistributionKind::beta;
@@ -416,7 +421,12 @@ double sample(const Distribution& d, gsl_rng* rng) {
   switch (d.kind_) {
     case DistributionKind::normal: x = d.a_ + gsl_ran_gaussian_ziggurat(rng, d.b_); break;
     case DistributionKind::uniform: x = gsl_ran_flat(rng, d.lo_, d.hi_); break;
-    case DistributionKind::beta: x = d.lo_ + (d.hi_ - d.lo_) * gsl_ran_beta(rng, d.a_, d.b_); break;
+    case DistributionKind::beta: {
+      double u = gsl_ran_beta(rng, d.a_, d.b_);
+      while (!std::isfinite(u)) u = gsl_ran_beta(rng, d.a_, d.b_);  // 0/0: redraw
+      x = d.lo_ + (d.hi_ - d.lo_) * u;
+      break;
+    }
     case DistributionKind::triangular: {
       // Inverse CDF (Johnson, Kotz & Balakrishnan vol. 2, ch. 26).
       double u = gsl_rng_uniform_pos(rng);

@@ -13,7 +13,7 @@
 //   lognormal          mu, sigma                    (of ln x)
 //
 // Rules (every violation is an InputError naming the file and JSON path, exit code 2):
-//  - unknown "dist" names and unknown keys are errors; sigma >= 0, alpha, beta > 0,
+//  - unknown "dist" names and unknown keys are errors; sigma >= 0, alpha, beta in [0.05, 1e6],
 //    min <= max, min <= mode <= max;
 //  - the support must respect the field's allowed range: for bounded kinds (uniform,
 //    triangular, beta, truncated_normal) min and max must lie inside the range, else error;

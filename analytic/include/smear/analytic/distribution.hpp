@@ -6,7 +6,8 @@
 //   truncated_normal(mean, sigma, min, max)     support [min, max]; mean/sigma of the parent
 //   uniform(min, max)                           support [min, max]
 //   triangular(min, mode, max)                  support [min, max]
-//   beta(alpha, beta, min, max)                 support [min, max] (Beta(α, β) scaled)
+//   beta(alpha, beta, min, max)                 support [min, max] (Beta(α, β) scaled),
+//                                               α, β in [0.05, 1e6]
 //   lognormal(mu, sigma)                        support (0, inf); mu, sigma of ln(x)
 // Zero width is allowed (sigma = 0, min = max): the distribution is then the constant it
 // collapses to, and sampling returns that constant exactly without drawing from the RNG.
