@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "smear/analytic/clay_smear_potential.hpp"
 #include "smear/analytic/prediction.hpp"
 
 using namespace smear::analytic;
@@ -271,4 +272,22 @@ TEST(Predict, AfpdAndColumnHeightAtAStation) {
   // h = 2.666404e5/((1030 − 700)·9.81) = 82.3641 m.
   EXPECT_NEAR(p.stations[40].afpd_bar, 2.666404, 1e-6);
   EXPECT_NEAR(p.stations[40].column_height_m, 2.666404e5 / (330 * 9.81), 1e-4);
+}
+
+TEST(Predict, StationCspEqualsEq1OnEachCutoffAtAnInclinedFault) {
+  // predict() evaluates Eq. 1 rearranged in depth units (c·Tc²·sin δ / max(Δz, cap·sin δ));
+  // it must equal clay_smear_potential() with d = Δz/sin δ from each cutoff's nearest edge.
+  Fault f = fault(50, 70.0, 111, 1200);  // stations every 1 m from 1200 to 1310
+  const auto p = predict(models_example(), f, {});
+  const double sin_dip = std::sin(70.0 * M_PI / 180.0);
+  auto edge_distance = [](double z, double top, double base) {
+    return std::max(0.0, std::max(top - z, z - base));
+  };
+  for (int i : {0, 10, 25, 45, 72, 110}) {
+    const double z = p.stations[i].depth_m;
+    const double expected =
+        clay_smear_potential(1.0, 10.0, edge_distance(z, 1220, 1230) / sin_dip) +  // footwall
+        clay_smear_potential(1.0, 10.0, edge_distance(z, 1270, 1280) / sin_dip);   // hanging wall
+    EXPECT_NEAR(p.stations[i].csp, expected, 1e-12 * expected) << "z = " << z;
+  }
 }

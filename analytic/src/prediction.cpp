@@ -54,8 +54,9 @@ struct CutoffTable {
     c_tc2_sin.push_back(c_tc2);
     cap_depth_m.push_back(cap_depth);
   }
-  /// Eq. 1 summed over every cutoff at depth z. Four partial sums keep the divisions
-  /// independent (the order of the additions differs from a plain loop only in rounding).
+  /// Eq. 1 summed over every cutoff at depth z. With SSE2, two cutoffs per instruction and
+  /// two independent accumulators (the loop is division-bound); the order of the additions
+  /// differs from a plain loop only in rounding.
   double csp_at(double z) const {
     const std::size_t n = top_m.size();
     auto term = [&](std::size_t k) {
