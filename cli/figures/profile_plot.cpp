@@ -210,9 +210,9 @@ void draw_profile_plot(const std::string& path, const analytic::Stratigraphy& st
     fy.insert(fy.end(), z.begin(), z.end());
     fx.push_back(0);
     fy.push_back(z.back());
-    p4.polygon(fx, fy, Color{0.15, 0.55, 0.25, 0.25});
+    p4.polygon(fx, fy, Color{0.2, 0.2, 0.25, 0.22});
   }
-  p4.line(thick, z, fault_colors::continuous, 1.8);
+  p4.line(thick, z, Color{0.15, 0.15, 0.2, 1}, 1.6);
   // One bar per bed at the right, numbered as in the table below.
   for (std::size_t i = 0; i < beds.size(); ++i) {
     const auto& bed = beds[i];
@@ -227,10 +227,6 @@ void draw_profile_plot(const std::string& path, const analytic::Stratigraphy& st
   if (t_max <= 0) {
     canvas.text(b4.x + b4.w / 2, b4.y + b4.h / 2, "no clay smear predicted", 10, palette::grey, 0.5);
   }
-  p4.legend({{"smear thickness", Color{0.15, 0.55, 0.25, 0.35}},
-             {"continuous (SSF \u2264 SSFc)", fault_colors::continuous},
-             {"breached (SSF > SSFc)", fault_colors::breached}},
-            false, true);
 
   // Legend row: lithology and juxtaposition colours.
   legend_row(canvas, 70, 556,
@@ -239,7 +235,9 @@ void draw_profile_plot(const std::string& path, const analytic::Stratigraphy& st
               {"juxtaposition: sand\u2013sand", fault_colors::sand_sand},
               {"sand\u2013clay", fault_colors::sand_clay},
               {"clay\u2013clay", fault_colors::clay_clay},
-              {"outside the listed columns", fault_colors::outside}});
+              {"outside the listed columns", fault_colors::outside},
+              {"smear continuous (SSF \u2264 SSFc)", fault_colors::continuous},
+              {"breached (SSF > SSFc)", fault_colors::breached}});
 
   // Bed table.
   double y = table_top;
