@@ -33,6 +33,7 @@ struct RunOptions {
   bool resume = false;
   bool quiet = false;
   bool no_pictures = false;
+  double picture_width_pt = 900;
 };
 
 std::string hms(double s) {
@@ -119,6 +120,7 @@ void run_command(const RunOptions& o) {
     if (o.no_pictures) return;
     using namespace figures;
     SnapshotStyle style;
+    style.width_pt = o.picture_width_pt;
     style.layer_count = s.config->layers.size();
     char title[128];
     std::snprintf(title, sizeof title, "%s, throw %.1f cm", s.config->name.c_str(), 100 * s.stats.throw_m);
@@ -136,7 +138,7 @@ void run_command(const RunOptions& o) {
     const double h = c.box_height_m;
     const double xc = c.fault_x_m - 0.5 * h / std::tan(dip) + 0.5 * s.stats.throw_m / std::tan(dip);
     style.window = {xc - 0.45 * h, xc + 0.45 * h, std::max(-s.stats.throw_m, 0.1 * h - s.stats.throw_m), h};
-    style.width_pt = 700;
+    style.width_pt = 0.78 * o.picture_width_pt;
     style.field = SnapshotField::speed;
     style.title = std::string(title) + ": fault zone, particle speed";
     draw_particle_snapshot(*s.state, *s.walls, *s.source_mask, style, base.string() + "-zone-speed.png");
@@ -178,6 +180,8 @@ void add_sdem_run(CLI::App& root) {
   cmd->add_flag("--resume", o->resume, "Continue from DIR/checkpoint after an interruption");
   cmd->add_flag("--quiet", o->quiet, "No progress lines on stderr");
   cmd->add_flag("--no-pictures", o->no_pictures, "Write result.json and .vtp only (no PNG)");
+  cmd->add_option("--picture-width", o->picture_width_pt, "Width of the snapshot pictures [pt]")
+      ->check(CLI::Range(200.0, 4000.0));
   cmd->callback([o] { run_command(*o); });
 }
 

@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# Fault-experiment validation (SDEM.md §4.5; docs/validation-fault.md): runs the clay model
+# and its pure-sand reference of one preset size side by side and prints what the paper's
+# Fig. 2/3 show: the reference's marker layer breached at large throw while the clay smear
+# stays continuous, the footwall clay thinning next to the fault, and clay mean stress in
+# the fault zone rising while the sand there dilates.
+#
+# Usage: scripts/validate_fault.sh [PRESET] [OUTDIR]     (default: small out/validate-fault)
+#   PRESET and PRESET-sand must exist in data/cases/. Env: SMEAR (the binary, default
+#   build/cli/smear), DOCS_IMG=docs/img to copy reduced pictures for the docs (needs
+#   ImageMagick `convert`), RESUME=1 to continue interrupted runs.
+set -euo pipefail
+here="$(cd "$(dirname "$0")/.." && pwd)"
+preset="${1:-small}"
+out="${2:-out/validate-fault}"
+smear="${SMEAR:-$here/build/cli/smear}"
+resume=()
+[[ "${RESUME:-0}" == 1 ]] && resume=(--resume)
+mkdir -p "$out"
+for c in "$preset" "$preset-sand"; do
+  [[ -f "$here/data/cases/$c.json" ]] || { echo "no preset data/cases/$c.json" >&2; exit 2; }
+done
+echo "validate_fault: $preset and $preset-sand -> $out (one thread each, in parallel)" >&2
+"$smear" sdem run "$here/data/cases/$preset.json" --out "$out/$preset" --threads 1 "${resume[@]}" \
+  2> "$out/$preset.log" &
+p1=$!
+"$smear" sdem run "$here/data/cases/$preset-sand.json" --out "$out/$preset-sand" --threads 1 \
+  "${resume[@]}" 2> "$out/$preset-sand.log" &
+p2=$!
+wait $p1
+wait $p2
+
+summary() {  # $1 = run directory
+  jq -r '
+    "case \(.name): \(.particles) particles (\(.particles_initial) at start), throw \(.throw_m*100|.*10|round/10) cm, wall time \(.wall_time_s|round) s, dt \(.dt_s) s, density scaling \(.density_scaling), inertial number \(.inertial_number*1e4|round/1e4)",
+    "  settled porosity \(.settled_porosity*1000|round/1000), settled height \(.settled_height_m*100|.*10|round/10) cm",
+    "  smear: \(.smear_status), Lf \(.fault_trace_length_m*100|.*10|round/10) cm, mean \(.smear_thickness_mean_m*1000|round/10) cm, min \(.smear_thickness_min_m*1000|round/10) cm, continuous \(.continuous)",
+    (.snapshots[] | "  throw \(.throw_m*1000|round/10) cm: smear \(.smear_status) continuous \(.continuous) mean \(.smear_thickness_mean_m*1000|round/10) cm; p clay zone/far \(.clay_fault_zone_p_pa|round)/\(.clay_far_p_pa|round) Pa; p sand zone/far \(.sand_fault_zone_p_pa|round)/\(.sand_far_p_pa|round) Pa; porosity sand zone/far \(.sand_fault_zone_porosity*1000|round/1000)/\(.sand_far_porosity*1000|round/1000); footwall bed near/far \(.footwall_bed_near_thickness_m*1000|round/10)/\(.footwall_bed_far_thickness_m*1000|round/10) cm")
+  ' "$1/result.json"
+}
+{
+  summary "$out/$preset"
+  summary "$out/$preset-sand"
+} | tee "$out/summary.txt"
+
+if [[ -n "${DOCS_IMG:-}" ]]; then
+  mkdir -p "$DOCS_IMG"
+  for c in "$preset" "$preset-sand"; do
+    for f in "$out/$c"/snapshot-*-material.png "$out/$c"/snapshot-*-zone-speed.png \
+             "$out/$c"/snapshot-*-zone-stress.png "$out/$c"/profile.png; do
+      [[ -f "$f" ]] || continue
+      convert "$f" -resize 700x700\> -colors 128 "$DOCS_IMG/fault-$c-$(basename "$f")"
+    done
+  done
+fi
