@@ -204,6 +204,10 @@ Layer& layer_of(Stratigraphy& strat, const FieldTarget& t) {
   auto& layers = t.side == Side::footwall ? strat.footwall : strat.hanging_wall;
   return layers.at(t.layer);
 }
+const Layer& layer_of(const Stratigraphy& strat, const FieldTarget& t) {
+  const auto& layers = t.side == Side::footwall ? strat.footwall : strat.hanging_wall;
+  return layers.at(t.layer);
+}
 
 }  // namespace
 
@@ -249,7 +253,7 @@ double get_field(const Stratigraphy& strat, const Fault& fault, const FieldTarge
     }
     return std::numeric_limits<double>::quiet_NaN();
   }
-  const Layer& layer = layer_of(const_cast<Stratigraphy&>(strat), t);
+  const Layer& layer = layer_of(strat, t);
   switch (t.layer_field) {
     case LayerField::thickness_m: return layer.thickness_m;
     case LayerField::friction_angle_deg: return layer.friction_angle_deg;
