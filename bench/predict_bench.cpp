@@ -3,8 +3,8 @@
 //   build/bench/predict_bench [STRAT.json FAULT.json]
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cstdio>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -64,8 +64,9 @@ int main(int argc, char** argv) {
   const auto p = analytic::predict(strat, fault, calibration);
   std::printf("predict_bench: %zu footwall layers, %zu beds, %zu stations, 1 thread\n",
               strat.footwall.size(), p.beds.size(), p.stations.size());
-  std::printf("predictions/s: median %.0f (min %.0f, max %.0f) over 7 batches of %ld; %.2f us each\n",
-              rates[3], rates.front(), rates.back(), per_batch, 1e6 / rates[3]);
+  std::printf(
+      "predictions/s: median %.0f (min %.0f, max %.0f) over 7 batches of %ld; %.2f us each\n",
+      rates[3], rates.front(), rates.back(), per_batch, 1e6 / rates[3]);
   std::printf("predictions per CPU-second: median %.0f (min %.0f, max %.0f); %.2f us CPU each\n",
               cpu_rates[3], cpu_rates.front(), cpu_rates.back(), 1e6 / cpu_rates[3]);
   std::printf("(checksum %.6g)\n", checksum);

@@ -12,9 +12,9 @@
 using namespace smear::analytic;
 
 TEST(MohrCoulomb, Eq2ShearStrength) {
-  EXPECT_NEAR(mohr_coulomb_shear_strength(100.0, 45.0, 10.0), 110.0, 1e-9);  // tan 45 = 1
+  EXPECT_NEAR(mohr_coulomb_shear_strength(100.0, 45.0, 10.0), 110.0, 1e-9);       // tan 45 = 1
   EXPECT_NEAR(mohr_coulomb_shear_strength(200.0, 30.0, 0.0), 115.4700538, 1e-6);  // 200/√3
-  EXPECT_NEAR(mohr_coulomb_shear_strength(0.0, 35.0, 100.0), 100.0, 1e-12);  // cohesion only
+  EXPECT_NEAR(mohr_coulomb_shear_strength(0.0, 35.0, 100.0), 100.0, 1e-12);       // cohesion only
 }
 
 TEST(MohrCoulomb, Eq3FailurePlaneAngle) {
@@ -64,8 +64,8 @@ TEST(SmearThickness, PaperConfigurationIs6p75mm) {
   //   V  = (cot 47.5° − cot 62.5°)·Tc² = (0.916331 − 0.520567)·0.01 = 3.957641e-3 m²
   //   Lf = (0.42 + 0.10)/sin 62.5° = 0.52/0.887011 = 0.586239 m
   //   V/Lf = 3.957641e-3/0.586239 = 6.7509e-3 m ≈ 6.75 mm
-  const double v = unstable_clay_volume_m2(failure_plane_angle_deg(5.0),
-                                           failure_plane_angle_deg(35.0), 0.10);
+  const double v =
+      unstable_clay_volume_m2(failure_plane_angle_deg(5.0), failure_plane_angle_deg(35.0), 0.10);
   const double lf = fault_trace_length_m(0.42, 0.10, failure_plane_angle_deg(35.0));
   EXPECT_NEAR(mean_smear_thickness_m(1.0, v, lf), 6.7509e-3, 1e-7);
 }
@@ -97,9 +97,9 @@ TEST(ShaleSmearFactor, LindsayAndContinuity) {
 }
 
 TEST(ClaySmearPotential, Eq1WithCap) {
-  EXPECT_DOUBLE_EQ(clay_smear_potential(1.0, 10.0, 20.0), 5.0);    // 100/20
-  EXPECT_DOUBLE_EQ(clay_smear_potential(1.0, 10.0, 0.0), 20.0);    // d capped at 5
-  EXPECT_DOUBLE_EQ(clay_smear_potential(1.0, 10.0, 4.0), 20.0);    // below the cap
-  EXPECT_DOUBLE_EQ(clay_smear_potential(2.0, 3.0, 9.0), 2.0);      // 2·9/9
+  EXPECT_DOUBLE_EQ(clay_smear_potential(1.0, 10.0, 20.0), 5.0);  // 100/20
+  EXPECT_DOUBLE_EQ(clay_smear_potential(1.0, 10.0, 0.0), 20.0);  // d capped at 5
+  EXPECT_DOUBLE_EQ(clay_smear_potential(1.0, 10.0, 4.0), 20.0);  // below the cap
+  EXPECT_DOUBLE_EQ(clay_smear_potential(2.0, 3.0, 9.0), 2.0);    // 2·9/9
   EXPECT_DOUBLE_EQ(csp_distance_cap_m(0.1), 0.05);
 }

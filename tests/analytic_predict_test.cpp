@@ -96,10 +96,9 @@ TEST(Predict, ThetaSandIsThicknessWeightedOverNonClayInTheWindow) {
   // sand1 10 m φ30, clay 2 m, sand2 5 m φ36, sand3 20 m φ40; throw 4, dip 90, top 0.
   // Window [10, 16] (FW cutoff top to HW cutoff base): FW sand2 [12,16] 4 m φ36,
   // HW sand1 [10,14] 4 m φ30 -> φs = (4·36 + 4·30)/8 = 33°, θs = 61.5°.
-  const auto s = same_both_sides({bed("sand1", 10, Lithology::sand, 30, 0.1),
-                                  bed("clay", 2, Lithology::clay, 10, 0.9),
-                                  bed("sand2", 5, Lithology::sand, 36, 0.1),
-                                  bed("sand3", 20, Lithology::sand, 40, 0.1)});
+  const auto s = same_both_sides(
+      {bed("sand1", 10, Lithology::sand, 30, 0.1), bed("clay", 2, Lithology::clay, 10, 0.9),
+       bed("sand2", 5, Lithology::sand, 36, 0.1), bed("sand3", 20, Lithology::sand, 40, 0.1)});
   const auto p = predict(s, fault(4, 90.0), {});
   ASSERT_EQ(p.beds.size(), 1u);
   EXPECT_NEAR(p.beds[0].phi_sand_deg, 33.0, 1e-12);
@@ -109,11 +108,10 @@ TEST(Predict, ThetaSandIsThicknessWeightedOverNonClayInTheWindow) {
 TEST(Predict, TwoBedsAndCspSummedOverFourCutoffs) {
   // sand 10 (φ30) | clay A 2 (φ10) | sand 8 | clay B 4 (φ20) | sand 20; throw 6, dip 90.
   // FW cutoffs: A [10,12], B [20,24]; HW (shifted 6): A [16,18], B [26,30].
-  const auto s = same_both_sides({bed("sand1", 10, Lithology::sand, 30, 0.1),
-                                  bed("clay A", 2, Lithology::clay, 10, 0.9),
-                                  bed("sand2", 8, Lithology::sand, 30, 0.1),
-                                  bed("clay B", 4, Lithology::clay, 20, 0.9),
-                                  bed("sand3", 20, Lithology::sand, 30, 0.1)});
+  const auto s = same_both_sides(
+      {bed("sand1", 10, Lithology::sand, 30, 0.1), bed("clay A", 2, Lithology::clay, 10, 0.9),
+       bed("sand2", 8, Lithology::sand, 30, 0.1), bed("clay B", 4, Lithology::clay, 20, 0.9),
+       bed("sand3", 20, Lithology::sand, 30, 0.1)});
   const auto p = predict(s, fault(6, 90.0, 51), {});  // stations every 1 m from 0 to 50
   ASSERT_EQ(p.beds.size(), 2u);
   // Bed A: θc 50°, θs 60°: V = (0.839100 − 0.577350)·4 = 1.046997, Lf = 8, T = 0.130875.
@@ -169,7 +167,8 @@ TEST(Predict, GrowthFaultWithSeparateSequences) {
 
 TEST(Predict, UnmatchedClayBedIsReportedNotSmeared) {
   Stratigraphy s;
-  s.footwall = {bed("sand", 10, Lithology::sand, 35, 0.1), bed("clay X", 5, Lithology::clay, 10, 0.8),
+  s.footwall = {bed("sand", 10, Lithology::sand, 35, 0.1),
+                bed("clay X", 5, Lithology::clay, 10, 0.8),
                 bed("base", 30, Lithology::sand, 35, 0.1)};
   s.hanging_wall = {bed("sand", 15, Lithology::sand, 35, 0.1),
                     bed("base", 30, Lithology::sand, 35, 0.1)};
@@ -219,7 +218,8 @@ TEST(Invariants, ThicknessVanishesAsClayFrictionApproachesSand) {
 
 TEST(Invariants, ThicknessScalesWithClayThicknessSquaredAtFixedLf) {
   // Lf = (throw + Tc)/sin δ fixed at 0.52/sin 62.5° while Tc doubles and triples.
-  const double t1 = predict(paper_sandbox(5, 0.10), fault(0.42, 62.5), {}).beds[0].smear_thickness_mean_m;
+  const double t1 =
+      predict(paper_sandbox(5, 0.10), fault(0.42, 62.5), {}).beds[0].smear_thickness_mean_m;
   const auto p2 = predict(paper_sandbox(5, 0.20), fault(0.32, 62.5), {});
   const auto p3 = predict(paper_sandbox(5, 0.30), fault(0.22, 62.5), {});
   EXPECT_NEAR(p2.beds[0].fault_trace_length_m, 0.586239, 1e-6);
@@ -229,8 +229,8 @@ TEST(Invariants, ThicknessScalesWithClayThicknessSquaredAtFixedLf) {
 }
 
 TEST(NoSmear, NoClayBeds) {
-  const auto s = same_both_sides({bed("a", 10, Lithology::sand, 30, 0.1),
-                                  bed("b", 10, Lithology::sand, 35, 0.2)});
+  const auto s = same_both_sides(
+      {bed("a", 10, Lithology::sand, 30, 0.1), bed("b", 10, Lithology::sand, 35, 0.2)});
   const auto p = predict(s, fault(5, 70.0), {});
   EXPECT_TRUE(p.beds.empty());
   bool said = false;

@@ -18,10 +18,12 @@ TEST(FaultSealPressure, BurialConstant) {
 }
 
 TEST(FaultSealPressure, BretanEnvelopeByHand) {
-  EXPECT_NEAR(across_fault_pressure_difference_bar(27.0, 2500.0), std::sqrt(10.0), 1e-12);  // 10^0.5
-  EXPECT_NEAR(across_fault_pressure_difference_bar(54.0, 4000.0), 100.0, 1e-10);             // 10^2
-  EXPECT_NEAR(across_fault_pressure_difference_bar(40.5, 3200.0), 17.78279, 1e-5);           // 10^1.25
-  EXPECT_NEAR(across_fault_pressure_difference_bar(25.0, 2500.0), 2.666404, 1e-6);  // 10^(25/27−0.5)
+  EXPECT_NEAR(across_fault_pressure_difference_bar(27.0, 2500.0), std::sqrt(10.0),
+              1e-12);                                                               // 10^0.5
+  EXPECT_NEAR(across_fault_pressure_difference_bar(54.0, 4000.0), 100.0, 1e-10);    // 10^2
+  EXPECT_NEAR(across_fault_pressure_difference_bar(40.5, 3200.0), 17.78279, 1e-5);  // 10^1.25
+  EXPECT_NEAR(across_fault_pressure_difference_bar(25.0, 2500.0), 2.666404,
+              1e-6);  // 10^(25/27−0.5)
 }
 
 TEST(FaultSealPressure, ColumnHeight) {

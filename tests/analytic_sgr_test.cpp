@@ -51,7 +51,7 @@ TEST(ShaleGougeRatio, ColumnWindowAcrossFourLayers) {
 TEST(ShaleGougeRatio, EndLayersExtendBeyondTheColumn) {
   const auto layers = four_layers();
   const Column c(layers, 1000.0);
-  EXPECT_NEAR(c.sgr_pct(990.0, 1000.0), 10.0, 1e-10);   // the top layer continues upwards
+  EXPECT_NEAR(c.sgr_pct(990.0, 1000.0), 10.0, 1e-10);  // the top layer continues upwards
   EXPECT_NEAR(c.sgr_pct(995.0, 1005.0), 10.0, 1e-10);
   EXPECT_NEAR(c.sgr_pct(1035.0, 1050.0), 5.0, 1e-10);   // the bottom layer continues down
   EXPECT_NEAR(c.sgr_pct(1012.0, 1012.0), 90.0, 1e-10);  // zero window: local Vsh

@@ -1,13 +1,13 @@
 // The stratigraphy/fault/calibration loaders: defaults, the NumberReader hook used by the
 // probabilistic mode, wall selection and the default-calibration lookup.
+#include "support/model_input.hpp"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <set>
-
-#include "support/model_input.hpp"
 
 using namespace smear;
 using cli::JsonNode;
@@ -77,16 +77,16 @@ TEST(ModelInput, NumberReaderSeesEveryUncertainField) {
       reader);
   EXPECT_DOUBLE_EQ(s.footwall[0].thickness_m, 10.0);
   EXPECT_DOUBLE_EQ(s.footwall[0].friction_angle_deg, 12.0);
-  const auto f = cli::load_fault(
-      JsonNode::parse(R"({"throw_m":{"dist":20},"dip_deg":60,"depth_top_m":100,
+  const auto f =
+      cli::load_fault(JsonNode::parse(R"({"throw_m":{"dist":20},"dip_deg":60,"depth_top_m":100,
           "max_burial_m":3000,"ssf_critical":{"dist":3}})",
-                      "f.json"),
-      reader);
+                                      "f.json"),
+                      reader);
   EXPECT_DOUBLE_EQ(f.throw_m, 40.0);
   EXPECT_DOUBLE_EQ(f.ssf_critical, 6.0);
-  for (const char* p : {"layers[0].thickness_m", "layers[0].friction_angle_deg",
-                        "layers[0].cohesion_pa", "layers[0].vshale", "throw_m", "dip_deg",
-                        "depth_top_m", "max_burial_m", "ssf_critical"}) {
+  for (const char* p :
+       {"layers[0].thickness_m", "layers[0].friction_angle_deg", "layers[0].cohesion_pa",
+        "layers[0].vshale", "throw_m", "dip_deg", "depth_top_m", "max_burial_m", "ssf_critical"}) {
     EXPECT_TRUE(paths.count(p)) << p;
   }
   // The plain reader rejects the object form with the path named.
@@ -113,9 +113,11 @@ TEST(ModelInput, CalibrationFields) {
   EXPECT_EQ(c.source, "c.json");
   EXPECT_THROW(cli::load_calibration(JsonNode::parse(R"({"k":1})", "c.json"), "c.json"),
                cli::InputError);  // schema is required
-  EXPECT_THROW(cli::load_calibration(JsonNode::parse(
-                   R"({"schema":"smear-calibration/1","k":1,"cases":[1]})", "c.json"), "c.json"),
-               cli::InputError);  // cases are objects
+  EXPECT_THROW(
+      cli::load_calibration(
+          JsonNode::parse(R"({"schema":"smear-calibration/1","k":1,"cases":[1]})", "c.json"),
+          "c.json"),
+      cli::InputError);  // cases are objects
 }
 
 TEST(ModelInput, DefaultCalibrationLookupOrder) {
@@ -124,14 +126,16 @@ TEST(ModelInput, DefaultCalibrationLookupOrder) {
   fs::remove_all(root);
   fs::create_directories(root / "installed" / "calibration");
   fs::create_directories(root / "source" / "calibration");
-  EXPECT_FALSE(cli::find_default_calibration((root / "installed").string(),
-                                             (root / "source").string()));
+  EXPECT_FALSE(
+      cli::find_default_calibration((root / "installed").string(), (root / "source").string()));
   std::ofstream(root / "source" / "calibration" / "default.json") << "{}";
-  EXPECT_EQ(*cli::find_default_calibration((root / "installed").string(), (root / "source").string()),
-            (root / "source" / "calibration" / "default.json").string());
+  EXPECT_EQ(
+      *cli::find_default_calibration((root / "installed").string(), (root / "source").string()),
+      (root / "source" / "calibration" / "default.json").string());
   std::ofstream(root / "installed" / "calibration" / "default.json") << "{}";
-  EXPECT_EQ(*cli::find_default_calibration((root / "installed").string(), (root / "source").string()),
-            (root / "installed" / "calibration" / "default.json").string());
+  EXPECT_EQ(
+      *cli::find_default_calibration((root / "installed").string(), (root / "source").string()),
+      (root / "installed" / "calibration" / "default.json").string());
   EXPECT_FALSE(cli::find_default_calibration("", ""));
   fs::remove_all(root);
 }

@@ -2,8 +2,8 @@
 // calibration options, every class of bad input (exit 2, file + JSON path + range in the
 // message, no output file left) and the no-smear cases (exit 0 with a reason).
 #include <gtest/gtest.h>
-#include <unistd.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -135,9 +135,9 @@ TEST_F(PredictCli, CalibrationFileSetsK) {
 
 TEST_F(PredictCli, OtherExamplesRun) {
   for (const char* name : {"multibed", "growth"}) {
-    const auto r = run("predict --strat '" + example(std::string(name) + "_stratigraphy.json") +
-                       "' --fault '" + example(std::string(name) + "_fault.json") +
-                       "' --uncalibrated");
+    const auto r =
+        run("predict --strat '" + example(std::string(name) + "_stratigraphy.json") +
+            "' --fault '" + example(std::string(name) + "_fault.json") + "' --uncalibrated");
     ASSERT_EQ(r.code, 0) << name << ": " << r.err;
     const auto j = nlohmann::json::parse(r.out);
     EXPECT_GE(j["beds"].size(), 1u);
@@ -146,10 +146,10 @@ TEST_F(PredictCli, OtherExamplesRun) {
 }
 
 TEST_F(PredictCli, NoClayIsNotAnError) {
-  const auto r = run("predict --strat '" +
-                     write("s.json", R"({"layers":[{"thickness_m":10,"lithology":"sand"},
+  const auto r =
+      run("predict --strat '" + write("s.json", R"({"layers":[{"thickness_m":10,"lithology":"sand"},
                                                    {"thickness_m":5,"vshale":0.2}]})") +
-                     "' --fault '" + write("f.json", R"({"throw_m":3})") + "' --uncalibrated");
+          "' --fault '" + write("f.json", R"({"throw_m":3})") + "' --uncalibrated");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_TRUE(j["beds"].empty());
@@ -157,8 +157,7 @@ TEST_F(PredictCli, NoClayIsNotAnError) {
 }
 
 TEST_F(PredictCli, ClayNotWeakerIsNotAnError) {
-  const auto r = run("predict --strat '" +
-                     write("s.json", R"({"layers":[
+  const auto r = run("predict --strat '" + write("s.json", R"({"layers":[
                         {"name":"s1","thickness_m":10,"lithology":"sand","friction_angle_deg":30},
                         {"name":"c","thickness_m":5,"lithology":"clay","friction_angle_deg":30},
                         {"name":"s2","thickness_m":10,"lithology":"sand","friction_angle_deg":30}]})") +
@@ -173,69 +172,140 @@ TEST_F(PredictCli, ClayNotWeakerIsNotAnError) {
 
 struct BadCase {
   const char* label;
-  const char* strat;        // nullptr: the good stratigraphy
-  const char* fault;        // nullptr: the good fault
-  const char* calibration;  // nullptr: --uncalibrated
+  const char* strat;                // nullptr: the good stratigraphy
+  const char* fault;                // nullptr: the good fault
+  const char* calibration;          // nullptr: --uncalibrated
   std::vector<std::string> expect;  // substrings of stderr; "@" is replaced by the bad file
 };
 
 TEST_F(PredictCli, EveryClassOfBadInputExits2WithFilePathAndRange) {
   const std::vector<BadCase> cases = {
-      {"unknown layer key", R"({"layers":[{"thickness_m":1,"lithology":"sand","frction_angle_deg":3}]})",
-       nullptr, nullptr, {"@: layers[0].frction_angle_deg: unknown key"}},
+      {"unknown layer key",
+       R"({"layers":[{"thickness_m":1,"lithology":"sand","frction_angle_deg":3}]})",
+       nullptr,
+       nullptr,
+       {"@: layers[0].frction_angle_deg: unknown key"}},
       {"unknown root key", R"({"layer":[]})", nullptr, nullptr, {"@: layer: unknown key"}},
       {"unknown fault key", nullptr, R"({"throw_m":5,"dip":70})", nullptr, {"@: dip: unknown key"}},
-      {"wrong type", R"({"layers":[{"thickness_m":"ten","lithology":"sand"}]})", nullptr, nullptr,
+      {"wrong type",
+       R"({"layers":[{"thickness_m":"ten","lithology":"sand"}]})",
+       nullptr,
+       nullptr,
        {"@: layers[0].thickness_m: expected a number, got a string"}},
       {"out of range friction",
        R"({"layers":[{"thickness_m":1,"lithology":"sand"},{"thickness_m":1,"lithology":"sand"},
                      {"thickness_m":1,"lithology":"clay","friction_angle_deg":95}]})",
-       nullptr, nullptr, {"@: layers[2].friction_angle_deg: 95 is outside [0, 90)"}},
-      {"out of range vshale", R"({"layers":[{"thickness_m":1,"vshale":1.5}]})", nullptr, nullptr,
+       nullptr,
+       nullptr,
+       {"@: layers[2].friction_angle_deg: 95 is outside [0, 90)"}},
+      {"out of range vshale",
+       R"({"layers":[{"thickness_m":1,"vshale":1.5}]})",
+       nullptr,
+       nullptr,
        {"@: layers[0].vshale: 1.5 is outside [0, 1]"}},
-      {"zero thickness", R"({"layers":[{"thickness_m":0,"lithology":"sand"}]})", nullptr, nullptr,
+      {"zero thickness",
+       R"({"layers":[{"thickness_m":0,"lithology":"sand"}]})",
+       nullptr,
+       nullptr,
        {"@: layers[0].thickness_m: 0 is outside (0, 100000]"}},
-      {"negative throw", nullptr, R"({"throw_m":-1})", nullptr,
+      {"negative throw",
+       nullptr,
+       R"({"throw_m":-1})",
+       nullptr,
        {"@: throw_m: -1 is outside [0, 100000]"}},
-      {"zero dip", nullptr, R"({"throw_m":1,"dip_deg":0})", nullptr,
+      {"zero dip",
+       nullptr,
+       R"({"throw_m":1,"dip_deg":0})",
+       nullptr,
        {"@: dip_deg: 0 is outside (0, 90]"}},
-      {"stations", nullptr, R"({"throw_m":1,"stations":1})", nullptr,
+      {"stations",
+       nullptr,
+       R"({"throw_m":1,"stations":1})",
+       nullptr,
        {"@: stations: 1 is outside [2, 100000]"}},
-      {"densities", nullptr, R"({"throw_m":1,"hydrocarbon_density_kg_m3":1100})", nullptr,
+      {"densities",
+       nullptr,
+       R"({"throw_m":1,"hydrocarbon_density_kg_m3":1100})",
+       nullptr,
        {"@: hydrocarbon_density_kg_m3:", "below the water density"}},
-      {"missing thickness", R"({"layers":[{"lithology":"sand"}]})", nullptr, nullptr,
+      {"missing thickness",
+       R"({"layers":[{"lithology":"sand"}]})",
+       nullptr,
+       nullptr,
        {"@: layers[0].thickness_m: required key is missing"}},
-      {"missing throw", nullptr, R"({"dip_deg":60})", nullptr, {"@: throw_m: required key is missing"}},
+      {"missing throw",
+       nullptr,
+       R"({"dip_deg":60})",
+       nullptr,
+       {"@: throw_m: required key is missing"}},
       {"missing layers", R"({})", nullptr, nullptr, {"@: layers: required key is missing"}},
-      {"missing hanging wall", R"({"footwall":[{"thickness_m":1,"lithology":"sand"}]})", nullptr,
-       nullptr, {"@: hanging_wall: required key is missing"}},
-      {"empty layers", R"({"layers":[]})", nullptr, nullptr,
+      {"missing hanging wall",
+       R"({"footwall":[{"thickness_m":1,"lithology":"sand"}]})",
+       nullptr,
+       nullptr,
+       {"@: hanging_wall: required key is missing"}},
+      {"empty layers",
+       R"({"layers":[]})",
+       nullptr,
+       nullptr,
        {"@: layers: needs at least 1 entry, got 0"}},
-      {"neither lithology nor vshale", R"({"layers":[{"thickness_m":1}]})", nullptr, nullptr,
+      {"neither lithology nor vshale",
+       R"({"layers":[{"thickness_m":1}]})",
+       nullptr,
+       nullptr,
        {"@: layers[0]: give \"lithology\""}},
-      {"bad lithology", R"({"layers":[{"thickness_m":1,"lithology":"granite"}]})", nullptr, nullptr,
+      {"bad lithology",
+       R"({"layers":[{"thickness_m":1,"lithology":"granite"}]})",
+       nullptr,
+       nullptr,
        {"@: layers[0].lithology: \"granite\" is not one of: sand, clay"}},
       {"duplicate clay name",
        R"({"layers":[{"name":"c","thickness_m":1,"lithology":"clay"},{"name":"c","thickness_m":1,"lithology":"clay"}]})",
-       nullptr, nullptr, {"@: layers[1]: clay layer name 'c' is used twice"}},
+       nullptr,
+       nullptr,
+       {"@: layers[1]: clay layer name 'c' is used twice"}},
       {"layers and both walls",
        R"({"layers":[{"thickness_m":1,"lithology":"sand"}],"footwall":[{"thickness_m":1,"lithology":"sand"}],
            "hanging_wall":[{"thickness_m":1,"lithology":"sand"}]})",
-       nullptr, nullptr, {"@: layers: not used when both"}},
-      {"root not an object", R"([1,2])", nullptr, nullptr, {"@: (root): expected an object, got an array"}},
-      {"layer not an object", R"({"layers":[3]})", nullptr, nullptr,
+       nullptr,
+       nullptr,
+       {"@: layers: not used when both"}},
+      {"root not an object",
+       R"([1,2])",
+       nullptr,
+       nullptr,
+       {"@: (root): expected an object, got an array"}},
+      {"layer not an object",
+       R"({"layers":[3]})",
+       nullptr,
+       nullptr,
        {"@: layers[0]: expected an object, got a number"}},
       {"not JSON", R"({"layers": [)", nullptr, nullptr, {"@: not valid JSON"}},
       {"not JSON fault", nullptr, "throw = 5", nullptr, {"@: not valid JSON"}},
-      {"number overflow (fuzzer finding)", nullptr, R"({"throw_m":1e400})", nullptr,
+      {"number overflow (fuzzer finding)",
+       nullptr,
+       R"({"throw_m":1e400})",
+       nullptr,
        {"@: not valid JSON: number overflow parsing '1e400'"}},
-      {"calibration schema", nullptr, nullptr, R"({"schema":"other/2","k":1})",
+      {"calibration schema",
+       nullptr,
+       nullptr,
+       R"({"schema":"other/2","k":1})",
        {"@: schema: \"other/2\" is not \"smear-calibration/1\""}},
-      {"calibration k", nullptr, nullptr, R"({"schema":"smear-calibration/1","k":0})",
+      {"calibration k",
+       nullptr,
+       nullptr,
+       R"({"schema":"smear-calibration/1","k":0})",
        {"@: k: 0 is outside (0, 1000000]"}},
-      {"calibration unknown key", nullptr, nullptr, R"({"schema":"smear-calibration/1","k":1,"kk":2})",
+      {"calibration unknown key",
+       nullptr,
+       nullptr,
+       R"({"schema":"smear-calibration/1","k":1,"kk":2})",
        {"@: kk: unknown key"}},
-      {"calibration ci", nullptr, nullptr, R"({"schema":"smear-calibration/1","k":1,"k_ci95":[2,1]})",
+      {"calibration ci",
+       nullptr,
+       nullptr,
+       R"({"schema":"smear-calibration/1","k":1,"k_ci95":[2,1]})",
        {"@: k_ci95: lo 2 is above hi 1"}},
   };
   for (const auto& c : cases) {

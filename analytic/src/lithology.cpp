@@ -6,9 +6,12 @@ const char* to_string(Lithology l) { return l == Lithology::clay ? "clay" : "san
 
 const char* to_string(Juxtaposition j) {
   switch (j) {
-    case Juxtaposition::sand_sand: return "sand-sand";
-    case Juxtaposition::sand_clay: return "sand-clay";
-    case Juxtaposition::clay_clay: return "clay-clay";
+    case Juxtaposition::sand_sand:
+      return "sand-sand";
+    case Juxtaposition::sand_clay:
+      return "sand-clay";
+    case Juxtaposition::clay_clay:
+      return "clay-clay";
   }
   return "sand-sand";
 }

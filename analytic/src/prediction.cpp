@@ -182,8 +182,9 @@ Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibrat
         thick += l.thickness_m;
       }
       phi = sum / thick;
-      out.notes.push_back("no non-clay layer: the default fault dip uses the mean friction "
-                          "angle of all footwall layers");
+      out.notes.push_back(
+          "no non-clay layer: the default fault dip uses the mean friction "
+          "angle of all footwall layers");
     }
     out.dip_deg = failure_plane_angle_deg(phi);
     out.dip_from_sand = true;
@@ -224,8 +225,8 @@ Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibrat
     b.hanging_wall_cutoff_base_m = z4;
     b.phi_clay_deg = (lf.friction_angle_deg * t_fw + lh->friction_angle_deg * t_hw) / (t_fw + t_hw);
     b.theta_clay_deg = failure_plane_angle_deg(b.phi_clay_deg);
-    const double phi_sand = bounding_sand_friction_deg(fw, hw, fw_layers, hw_layers, i, j,
-                                                       std::min(z1, z3), std::max(z4, fw.layer_base_m(i)));
+    const double phi_sand = bounding_sand_friction_deg(
+        fw, hw, fw_layers, hw_layers, i, j, std::min(z1, z3), std::max(z4, fw.layer_base_m(i)));
     // Lf from the top of the footwall cutoff to the base of the hanging-wall cutoff:
     // (bed throw + hanging-wall thickness)/sin δ, = (throw + Tc)/sin δ when both walls match.
     b.fault_trace_length_m = fault_trace_length_m(b.throw_m, t_hw, out.dip_deg);
@@ -241,8 +242,9 @@ Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibrat
     b.theta_sand_deg = failure_plane_angle_deg(phi_sand);
     b.unstable_volume_m2 = unstable_clay_volume_m2(b.theta_clay_deg, b.theta_sand_deg, t_fw, t_hw);
     if (b.throw_m < 0.0) {
-      b.note = "the hanging-wall cutoff lies above the footwall cutoff (reverse offset): "
-               "not modelled, no smear";
+      b.note =
+          "the hanging-wall cutoff lies above the footwall cutoff (reverse offset): "
+          "not modelled, no smear";
     } else if (b.throw_m == 0.0) {
       b.note = "the bed is not offset (throw 0): no slip has moved clay into the fault, no smear";
     } else if (b.unstable_volume_m2 <= 0.0) {
@@ -253,9 +255,8 @@ Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibrat
       b.smear_thickness_mean_m =
           mean_smear_thickness_m(calibration.k, b.unstable_volume_m2, b.fault_trace_length_m);
       b.continuous = smear_is_continuous(b.ssf, fault.ssf_critical);
-      profiles.push_back(
-          {z1, SmearProfile::make(b.smear_thickness_mean_m, b.fault_trace_length_m,
-                                  b.clay_thickness_m)});
+      profiles.push_back({z1, SmearProfile::make(b.smear_thickness_mean_m, b.fault_trace_length_m,
+                                                 b.clay_thickness_m)});
     }
     out.beds.push_back(std::move(b));
   }
@@ -326,12 +327,14 @@ Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibrat
     low_sgr = low_sgr || st.sgr_pct < kBretanMinSgrPct;
   }
   if (low_sgr) {
-    out.notes.push_back("afpd_bar at stations with sgr_pct < 20 extrapolates the Bretan et al. "
-                        "(2003) envelope: such fault rock is usually taken as non-sealing");
+    out.notes.push_back(
+        "afpd_bar at stations with sgr_pct < 20 extrapolates the Bretan et al. "
+        "(2003) envelope: such fault rock is usually taken as non-sealing");
   }
   if (!profiles.empty()) {
-    out.notes.push_back("smear_thickness_m along the fault is smear's modelled profile (Eq. 5 "
-                        "mean with a CSP-like 1/d shape from both cutoffs), not the paper's claim");
+    out.notes.push_back(
+        "smear_thickness_m along the fault is smear's modelled profile (Eq. 5 "
+        "mean with a CSP-like 1/d shape from both cutoffs), not the paper's claim");
   }
   if (!calibration.calibrated) {
     out.notes.push_back("uncalibrated: k = 1 in Eq. 5");

@@ -35,16 +35,17 @@ Layer load_layer(const JsonNode& node, std::size_t index, double clay_cutoff,
                  const NumberReader& read, const std::string& wall,
                  std::vector<std::string>& notes) {
   node.require_object();
-  node.allow_only({"name", "thickness_m", "lithology", "friction_angle_deg", "cohesion_pa",
-                   "vshale"});
+  node.allow_only(
+      {"name", "thickness_m", "lithology", "friction_angle_deg", "cohesion_pa", "vshale"});
   Layer layer;
   layer.name = node.string_or("name", "layer " + std::to_string(index + 1));
   layer.thickness_m = read_required(node, "thickness_m", input_range::thickness_m(), read);
   const bool has_lithology = node.find("lithology").has_value();
   const auto vshale = read_optional(node, "vshale", input_range::vshale(), read);
   if (!has_lithology && !vshale) {
-    node.fail("give \"lithology\" (sand or clay) or \"vshale\" in [0, 1]: one is needed to "
-              "decide whether the layer is a clay smear source");
+    node.fail(
+        "give \"lithology\" (sand or clay) or \"vshale\" in [0, 1]: one is needed to "
+        "decide whether the layer is a clay smear source");
   }
   const std::string where =
       (wall == "layers" ? std::string("layer '") : wall + " layer '") + layer.name + "'";
@@ -64,7 +65,8 @@ Layer load_layer(const JsonNode& node, std::size_t index, double clay_cutoff,
     notes.push_back(where + ": vshale not given, taken as " + fmt(layer.vshale) + " for " +
                     to_string(layer.lithology));
   }
-  if (auto phi = read_optional(node, "friction_angle_deg", input_range::friction_angle_deg(), read)) {
+  if (auto phi =
+          read_optional(node, "friction_angle_deg", input_range::friction_angle_deg(), read)) {
     layer.friction_angle_deg = *phi;
   } else {
     layer.friction_angle_deg = analytic::friction_angle_from_vshale_deg(layer.vshale);
@@ -106,13 +108,12 @@ const NumberReader& plain_number_reader() {
 
 analytic::Stratigraphy load_stratigraphy(const JsonNode& root, const NumberReader& read) {
   root.require_object();
-  root.allow_only({"name", "description", "layers", "footwall", "hanging_wall",
-                   "clay_cutoff_vshale"});
+  root.allow_only(
+      {"name", "description", "layers", "footwall", "hanging_wall", "clay_cutoff_vshale"});
   if (root.find("name")) root.string("name");
   if (root.find("description")) root.string("description");
-  const double clay_cutoff =
-      root.number_or("clay_cutoff_vshale", analytic::default_clay_cutoff_vshale,
-                     Range::open_closed(0.0, 1.0));
+  const double clay_cutoff = root.number_or(
+      "clay_cutoff_vshale", analytic::default_clay_cutoff_vshale, Range::open_closed(0.0, 1.0));
   const bool has_layers = root.has("layers"), has_fw = root.has("footwall"),
              has_hw = root.has("hanging_wall");
   if (!has_layers && !(has_fw && has_hw)) {
@@ -122,38 +123,38 @@ analytic::Stratigraphy load_stratigraphy(const JsonNode& root, const NumberReade
     root.at("layers");  // "layers: required key is missing"
   }
   if (has_layers && has_fw && has_hw) {
-    root.at("layers").fail("not used when both \"footwall\" and \"hanging_wall\" are given: "
-                           "remove it or one of them");
+    root.at("layers").fail(
+        "not used when both \"footwall\" and \"hanging_wall\" are given: "
+        "remove it or one of them");
   }
   analytic::Stratigraphy strat;
   std::vector<Layer> common;
-  if (has_layers) common = load_wall(root, "layers", clay_cutoff, read, "layers", strat.input_notes);
-  strat.footwall = has_fw ? load_wall(root, "footwall", clay_cutoff, read, "footwall",
-                                      strat.input_notes)
-                          : common;
-  strat.hanging_wall = has_hw ? load_wall(root, "hanging_wall", clay_cutoff, read,
-                                          "hanging_wall", strat.input_notes)
-                              : common;
+  if (has_layers)
+    common = load_wall(root, "layers", clay_cutoff, read, "layers", strat.input_notes);
+  strat.footwall =
+      has_fw ? load_wall(root, "footwall", clay_cutoff, read, "footwall", strat.input_notes)
+             : common;
+  strat.hanging_wall =
+      has_hw ? load_wall(root, "hanging_wall", clay_cutoff, read, "hanging_wall", strat.input_notes)
+             : common;
   return strat;
 }
 
 analytic::Fault load_fault(const JsonNode& root, const NumberReader& read) {
   root.require_object();
   root.allow_only({"name", "description", "throw_m", "dip_deg", "depth_top_m", "max_burial_m",
-                   "ssf_critical", "stations", "water_density_kg_m3",
-                   "hydrocarbon_density_kg_m3"});
+                   "ssf_critical", "stations", "water_density_kg_m3", "hydrocarbon_density_kg_m3"});
   if (root.find("name")) root.string("name");
   if (root.find("description")) root.string("description");
   analytic::Fault f;
   f.throw_m = read_required(root, "throw_m", input_range::throw_m(), read);
   f.dip_deg = read_optional(root, "dip_deg", input_range::dip_deg(), read);
   f.depth_top_m = read_optional(root, "depth_top_m", input_range::depth_m(), read).value_or(0.0);
-  f.max_burial_m =
-      read_optional(root, "max_burial_m", input_range::depth_m(), read).value_or(0.0);
+  f.max_burial_m = read_optional(root, "max_burial_m", input_range::depth_m(), read).value_or(0.0);
   f.ssf_critical =
       read_optional(root, "ssf_critical", input_range::ssf_critical(), read).value_or(4.0);
-  f.stations = static_cast<int>(root.integer_or("stations", 200, input_range::stations_min,
-                                                input_range::stations_max));
+  f.stations = static_cast<int>(
+      root.integer_or("stations", 200, input_range::stations_min, input_range::stations_max));
   f.water_density_kg_m3 =
       read_optional(root, "water_density_kg_m3", input_range::density_kg_m3(), read)
           .value_or(1030.0);
@@ -172,8 +173,8 @@ analytic::Fault load_fault(const JsonNode& root, const NumberReader& read) {
 
 analytic::Calibration load_calibration(const JsonNode& root, const std::string& source) {
   root.require_object();
-  root.allow_only({"schema", "k", "k_ci95", "r2", "rmse", "n_cases", "cases", "csp_c",
-                   "csp_c_ci95", "method", "provenance"});
+  root.allow_only({"schema", "k", "k_ci95", "r2", "rmse", "n_cases", "cases", "csp_c", "csp_c_ci95",
+                   "method", "provenance"});
   const std::string schema = root.string("schema");
   if (schema != "smear-calibration/1") {
     root.at("schema").fail("\"" + schema + "\" is not \"smear-calibration/1\"");
@@ -186,7 +187,8 @@ analytic::Calibration load_calibration(const JsonNode& root, const std::string& 
     auto node = root.find(key);
     if (!node) return std::nullopt;
     const auto e = node->elements(2);
-    if (e.size() != 2) node->fail("expected [lo, hi], got " + std::to_string(e.size()) + " entries");
+    if (e.size() != 2)
+      node->fail("expected [lo, hi], got " + std::to_string(e.size()) + " entries");
     const double lo = e[0].as_number(Range::any()), hi = e[1].as_number(Range::any());
     if (!(lo <= hi)) node->fail("lo " + fmt(lo) + " is above hi " + fmt(hi));
     return std::array<double, 2>{lo, hi};

@@ -51,9 +51,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const auto root = cli::JsonNode::parse(text, "fuzz.json");
     switch (data[0] % 3) {
-      case 0: predict_and_write(cli::load_stratigraphy(root), fixed_fault()); break;
-      case 1: predict_and_write(fixed_stratigraphy(), cli::load_fault(root)); break;
-      default: (void)cli::load_calibration(root, "fuzz.json"); break;
+      case 0:
+        predict_and_write(cli::load_stratigraphy(root), fixed_fault());
+        break;
+      case 1:
+        predict_and_write(fixed_stratigraphy(), cli::load_fault(root));
+        break;
+      default:
+        (void)cli::load_calibration(root, "fuzz.json");
+        break;
     }
   } catch (const cli::InputError&) {
     // Bad input, reported properly: fine.

@@ -88,15 +88,15 @@ class Column {
 
  private:
   struct Cumulative {
-    double shale = 0.0;      // ∫ Vsh dz
-    double sand = 0.0;       // ∫ [non-clay] dz
-    double sand_phi = 0.0;   // ∫ [non-clay] φ dz
+    double shale = 0.0;     // ∫ Vsh dz
+    double sand = 0.0;      // ∫ [non-clay] dz
+    double sand_phi = 0.0;  // ∫ [non-clay] φ dz
   };
   Cumulative cumulative_at(double depth_m) const;
 
   double top_ = 0.0;
-  std::vector<double> base_;         // base depth of each layer, ascending
-  std::vector<Cumulative> cum_;      // cumulative values at each layer base
+  std::vector<double> base_;     // base depth of each layer, ascending
+  std::vector<Cumulative> cum_;  // cumulative values at each layer base
   std::vector<double> vshale_;
   std::vector<double> phi_;
   std::vector<Lithology> lithology_;

@@ -19,7 +19,7 @@ namespace smear::analytic {
 /// layer fills missing values from Vcl defaults before it builds this).
 struct Layer {
   std::string name;
-  double thickness_m = 0.0;          ///< > 0
+  double thickness_m = 0.0;  ///< > 0
   Lithology lithology = Lithology::sand;
   double friction_angle_deg = 30.0;  ///< [0, 90)
   double cohesion_pa = 0.0;          ///< >= 0
@@ -40,12 +40,12 @@ struct Stratigraphy {
 
 /// A normal fault cutting the stratigraphy.
 struct Fault {
-  double throw_m = 0.0;                ///< vertical offset, >= 0
-  std::optional<double> dip_deg;       ///< (0, 90]; default: the sand failure angle θs (Eq. 3)
-  double depth_top_m = 0.0;            ///< depth of the top of the column, >= 0
-  double max_burial_m = 0.0;           ///< maximum burial depth, for the AFPD constant
-  double ssf_critical = 4.0;           ///< critical shale smear factor, > 0
-  int stations = 200;                  ///< number of along-fault stations, >= 2
+  double throw_m = 0.0;           ///< vertical offset, >= 0
+  std::optional<double> dip_deg;  ///< (0, 90]; default: the sand failure angle θs (Eq. 3)
+  double depth_top_m = 0.0;       ///< depth of the top of the column, >= 0
+  double max_burial_m = 0.0;      ///< maximum burial depth, for the AFPD constant
+  double ssf_critical = 4.0;      ///< critical shale smear factor, > 0
+  int stations = 200;             ///< number of along-fault stations, >= 2
   double water_density_kg_m3 = 1030.0;
   double hydrocarbon_density_kg_m3 = 700.0;  ///< < water_density_kg_m3
 };
@@ -72,11 +72,11 @@ struct BedPrediction {
   bool continuous = false;              ///< ssf <= ssf_critical and a smear is predicted
   std::string note;                     ///< why no smear is predicted, when none is
   // Extras (beyond MODELS.md's keys):
-  double phi_clay_deg = 0.0;            ///< φc used (thickness-weighted over both walls)
-  double phi_sand_deg = 0.0;            ///< φs: thickness-weighted non-clay φ in the window
-  double clay_thickness_m = 0.0;        ///< Tc: mean of the footwall and hanging-wall thickness
-  double throw_m = 0.0;                 ///< offset of the bed top across the fault
-  double footwall_cutoff_top_m = 0.0;   ///< depth of the top of the footwall cutoff
+  double phi_clay_deg = 0.0;                ///< φc used (thickness-weighted over both walls)
+  double phi_sand_deg = 0.0;                ///< φs: thickness-weighted non-clay φ in the window
+  double clay_thickness_m = 0.0;            ///< Tc: mean of the footwall and hanging-wall thickness
+  double throw_m = 0.0;                     ///< offset of the bed top across the fault
+  double footwall_cutoff_top_m = 0.0;       ///< depth of the top of the footwall cutoff
   double hanging_wall_cutoff_base_m = 0.0;  ///< depth of the base of the hanging-wall cutoff
 };
 
@@ -88,13 +88,13 @@ struct Station {
   double csp = 0.0;                ///< clay smear potential, Eq. 1, summed over cutoffs
   double smear_thickness_m = 0.0;  ///< modelled smear thickness profile
   Juxtaposition juxtaposition = Juxtaposition::sand_sand;
-  double afpd_bar = 0.0;           ///< across-fault pressure difference (Bretan et al. 2003)
-  double column_height_m = 0.0;    ///< supportable hydrocarbon column
+  double afpd_bar = 0.0;         ///< across-fault pressure difference (Bretan et al. 2003)
+  double column_height_m = 0.0;  ///< supportable hydrocarbon column
 };
 
 struct Prediction {
   Calibration calibration;
-  double dip_deg = 0.0;  ///< the dip used (given, or θs by default)
+  double dip_deg = 0.0;        ///< the dip used (given, or θs by default)
   bool dip_from_sand = false;  ///< true when the dip was not given and θs was used
   std::vector<BedPrediction> beds;
   std::vector<Station> stations;
