@@ -2,7 +2,7 @@
 // an along-fault station table. This header is the contract shared by the CLI
 // (`smear predict`), the probabilistic sampler and library users.
 //
-// Conventions (docs/MODELS.md): SI units, angles in degrees in these structs, depth positive
+// Conventions (docs/models.md): SI units, angles in degrees in these structs, depth positive
 // downwards, layers listed top to bottom.
 #pragma once
 
