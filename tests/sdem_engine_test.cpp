@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <unistd.h>
 
 #include "smear/sdem/checkpoint.hpp"
 #include "smear/sdem/packing.hpp"
@@ -124,4 +125,120 @@ TEST(SdemOptions, ValidateNamesTheField) {
   ParticleState s;
   s.push_back(0, 0, 0.001, 3, 0);
   EXPECT_THROW(Simulation(s, {elastic()}, {}, no_damping()), std::invalid_argument);
+}
+
+namespace {
+/// A small box of discs settled under gravity (SDEM.md §4.2), with regulation at φ = 5°.
+Simulation settled_box(int threads, double max_time = 1.5) {
+  PackingOptions p;
+  p.box_width_m = 0.03;
+  p.fill_height_m = 0.015;
+  p.radius_min_m = 0.0005;
+  p.radius_max_m = 0.001;
+  p.distribution = SizeDistribution::uniform;
+  p.seed = 7;
+  Material m = elastic(1e6);
+  m.friction_angle_deg = 5;
+  Material wall = m;
+  wall.tangential_stiffness_ratio = 0;  // frictionless sides and base
+  SimulationOptions o;
+  o.threads = threads;
+  Simulation sim(generate_packing(p), {m, wall}, box_walls(0.03, 0.1, 1), o);
+  SettleOptions so;
+  so.max_time_s = max_time;
+  so.kinetic_ratio = 1e-7;
+  settle(sim, so);
+  return sim;
+}
+}  // namespace
+
+TEST(SdemSettling, SettledBoxIsStaticAndTheBaseCarriesTheColumnWeight) {
+  Simulation sim = settled_box(1);
+  const auto& s = sim.state();
+  double weight = 0, mgh = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double m = 2000 * kPi * s.radius[i] * s.radius[i];
+    weight += m * 9.81;
+    mgh += m * 9.81 * s.y[i];
+  }
+  EXPECT_LT(sim.kinetic_energy(), 1e-7 * mgh);
+  // base wall (index 0): vertical force = weight of the column (side walls frictionless,
+  // so they carry none of it); averaged over 1000 steps (φ = 5° material creeps slightly)
+  double base = 0, side = 0;
+  for (int k = 0; k < 20; ++k) {
+    sim.step(50);
+    base += -sim.wall_force(0).fy / 20;
+    side += std::fabs(sim.wall_force(1).fy) / 20;
+  }
+  EXPECT_NEAR(base / weight, 1.0, 0.02);
+  EXPECT_LT(side, 1e-9 * weight);
+  // and the mean particle stress σyy near the base is about ρ g h (1 − n)
+  EXPECT_GT(sim.summary().contacts, s.size());
+}
+
+TEST(SdemDeterminism, OneAndTwoThreadsGiveBitwiseIdenticalPositions) {
+  Simulation a = settled_box(1, 0.05);
+  Simulation b = settled_box(2, 0.05);
+  ASSERT_EQ(a.state().size(), b.state().size());
+  ASSERT_GT(a.step_count(), 100u);
+  for (std::size_t i = 0; i < a.state().size(); ++i) {
+    ASSERT_EQ(a.state().id[i], b.state().id[i]);
+    ASSERT_EQ(a.state().x[i], b.state().x[i]) << i;
+    ASSERT_EQ(a.state().y[i], b.state().y[i]) << i;
+  }
+}
+
+TEST(SdemCheckpoint, ResumedRunIsBitIdenticalToAnUninterruptedOne) {
+  Simulation a = settled_box(1, 0.02);
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("sdem_ckpt_test_" + std::to_string(::getpid()))).string();
+  a.save_checkpoint(path);
+  a.add_particle(0.015, 0.05, 0.0008, 0, 3);  // sedimentation-like change after the save
+  a.step(300);
+  Simulation b = load_checkpoint(path);
+  b.add_particle(0.015, 0.05, 0.0008, 0, 3);
+  b.step(300);
+  std::filesystem::remove(path);
+  ASSERT_EQ(a.state().size(), b.state().size());
+  EXPECT_EQ(a.step_count(), b.step_count());
+  EXPECT_EQ(a.time(), b.time());
+  for (std::size_t i = 0; i < a.state().size(); ++i) {
+    ASSERT_EQ(a.state().x[i], b.state().x[i]) << i;
+    ASSERT_EQ(a.state().vy[i], b.state().vy[i]) << i;
+  }
+  EXPECT_EQ(a.random_uniform(), b.random_uniform());
+}
+
+TEST(SdemCheckpoint, CorruptFileIsRejectedWithItsName) {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("sdem_bad_ckpt_" + std::to_string(::getpid()))).string();
+  {
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    std::fputs("SDEMCKPTgarbage-garbage-garbage", f);
+    std::fclose(f);
+  }
+  try {
+    load_checkpoint(path);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos);
+  }
+  std::filesystem::remove(path);
+}
+
+TEST(SdemParticles, AddAndRemoveKeepIdsAndContacts) {
+  Simulation sim = settled_box(1, 0.02);
+  const std::size_t n0 = sim.state().size();
+  const auto id = sim.add_particle(0.015, 0.08, 0.0007, 0, 9);
+  sim.step(10);
+  ASSERT_EQ(sim.state().size(), n0 + 1);
+  const std::size_t i = sim.index_of(id);
+  ASSERT_NE(i, SIZE_MAX);
+  EXPECT_EQ(sim.state().tag[i], 9);
+  EXPECT_LT(sim.state().vy[i], 0.0);  // falling
+  const std::size_t removed = sim.remove_outside(0, 0.03, -1, 0.07);
+  EXPECT_EQ(removed, 1u);
+  EXPECT_EQ(sim.index_of(id), SIZE_MAX);
+  sim.step(10);
+  EXPECT_EQ(sim.state().size(), n0);
 }

@@ -188,7 +188,8 @@ BiaxialResult run_biaxial(const BiaxialOptions& o, const BiaxialProgress& progre
   walls[kLeft] = {0, -ext, 0, h0 + ext, 1, 0, 0};
   SimulationOptions eo = o.engine;
   eo.gravity_x = eo.gravity_y = 0;
-  if (o.threads > 0) eo.threads = o.threads;
+  // small specimens: one thread (OpenMP barriers cost more than they save below ~20k discs)
+  eo.threads = o.threads > 0 ? o.threads : (o.particles < 20000 ? 1 : 0);
   eo.seed = o.seed;
   const bool regulation = eo.regulation;
   eo.regulation = false;
@@ -358,11 +359,17 @@ BiaxialResult run_biaxial(const BiaxialOptions& o, const BiaxialProgress& progre
   res.friction_angle_residual_deg = rn ? std::asin(std::clamp(rs / rn, -1.0, 1.0)) / kDeg : 0.0;
   // shear band from the incremental displacement between the peak and the end (at least
   // the last 5% of strain)
-  std::size_t kfrom = std::min(kpeak, nc > 20 ? nc - 20 : 0);
+  const double window = o.band_window_strain > 0 ? o.band_window_strain : 1.0;
+  const double from_strain = res.curve[kpeak].axial_strain;
+  std::size_t kfrom = 0;
+  while (kfrom + 1 < nc && res.curve[kfrom].axial_strain < from_strain) ++kfrom;
+  kfrom = std::min(kfrom, nc > 8 ? nc - 8 : 0);
+  std::size_t kto = kfrom;
+  while (kto + 1 < nc && res.curve[kto].axial_strain < res.curve[kfrom].axial_strain + window) ++kto;
   const auto& xa = rec_x[kfrom];
   const auto& ya = rec_y[kfrom];
-  const auto& xb = rec_x.back();
-  const auto& yb = rec_y.back();
+  const auto& xb = rec_x[kto];
+  const auto& yb = rec_y[kto];
   const std::size_t n = xa.size();
   const double radius = 2.5 * d_mean;
   std::vector<double> gx, gy, gamma;

@@ -582,7 +582,8 @@ void Simulation::Impl::regulate() {
         const PairParams& pp = pair_params[s.material[i] * nm + s.material[j]];
         const double limit = bonded[k] ? contact::tension_limit(pp.cohesion, ri, s.radius[j]) : 0.0;
         double fel = fn[k] - fn_damp[k] - (dfx * ux + dfy * uy);
-        double f_t = ft[k] + (-dfx * uy + dfy * ux);
+        // frictionless pairs (kt = 0) carry no tangential force, corrected or not
+        double f_t = pp.kt > 0 ? ft[k] + (-dfx * uy + dfy * ux) : 0.0;
         if (fel < -limit) {
           fel = -limit;
           f_t = 0;
@@ -610,7 +611,7 @@ void Simulation::Impl::regulate() {
         const double dfy = a * (lam[2][i] * ux + lam[1][i] * uy);
         const PairParams& pp = wall_params[walls[static_cast<std::size_t>(w)].material * nm + s.material[i]];
         double fel = wall_fn[slot] - (dfx * ux + dfy * uy);
-        double f_t = wall_ft[slot] + (-dfx * uy + dfy * ux);
+        double f_t = pp.kt > 0 ? wall_ft[slot] + (-dfx * uy + dfy * ux) : 0.0;
         if (fel < 0) {
           fel = 0;
           f_t = 0;
