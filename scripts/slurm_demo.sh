@@ -9,8 +9,11 @@
 #   4. fits the results with `smear calibrate fit` (calibration.json + fig4.png),
 #   5. stops the daemons it started.
 #
-#   bash scripts/slurm_demo.sh [--preset tiny] [--work DIR] [--smear PATH] [--keep]
-#                              [--timeout SECONDS]
+#   bash scripts/slurm_demo.sh [--base-case FILE | --preset NAME] [--phi-clay "[5, 15, 25]"]
+#                              [--work DIR] [--smear PATH] [--keep] [--timeout SECONDS]
+# The default base case is data/calibration/default-base-case.json (the tiny preset with the
+# paper's 42 cm of throw, ~1 min per run on one core): with the tiny preset's own 5 cm of
+# throw the beds still touch (throw < Tc) and no smear can be measured.
 # Output: DIR/calibration.json, DIR/fig4.png, DIR/batch/ (logs in DIR/batch/logs/),
 # daemon logs in DIR/slurm/. Exit status 0 only if every array task wrote its result and
 # the fit succeeded.
@@ -18,7 +21,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 REPO=$(pwd)
 
-PRESET=tiny
+PRESET=""
+BASE_CASE=$REPO/data/calibration/default-base-case.json
 WORK=/tmp/smear-slurm-demo
 SMEAR=""
 KEEP=0
@@ -26,13 +30,14 @@ TIMEOUT=1800
 PHI_CLAY="[5, 15, 25]"
 while (($#)); do
   case "$1" in
-    --preset) PRESET=$2; shift 2 ;;
+    --preset) PRESET=$2; BASE_CASE=""; shift 2 ;;
+    --base-case) BASE_CASE=$(readlink -f "$2"); PRESET=""; shift 2 ;;
     --work) WORK=$2; shift 2 ;;
     --smear) SMEAR=$2; shift 2 ;;
     --keep) KEEP=1; shift ;;
     --timeout) TIMEOUT=$2; shift 2 ;;
     --phi-clay) PHI_CLAY=$2; shift 2 ;;
-    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,22p' "$0"; exit 0 ;;
     *) echo "slurm_demo: unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -145,8 +150,9 @@ srun_out=$(sbatch --wait --parsable -o "$WORK/slurm/hello.out" --wrap 'echo hell
 log "test job $srun_out: $(cat "$WORK/slurm/hello.out")"
 
 # 3b. Plan and submit the tiny batch (one array task per case, one CPU each).
+if [ -n "$PRESET" ]; then base="\"preset\": \"$PRESET\""; else base="\"base_case\": \"$BASE_CASE\""; fi
 cat > "$WORK/sweep.json" <<SWEEP
-{"name": "slurm-demo", "preset": "$PRESET", "phi_clay_deg": $PHI_CLAY,
+{"name": "slurm-demo", $base, "phi_clay_deg": $PHI_CLAY,
  "clay_thickness_m": [], "slurm": {"time": "01:00:00", "cpus_per_task": 1}}
 SWEEP
 "$SMEAR" calibrate plan "$WORK/sweep.json" --out "$WORK/batch" >&2
