@@ -806,6 +806,21 @@ SimulationSummary Simulation::summary() const {
   out.neighbour_rebuilds = m.rebuilds;
   out.regulated_fraction = m.regulated_fraction;
   out.wall_time_s = m.wall_time;
+  std::size_t bytes = 0;
+  auto add = [&](const auto& v) { bytes += v.capacity() * sizeof(v[0]); };
+  for (const auto* v : {&m.s.x, &m.s.y, &m.s.vx, &m.s.vy, &m.s.radius, &m.s.ux, &m.s.uy, &m.s.sxx,
+                        &m.s.syy, &m.s.sxy, &m.s.omega, &m.inv_mass, &m.grav_mass, &m.fx, &m.fy,
+                        &m.torque, &m.x_ref, &m.y_ref, &m.area, &m.wall_ft, &m.wall_dp, &m.wall_fn,
+                        &m.wall_nx, &m.wall_ny, &m.wall_a, &m.wall_delta, &m.ft, &m.dp, &m.fn,
+                        &m.nx, &m.ny, &m.delta, &m.fn_damp})
+    add(*v);
+  for (const auto& set : m.smooth)
+    for (const auto& v : set) add(v);
+  for (const auto& v : m.lam) add(v);
+  add(m.s.material); add(m.s.tag); add(m.s.id); add(m.corrected); add(m.list_slot);
+  add(m.wall_id); add(m.bonded); add(m.touching); add(m.index_of_id);
+  add(m.nl.row_start); add(m.nl.partner); add(m.nl.first); add(m.nl.col_start); add(m.nl.col_pair);
+  out.memory_bytes = bytes;
   return out;
 }
 
@@ -890,6 +905,15 @@ std::size_t Simulation::remove_outside(double x_lo, double x_hi, double y_lo, do
   m.resize_particle_arrays(keep.size());
   m.need_rebuild = true;
   return removed;
+}
+
+void Simulation::scale_radii(double factor) {
+  if (!(factor > 0) || !std::isfinite(factor)) bad("scale_radii factor", factor, "must be > 0");
+  Impl& m = *impl_;
+  for (double& r : m.s.radius) r *= factor;
+  m.recompute_masses();
+  m.recompute_dt();
+  m.need_rebuild = true;
 }
 
 void Simulation::reset_displacement() {

@@ -91,6 +91,7 @@ struct SimulationSummary {
   double max_overlap_ratio = 0.0;     ///< max δ / r_mean over contacts at the last step
   double regulated_fraction = 0.0;    ///< particles corrected at the last regulated step
   double wall_time_s = 0.0;           ///< spent inside step()
+  std::size_t memory_bytes = 0;       ///< heap held by particle, pair and wall arrays
   std::string one_line() const;
 };
 
@@ -130,6 +131,9 @@ class Simulation {
   /// Removes every particle whose centre lies outside [x_lo, x_hi] × [y_lo, y_hi];
   /// returns how many were removed.
   std::size_t remove_outside(double x_lo, double x_hi, double y_lo, double y_hi);
+  /// Multiplies every radius by `factor` (packing preparation by radius expansion);
+  /// masses, Love–Weber areas and dt follow.
+  void scale_radii(double factor);
   /// Zeroes the cumulative displacement ux, uy of every particle.
   void reset_displacement();
   /// Σ ½ m_inertial v² [J per m thickness].
