@@ -419,7 +419,7 @@ TEST(StationSgr, IdenticalToPredictBitForBit) {
     const int layers = 1 + static_cast<int>(gsl_rng_uniform_int(rng.get(), 12));
     for (int i = 0; i < layers; ++i) {
       const bool clay = gsl_rng_uniform(rng.get()) < 0.4;
-      s.footwall.push_back({(clay ? "c" : "s") + std::to_string(i), u(0.5, 30),
+      s.footwall.push_back({std::string(clay ? "c" : "s").append(std::to_string(i)), u(0.5, 30),
                             clay ? Lithology::clay : Lithology::sand, clay ? u(2, 20) : u(25, 40),
                             0, clay ? u(0.5, 1) : u(0, 0.3)});
     }
