@@ -59,8 +59,10 @@ void draw_particle_snapshot(const sdem::ParticleState& s, const std::vector<sdem
     for (std::size_t i = 0; i < n; ++i) value[i] = 1e-3 * s.mean_stress_pa(i);
   double lo = style.lo, hi = style.hi;
   if (style.field != SnapshotField::material && !(hi > lo)) {
+    // 0 .. 99th percentile of the speed; 0 .. 95th of p, whose per-particle values scatter
+    // widely (small discs carry large Love–Weber stresses)
     lo = 0;
-    hi = percentile(value, 0.99);
+    hi = percentile(value, style.field == SnapshotField::mean_stress ? 0.95 : 0.99);
     if (!(hi > lo)) hi = lo + 1;
   }
   const double scale = pw / (w.x_hi - w.x_lo);  // points per metre

@@ -29,7 +29,8 @@ struct SnapshotStyle {
   SnapshotWindow window;
   double width_pt = 900;           ///< canvas width; the height follows the aspect ratio
   std::size_t layer_count = 3;     ///< tags at or above 2·layer_count are sediment
-  /// Colour range of speed/stress pictures; hi <= lo = from the data (0 .. 99th percentile).
+  /// Colour range of speed/stress pictures; hi <= lo = from the data (0 .. 99th percentile of the
+  /// speed, 0 .. 95th of p).
   double lo = 0, hi = 0;
 };
 

@@ -15,6 +15,10 @@ nlohmann::json sdem_snapshot_json(const sdem::SandboxSnapshotStats& s) {
           {"clay_far_p_pa", s.clay_far_p_pa},
           {"sand_fault_zone_p_pa", s.sand_fault_zone_p_pa},
           {"sand_far_p_pa", s.sand_far_p_pa},
+          {"clay_fault_zone_p_over_lithostatic", s.clay_fault_zone_p_norm},
+          {"clay_far_p_over_lithostatic", s.clay_far_p_norm},
+          {"sand_fault_zone_p_over_lithostatic", s.sand_fault_zone_p_norm},
+          {"sand_far_p_over_lithostatic", s.sand_far_p_norm},
           {"sand_fault_zone_porosity", s.sand_fault_zone_porosity},
           {"sand_far_porosity", s.sand_far_porosity},
           {"footwall_bed_near_thickness_m", s.footwall_bed_near_thickness_m},
@@ -66,6 +70,7 @@ nlohmann::json sdem_result_json(const sdem::SandboxResult& r, const sdem::Sandbo
         {"hanging_wall", {r.smear.hanging_wall_cutoff_x_m, r.smear.hanging_wall_cutoff_y_m}}}},
       {"fault_trace", trace},
       {"snapshots", snaps},
+      {"final", sdem_snapshot_json(r.final_stats)},
       {"input", input}};
 }
 

@@ -96,7 +96,9 @@ void write_driver_state(const DriverState& d, const std::string& path) {
       << hexd(s.sand_far_porosity) << ' ' << hexd(s.footwall_bed_near_thickness_m) << ' '
       << hexd(s.footwall_bed_far_thickness_m) << ' ' << int(s.smear.status) << ' '
       << hexd(s.smear.fault_trace_length_m) << ' ' << hexd(s.smear.thickness_mean_m) << ' '
-      << hexd(s.smear.thickness_min_m) << ' ' << int(s.smear.continuous) << "\n";
+      << hexd(s.smear.thickness_min_m) << ' ' << int(s.smear.continuous) << ' '
+      << hexd(s.clay_fault_zone_p_norm) << ' ' << hexd(s.clay_far_p_norm) << ' '
+      << hexd(s.sand_fault_zone_p_norm) << ' ' << hexd(s.sand_far_p_norm) << "\n";
   }
   o << "end\n";
   const std::string tmp = path + ".tmp";
@@ -127,8 +129,18 @@ bool read_driver_state(const std::string& path, DriverState& d) {
       SandboxSnapshotStats s;
       std::string t[14];
       int status = 0, cont = 0;
-      f >> t[0] >> s.particles >> t[1] >> t[2] >> t[3] >> t[4] >> t[5] >> t[6] >> t[7] >> t[8] >>
+      std::string line;
+      std::getline(f, line);
+      std::istringstream ls(line);
+      ls >> t[0] >> s.particles >> t[1] >> t[2] >> t[3] >> t[4] >> t[5] >> t[6] >> t[7] >> t[8] >>
           status >> t[9] >> t[10] >> t[11] >> cont;
+      std::string nrm[4];
+      if (ls >> nrm[0] >> nrm[1] >> nrm[2] >> nrm[3]) {  // absent in files from before they existed
+        s.clay_fault_zone_p_norm = parse_hexd(nrm[0]);
+        s.clay_far_p_norm = parse_hexd(nrm[1]);
+        s.sand_fault_zone_p_norm = parse_hexd(nrm[2]);
+        s.sand_far_p_norm = parse_hexd(nrm[3]);
+      }
       s.throw_m = parse_hexd(t[0]);
       s.clay_fault_zone_p_pa = parse_hexd(t[1]);
       s.clay_far_p_pa = parse_hexd(t[2]);
@@ -251,6 +263,9 @@ void fault_zone_stats(const SandboxCase& c, const ParticleState& s,
   double clay_z = 0, clay_zn = 0, clay_f = 0, clay_fn = 0, sand_z = 0, sand_zn = 0, sand_f = 0,
          sand_fn = 0;
   double near_area = 0, far_area = 0;
+  double nclay_z = 0, nclay_zn = 0, nclay_f = 0, nclay_fn = 0, nsand_z = 0, nsand_zn = 0,
+         nsand_f = 0, nsand_fn = 0;
+  const double p_lith_per_m = c.density_kg_m3 * kGravity * (solid_fraction > 0 ? solid_fraction : 0.8);
   // grid for porosity: cells of 2 r_max (at least 4 mean diameters)
   double rmean = 0;
   for (std::size_t i = 0; i < s.size(); ++i) rmean += s.radius[i];
@@ -274,6 +289,16 @@ void fault_zone_stats(const SandboxCase& c, const ParticleState& s,
     const bool far = std::abs(dx) > tc && (f < 0.02 || f > 0.98);
     const bool is_sediment = layer_of_tag(s.tag[i]) >= c.layers.size();
     const double a = kPi * s.radius[i] * s.radius[i];
+    const double depth = settled_height - s.y[i];
+    const bool deep = depth > 2 * c.radius_max_m;
+    const double pn = deep ? p / (p_lith_per_m * depth) : 0.0;
+    if (src[i] && deep) {
+      if (zone) nclay_z += pn, ++nclay_zn;
+      if (far) nclay_f += pn, ++nclay_fn;
+    } else if (!src[i] && deep && !is_sediment) {
+      if (zone) nsand_z += pn, ++nsand_zn;
+      if (far) nsand_f += pn, ++nsand_fn;
+    }
     if (src[i]) {
       if (zone) clay_z += p, ++clay_zn;
       if (far) clay_f += p, ++clay_fn;
@@ -295,6 +320,10 @@ void fault_zone_stats(const SandboxCase& c, const ParticleState& s,
   out.clay_far_p_pa = clay_fn > 0 ? clay_f / clay_fn : 0;
   out.sand_fault_zone_p_pa = sand_zn > 0 ? sand_z / sand_zn : 0;
   out.sand_far_p_pa = sand_fn > 0 ? sand_f / sand_fn : 0;
+  out.clay_fault_zone_p_norm = nclay_zn > 0 ? nclay_z / nclay_zn : 0;
+  out.clay_far_p_norm = nclay_fn > 0 ? nclay_f / nclay_fn : 0;
+  out.sand_fault_zone_p_norm = nsand_zn > 0 ? nsand_z / nsand_zn : 0;
+  out.sand_far_p_norm = nsand_fn > 0 ? nsand_f / nsand_fn : 0;
   const double sf = solid_fraction > 0 ? solid_fraction : 0.8;
   out.footwall_bed_near_thickness_m = near_area / (0.5 * tc * sf);
   out.footwall_bed_far_thickness_m = far_area / (0.5 * tc * sf);
@@ -537,7 +566,9 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
     d.fault_start_time_s = sim->time();
     d.fault_steps = 0;
     ++d.control_count;
-    save();
+    // no checkpoint here: the throw-0 snapshot needs the stresses of the last step, which
+    // a checkpoint does not carry (a kill before the first faulting checkpoint redoes the
+    // settling, identically)
   }
 
   // ---- 2. faulting ---------------------------------------------------------------
@@ -637,7 +668,9 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
           double y = std::max({colmax[k - 1], colmax[k], colmax[k + 1]}) + 0.25 * c.radius_max_m;
           double added = 0;
           const double xc = (k - 0.5) * col;
-          while (added < deficit_area) {
+          // a stack of small discs is thin: cap its top at 2 r_max above the target level
+          // (the rest of the deficit is filled at later control steps)
+          while (added < deficit_area && y < h + 2 * c.radius_max_m) {
             const double r = draw_radius(c, rng);
             y += r;
             // new grains move with the surface they land on (no free fall at g/density_scaling)
@@ -652,7 +685,12 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
       const double el = std::chrono::duration<double>(Clock::now() - t0).count();
       const double left = done > 0 ? el / done * double(total_fault_steps - d.fault_steps) : 0;
       report("faulting", slip, left, false);
-      maybe_checkpoint();
+      // never checkpoint where a snapshot is due next: it reads the stresses of the last
+      // step, which a checkpoint does not carry
+      const bool snapshot_due =
+          d.next_snapshot < c.snapshot_throws_m.size() &&
+          slip_now() * std::sin(dip) >= c.snapshot_throws_m[d.next_snapshot] - 1e-9;
+      if (!snapshot_due && d.fault_steps < total_fault_steps) maybe_checkpoint();
     }
     d.phase = 2;
     d.rng = rng.s;
@@ -666,6 +704,12 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
   auto mask = source_mask_of(st, source_layer);
   FaultHint hint{slip * std::cos(dip), -slip * std::sin(dip), tc};
   r.smear = measure_smear(st, mask, hint, c.measurement);
+  r.final_stats.throw_m = r.throw_m;
+  r.final_stats.particles = st.size();
+  r.final_stats.smear = r.smear;
+  fault_zone_stats(c, st, mask, slip, d.settled_height_m, solid_fraction, r.final_stats);
+  r.final_stats.smear.trace.clear();
+  r.final_stats.smear.profile.clear();
   r.clay_thickness_m = tc;
   for (const auto& l : c.layers) {
     if (l.lithology == Lithology::clay) r.phi_clay_deg = l.friction_angle_deg;
@@ -695,7 +739,6 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
   r.resumes = d.resumes;
   r.snapshots = d.snapshots;
   (void)resumed;
-  if (checkpoints) save();
   report("done", slip, 0, true);
   return r;
 }

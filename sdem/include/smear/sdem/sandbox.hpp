@@ -116,6 +116,11 @@ struct SandboxSnapshotStats {
   double clay_far_p_pa = 0;          ///< ... of source-bed particles away from the fault
   double sand_fault_zone_p_pa = 0;   ///< mean p of sand particles within the fault zone
   double sand_far_p_pa = 0;
+  /// The same means of p / p_lith, p_lith = ρ g (1 − n) (h − y) the lithostatic mean stress
+  /// scale at the particle's depth below the settled surface h (particles deeper than 2 r_max):
+  /// removes the depth effect of clay dragged down the fault (Fig. 3B compares pressures).
+  double clay_fault_zone_p_norm = 0, clay_far_p_norm = 0;
+  double sand_fault_zone_p_norm = 0, sand_far_p_norm = 0;
   double sand_fault_zone_porosity = 0;  ///< porosity of the fault zone in the sand
   double sand_far_porosity = 0;
   double footwall_bed_near_thickness_m = 0;  ///< source bed thickness in the footwall next to the fault
@@ -162,6 +167,7 @@ struct SandboxResult {
   double wall_time_s = 0;        ///< this process, summed over resumes
   std::uint64_t resumes = 0;
   std::vector<SandboxSnapshotStats> snapshots;
+  SandboxSnapshotStats final_stats;  ///< the statistics of the final state
 };
 
 /// Runs the experiment. Throws std::invalid_argument for an inconsistent case and
