@@ -7,24 +7,25 @@
 #
 # Usage: scripts/validate_fault.sh [PRESET] [OUTDIR]     (default: small out/validate-fault)
 #   PRESET and PRESET-sand must exist in data/cases/. Env: SMEAR (the binary, default
-#   build/cli/smear), DOCS_IMG=docs/img to copy reduced pictures for the docs (needs
-#   ImageMagick `convert`), RESUME=1 to continue interrupted runs.
+#   build/cli/smear), PICTURE_WIDTH (points, default 900; 280 gives pictures of docs size),
+#   DOCS_IMG=docs/img to copy the main pictures there, RESUME=1 to continue interrupted runs.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 preset="${1:-small}"
 out="${2:-out/validate-fault}"
 smear="${SMEAR:-$here/build/cli/smear}"
 resume=()
+width="${PICTURE_WIDTH:-900}"
 [[ "${RESUME:-0}" == 1 ]] && resume=(--resume)
 mkdir -p "$out"
 for c in "$preset" "$preset-sand"; do
   [[ -f "$here/data/cases/$c.json" ]] || { echo "no preset data/cases/$c.json" >&2; exit 2; }
 done
 echo "validate_fault: $preset and $preset-sand -> $out (one thread each, in parallel)" >&2
-"$smear" sdem run "$here/data/cases/$preset.json" --out "$out/$preset" --threads 1 "${resume[@]}" \
+"$smear" sdem run "$here/data/cases/$preset.json" --out "$out/$preset" --threads 1 --picture-width "$width" "${resume[@]}" \
   2> "$out/$preset.log" &
 p1=$!
-"$smear" sdem run "$here/data/cases/$preset-sand.json" --out "$out/$preset-sand" --threads 1 \
+"$smear" sdem run "$here/data/cases/$preset-sand.json" --out "$out/$preset-sand" --threads 1 --picture-width "$width" \
   "${resume[@]}" 2> "$out/$preset-sand.log" &
 p2=$!
 wait $p1
@@ -49,7 +50,7 @@ if [[ -n "${DOCS_IMG:-}" ]]; then
     for f in "$out/$c"/snapshot-*-material.png "$out/$c"/snapshot-*-zone-speed.png \
              "$out/$c"/snapshot-*-zone-stress.png "$out/$c"/profile.png; do
       [[ -f "$f" ]] || continue
-      convert "$f" -resize 700x700\> -colors 128 "$DOCS_IMG/fault-$c-$(basename "$f")"
+      cp "$f" "$DOCS_IMG/fault-$c-$(basename "$f")"
     done
   done
 fi
