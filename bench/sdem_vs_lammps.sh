@@ -20,7 +20,7 @@ if ! command -v lmp > /dev/null; then
 fi
 WORK=$(mktemp -d)
 trap 'rm -rf "$WORK"' EXIT
-"$BUILD/bench/sdem_throughput_bench" --particles "$N" --steps "$STEPS" --repeat 1 --threads "$CORES" \
+"$BUILD/bench/sdem_throughput_bench" --particles "$N" --steps "$STEPS" --repeat 1 \
   --save "$WORK/packing.ckpt" --lammps-data "$WORK/packing.data" | tee "$WORK/ours.txt"
 DT=$(awk '$1 == "on" || $1 == "off" {print $4; exit}' "$WORK/ours.txt")
 OURS_ON=$(awk -v c="$CORES" '$1 == "on" && $2 == c {print $3}' "$WORK/ours.txt")
@@ -53,8 +53,9 @@ LMP
 echo "LAMMPS: $CORES MPI ranks, $STEPS steps, dt = $DT s" >&2
 (cd "$WORK" && mpirun --allow-run-as-root --oversubscribe -np "$CORES" lmp -in in.lmp -log none -screen lammps.out) || {
   echo "LAMMPS failed; its output:" >&2; tail -20 "$WORK/lammps.out" >&2; exit 1; }
-LOOP=$(awk '/^Loop time of/ {t=$4; n=$(NF-2); s=$(NF-5)} END {print t}' "$WORK/lammps.out")
-ATOMS=$(awk '/^Loop time of/ {n=$(NF-2)} END {print n}' "$WORK/lammps.out")
+# "Loop time of T on P procs for S steps with N atoms" (the last run)
+LOOP=$(awk '/^Loop time of/ {t=$4} END {print t}' "$WORK/lammps.out")
+ATOMS=$(awk '/^Loop time of/ {n=$(NF-1)} END {print n}' "$WORK/lammps.out")
 LAMMPS_RATE=$(awk -v t="$LOOP" -v n="$ATOMS" -v s="$STEPS" 'BEGIN {printf "%.4g", n * s / t}')
 echo "lammps: $ATOMS atoms, $STEPS steps in $LOOP s: $LAMMPS_RATE particle-steps/s"
 echo "smear (regulation off, $CORES threads): $OURS_OFF particle-steps/s"

@@ -226,9 +226,6 @@ BiaxialResult run_biaxial(const BiaxialOptions& o, const BiaxialProgress& progre
     std::tie(sxx, syy) = wall_stresses(sim);
     const bool near = std::fabs(sxx - sigma3) < 0.02 * sigma3 && std::fabs(syy - sigma3) < 0.02 * sigma3;
     settled_checks = near ? settled_checks + 1 : 0;
-    if (std::getenv("SMEAR_SDEM_DEBUG") && block % 100 == 0)
-      std::fprintf(stderr, "consolidate %d: sxx %.1f syy %.1f w %.4g h %.4g %s\n", block, sxx, syy,
-                   b.xr - b.xl, b.yt - b.yb, sim.summary().one_line().c_str());
     if (settled_checks >= 10) break;
   }
   // switch to the assigned material and let the specimen find equilibrium at σ3
@@ -308,9 +305,6 @@ BiaxialResult run_biaxial(const BiaxialOptions& o, const BiaxialProgress& progre
       record_positions();
       next_record += o.record_interval_strain;
       if (progress) progress(eps, o.final_axial_strain);
-      if (std::getenv("SMEAR_SDEM_DEBUG"))
-        std::fprintf(stderr, "shear eps %.4f s1 %.1f s3 %.1f %s\n", eps, syy, sxx,
-                     sim.summary().one_line().c_str());
     }
   }
   res.steps = sim.step_count();
@@ -360,7 +354,7 @@ BiaxialResult run_biaxial(const BiaxialOptions& o, const BiaxialProgress& progre
   // shear band from the incremental displacement between the peak and the end (at least
   // the last 5% of strain)
   const double window = o.band_window_strain > 0 ? o.band_window_strain : 1.0;
-  const double from_strain = res.curve[kpeak].axial_strain;
+  const double from_strain = o.band_start_strain >= 0 ? o.band_start_strain : res.curve[kpeak].axial_strain;
   std::size_t kfrom = 0;
   while (kfrom + 1 < nc && res.curve[kfrom].axial_strain < from_strain) ++kfrom;
   kfrom = std::min(kfrom, nc > 8 ? nc - 8 : 0);

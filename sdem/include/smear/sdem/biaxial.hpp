@@ -12,7 +12,7 @@
 // current height, sin φm = (σ1 − σ3)/(σ1 + σ3) at the peak and on the residual plateau
 // (mean over the last third of the strain); with several confining stresses the envelope
 // q = p sin φ + c cos φ is fitted to the peak (p, q) (least squares). The shear band angle:
-// incremental displacements from the peak to the end (or band_window_strain) give a per-particle shear strain
+// incremental displacements from 2% axial strain to the end (band_start_strain, band_window_strain) give a per-particle shear strain
 // (least-squares displacement gradient over neighbours within 2.5 d̄); a scan over
 // orientations finds the line whose normal projection concentrates the most shear strain
 // in one band 3 d̄ wide; its dip from the σ3 direction (horizontal) is reported, to compare
@@ -41,7 +41,9 @@ struct BiaxialOptions {
   double inertial_number = 1e-3;  ///< sets the axial strain rate (quasi-static ≤ 1e-3)
   double final_axial_strain = 0.12;
   double record_interval_strain = 0.0025;
-  /// Strain window after the peak for the band measurement (0 = peak to the end).
+  /// Band measurement window: from band_start_strain (< 0: the peak) over
+  /// band_window_strain (0: to the end).
+  double band_start_strain = 0.02;
   double band_window_strain = 0.0;
   std::uint64_t seed = 1;
   int threads = 0;  ///< 0 = 1 thread below 20,000 discs, else all
