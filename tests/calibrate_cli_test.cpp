@@ -357,3 +357,36 @@ TEST_F(CalibrateCli, RunsWithNoSmearMeasuredAreLeftOutAndListed) {
   ASSERT_EQ(j["provenance"]["excluded_cases"].size(), 1u);
   EXPECT_EQ(j["provenance"]["excluded_cases"][0]["smear_status"], "beds_in_contact");
 }
+
+TEST_F(CalibrateCli, ModelLfUsesThrowClayThicknessAndDip) {
+  const std::string sweep = write("sweep.json", R"({"preset": "paper", "phi_clay_deg": [5, 20],
+      "clay_thickness_m": []})");
+  const std::string batch = path("batch");
+  ASSERT_EQ(run("calibrate plan '" + sweep + "' --out '" + batch + "'").code, 0);
+  const auto m = nlohmann::json::parse(slurp(batch + "/manifest.json"));
+  const double lf_model = (0.42 + 0.1) / std::sin(65 * std::numbers::pi / 180);
+  for (int i = 0; i < 2; ++i) {
+    const double phi = m["cases"][i]["phi_clay_deg"];
+    smear::calibrate::SmearCase sc{phi, 35, 0.1, lf_model, 0, ""};
+    nlohmann::json res = {{"phi_clay_deg", phi}, {"phi_sand_deg", 35}, {"clay_thickness_m", 0.1},
+                          {"fault_trace_length_m", 0.2}, {"throw_m", 0.42},
+                          {"smear_thickness_mean_m", 0.7 * smear::calibrate::eq5_regressor_m(sc)},
+                          {"input", {{"fault", {{"dip_deg", 65}}}}}};
+    write("batch/runs/" + m["cases"][i]["id"].get<std::string>() + "/result.json", res.dump());
+  }
+  auto r = run("calibrate fit '" + batch + "' --lf model --out '" + path("cal.json") + "' --bootstrap 20");
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto j = nlohmann::json::parse(slurp(path("cal.json")));
+  EXPECT_NEAR(j["k"].get<double>(), 0.7, 1e-8);
+  EXPECT_NEAR(j["cases"][0]["fault_trace_length_m"].get<double>(), lf_model, 1e-12);
+  EXPECT_EQ(j["cases"][0]["fault_trace_length_measured_m"].get<double>(), 0.2);
+  r = run("calibrate fit '" + batch + "' --out '" + path("cal2.json") + "' --bootstrap 20");
+  ASSERT_EQ(r.code, 0) << r.err;
+  j = nlohmann::json::parse(slurp(path("cal2.json")));
+  EXPECT_NEAR(j["k"].get<double>(), 0.7 * 0.2 / lf_model, 1e-8);  // measured Lf = 0.2 m
+  r = run("calibrate fit --table '" + write("t.csv", std::string(kHeader) + exact_rows(1)) +
+          "' --lf model --out '" + path("cal3.json") + "'");
+  EXPECT_EQ(r.code, 2);
+  r = run("calibrate fit '" + batch + "' --lf modelled --out '" + path("cal3.json") + "'");
+  EXPECT_EQ(r.code, 2);
+}

@@ -20,6 +20,7 @@
 #include "smear/calibrate/fit.hpp"
 #include "smear/calibrate/process.hpp"
 #include "smear/calibrate/sweep.hpp"
+#include "smear/analytic/smear_thickness.hpp"
 #include "support/calibrate_io.hpp"
 #include "support/json_input.hpp"
 #include "support/sdem_case.hpp"
@@ -200,7 +201,7 @@ void run_batch(const RunOptions& o) {
 
 // ---------------------------------------------------------------- fit
 struct FitCliOptions {
-  std::string batch, table, out, plot, algorithm = "LD_LBFGS", measured_friction;
+  std::string batch, table, out, plot, algorithm = "LD_LBFGS", measured_friction, lf = "measured";
   int bootstrap = 2000;
   long long seed = 1;
 };
@@ -224,11 +225,18 @@ void run_fit(const FitCliOptions& o) {
   std::string err;
   if (!options.validate(&err)) throw InputError("fit options: " + err);
 
+  if (o.lf != "measured" && o.lf != "model")
+    throw InputError("--lf " + o.lf + ": must be \"measured\" or \"model\"");
+  if (o.lf == "model" && !o.table.empty())
+    throw InputError("--lf model needs the throw and the fault dip of each case: it works on a "
+                     "batch, not on --table (put the Lf you want in fault_trace_length_m)");
   std::vector<cal::SmearCase> cases;
+  std::vector<double> measured_lf;
   std::vector<cal::SmearProfile> profiles;
   ojson provenance;
   std::optional<double> base_phic, base_tc, base_phis;
   std::optional<cal::SmearProfile> plot_profile;
+  std::vector<double> planned_phic, planned_tc;
   if (!o.table.empty()) {
     cases = load_cases_csv(o.table);
     provenance["inputs"] = {fs::absolute(o.table).lexically_normal().string()};
@@ -251,7 +259,17 @@ void run_fit(const FitCliOptions& o) {
                   << (r.message.empty() ? "" : ": " + r.message) << ")\n";
         continue;
       }
+      if (o.lf == "model") {
+        if (!r.dip_deg || !(r.throw_m > 0))
+          throw InputError(rf.string() + ": --lf model needs \"throw_m\" > 0 and "
+                           "\"input\".\"fault\".\"dip_deg\" in the result");
+        measured_lf.push_back(r.smear_case.fault_trace_length_m);
+        r.smear_case.fault_trace_length_m =
+            analytic::fault_trace_length_m(r.throw_m, r.smear_case.clay_thickness_m, *r.dip_deg);
+      }
       cases.push_back(r.smear_case);
+      planned_phic.push_back(c.phi_clay_deg);
+      planned_tc.push_back(c.clay_thickness_m);
       if (r.profile) {
         if (!plot_profile || (c.phi_clay_deg == m.base.phi_clay_deg &&
                               c.clay_thickness_m == m.base.clay_thickness_m))
@@ -300,12 +318,16 @@ void run_fit(const FitCliOptions& o) {
         {"file", fs::absolute(o.measured_friction).lexically_normal().string()},
         {"source", map.source},
         {"points", points}};
-    if (base_phic) base_phic = map.measured(*base_phic);
     if (base_phis) base_phis = map.measured(*base_phis);
   } else {
     provenance["friction_angles"] =
         "as given in the inputs (result.json phi_clay_deg / phi_sand_deg, or the table columns)";
   }
+  provenance["fault_trace_length"] =
+      o.lf == "model"
+          ? "model: Lf = (throw + Tc)/sin(dip) from each run's throw, clay thickness and fault dip "
+            "(MODELS.md, the Lf smear predict uses); the measured Lf is kept per case"
+          : "measured: fault_trace_length_m of each input (result.json or table)";
   provenance["date"] = utc_now_iso8601();
   provenance["smear_version"] = version_string();
 
@@ -324,6 +346,7 @@ void run_fit(const FitCliOptions& o) {
     std::cerr << csp->brief_report() << "\n";
   }
   const ojson doc = calibration_to_json(fit, cases, assigned.empty() ? nullptr : &assigned,
+                                         measured_lf.empty() ? nullptr : &measured_lf,
                                          csp ? &*csp : nullptr, options, provenance);
   if (!o.plot.empty()) {
     figures::CalibrationPlotInput pin;
@@ -332,6 +355,8 @@ void run_fit(const FitCliOptions& o) {
     pin.base_phi_clay_deg = base_phic;
     pin.base_clay_thickness_m = base_tc;
     pin.base_phi_sand_deg = base_phis;
+    pin.planned_phi_clay_deg = planned_phic;
+    pin.planned_clay_thickness_m = planned_tc;
     if (csp && csp->ok()) {
       pin.profile = plot_profile;
       pin.csp_c = csp->k;
@@ -384,6 +409,9 @@ void add_calibrate_command(CLI::App& root) {
       ->check(CLI::Range(0, 10000000));
   f->add_option("--seed", fit->seed, "seed of the bootstrap")->check(CLI::Range(0LL, (1LL << 62)));
   f->add_option("--algorithm", fit->algorithm, "NLopt algorithm (LD_LBFGS, LD_MMA, LN_COBYLA, ...)");
+  f->add_option("--lf", fit->lf,
+                "Lf of SDEM results: \"measured\" (result.json, default) or \"model\" "
+                "((throw + Tc)/sin dip, as smear predict)");
   f->add_option("--measured-friction", fit->measured_friction,
                 "JSON of biaxially measured friction angles per assigned angle (SDEM.md §5); "
                 "Eq. 5 then uses the measured angles");

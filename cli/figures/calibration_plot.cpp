@@ -65,10 +65,12 @@ void draw_calibration_plot(const std::string& path, const CalibrationPlotInput& 
   const double k = in.fit.k;
   const double k_lo = in.fit.k_ci95[0], k_hi = in.fit.k_ci95[1];
   std::vector<double> tcs, phics, phiss;
-  for (const auto& c : cases) {
-    tcs.push_back(c.clay_thickness_m);
-    phics.push_back(c.phi_clay_deg);
-    phiss.push_back(c.phi_sand_deg);
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    tcs.push_back(i < in.planned_clay_thickness_m.size() ? in.planned_clay_thickness_m[i]
+                                                         : cases[i].clay_thickness_m);
+    phics.push_back(i < in.planned_phi_clay_deg.size() ? in.planned_phi_clay_deg[i]
+                                                       : cases[i].phi_clay_deg);
+    phiss.push_back(cases[i].phi_sand_deg);
   }
   const double base_tc = in.base_clay_thickness_m.value_or(modal(tcs));
   const double base_phic = in.base_phi_clay_deg.value_or(modal(phics));
@@ -90,20 +92,25 @@ void draw_calibration_plot(const std::string& path, const CalibrationPlotInput& 
   {
     Panel p(canvas, left, top, pw, ph);
     std::vector<double> x, y;
-    double lf_sum = 0;
-    for (const auto& c : cases)
-      if (close(c.clay_thickness_m, base_tc) && close(c.phi_sand_deg, base_phis)) {
+    double lf_sum = 0, tc_sum = 0;
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+      const auto& c = cases[i];
+      if (close(tcs[i], base_tc) && close(c.phi_sand_deg, base_phis)) {
         x.push_back(c.phi_clay_deg);
         y.push_back(c.smear_thickness_mean_m * kMm);
         lf_sum += c.fault_trace_length_m;
+        tc_sum += c.clay_thickness_m;
       }
+    }
+    // The line at the mean measured Lf and Tc of the cases shown.
     const double lf = x.empty() ? 1.0 : lf_sum / x.size();
+    const double line_tc = x.empty() ? base_tc : tc_sum / x.size();
     const double x_hi = std::max(base_phis, x.empty() ? 30.0 : *std::max_element(x.begin(), x.end())) + 2.0;
     std::vector<double> lx, ly, llo, lhi;
     for (int i = 0; i <= 100; ++i) {
       const double phi = x_hi * i / 100.0;
       lx.push_back(phi);
-      const double v = eq5_line(1.0, phi, base_phis, base_tc, lf) * kMm;
+      const double v = eq5_line(1.0, phi, base_phis, line_tc, lf) * kMm;
       ly.push_back(k * v);
       llo.push_back(k_lo * v);
       lhi.push_back(k_hi * v);
@@ -112,7 +119,7 @@ void draw_calibration_plot(const std::string& path, const CalibrationPlotInput& 
     all.insert(all.end(), lhi.begin(), lhi.end());
     limits_from(p, 0.0, x_hi, all);
     p.set_labels("clay friction angle φc [deg]", "mean smear thickness [mm]");
-    p.set_title("A  Tc = " + number(base_tc) + " m, φs = " + number(base_phis) + "°");
+    p.set_title("A  Tc = " + number(line_tc) + " m, φs = " + number(base_phis) + "°");
     p.draw_axes();
     p.clip();
     p.line(lx, llo, palette::grey, 1.0, true);
@@ -128,12 +135,14 @@ void draw_calibration_plot(const std::string& path, const CalibrationPlotInput& 
   {
     Panel p(canvas, left + (pw + gap), top, pw, ph);
     std::vector<double> x, y, lfs;
-    for (const auto& c : cases)
-      if (close(c.phi_clay_deg, base_phic) && close(c.phi_sand_deg, base_phis)) {
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+      const auto& c = cases[i];
+      if (close(phics[i], base_phic) && close(c.phi_sand_deg, base_phis)) {
         x.push_back(c.clay_thickness_m);
         y.push_back(c.smear_thickness_mean_m * kMm);
         lfs.push_back(c.fault_trace_length_m);
       }
+    }
     double a = 1.0, b = 0.0;  // Lf = a + b·Tc
     if (!x.empty()) {
       double mx = 0, my = 0;

@@ -19,6 +19,10 @@ struct CalibrationPlotInput {
   calibrate::FitSummary fit;  ///< the k fit of these cases (must be ok())
   /// The base case of the sweep; when absent, the most frequent value among the cases.
   std::optional<double> base_phi_clay_deg, base_clay_thickness_m, base_phi_sand_deg;
+  /// The planned φc and Tc of each case (a batch's manifest), used to pick the series of
+  /// panels A and B when the measured values differ from the planned ones (an SDEM run
+  /// rescales its layers to the settled height). Empty: the cases' own values.
+  std::vector<double> planned_phi_clay_deg, planned_clay_thickness_m;
   std::optional<calibrate::SmearProfile> profile;  ///< for panel D
   std::optional<double> csp_c;                     ///< fitted c of Eq. 1 for panel D
   std::string title;

@@ -343,6 +343,9 @@ LoadedResult load_result_file(const std::string& path, const std::string& id) {
   c.fault_trace_length_m = root.number("fault_trace_length_m", Range::positive());
   c.smear_thickness_mean_m = root.number("smear_thickness_mean_m", Range::non_negative());
   r.throw_m = root.number_or("throw_m", 0.0, Range::non_negative());
+  if (auto in = root.find("input"); in && in->is_object())
+    if (auto f = in->find("fault"); f && f->is_object() && f->has("dip_deg"))
+      r.dip_deg = f->number("dip_deg", Range::open_closed(0, 90));
   r.continuous = root.boolean_or("continuous", false);
   if (auto prof = root.find("profile"); prof && prof->is_array()) {
     calibrate::SmearProfile p;
@@ -495,6 +498,7 @@ calibrate::FrictionMap load_friction_map(const std::string& path) {
 ojson calibration_to_json(const calibrate::FitSummary& k_fit,
                           const std::vector<calibrate::SmearCase>& cases,
                           const std::vector<calibrate::SmearCase>* assigned,
+                          const std::vector<double>* measured_lf,
                           const calibrate::FitSummary* csp_fit,
                           const calibrate::FitOptions& options, ojson provenance) {
   ojson j;
@@ -517,6 +521,8 @@ ojson calibration_to_json(const calibrate::FitSummary& k_fit,
                     {"smear_thickness_mean_m", r.measured_m},
                     {"predicted_m", r.predicted_m},
                     {"residual_m", r.residual_m}});
+    if (measured_lf && i < measured_lf->size())
+      list.back()["fault_trace_length_measured_m"] = (*measured_lf)[i];
     if (assigned && i < assigned->size()) {
       list.back()["phi_clay_assigned_deg"] = (*assigned)[i].phi_clay_deg;
       list.back()["phi_sand_assigned_deg"] = (*assigned)[i].phi_sand_deg;

@@ -91,8 +91,14 @@ struct LoadedResult {
   std::optional<calibrate::SmearProfile> profile;
   double throw_m = 0.0;
   bool continuous = false;
+  std::optional<double> dip_deg;  ///< the run's fault dip ("input"."fault"."dip_deg")
 };
 LoadedResult load_result_file(const std::string& path, const std::string& id);
+
+/// Which Lf the fit uses for SDEM results: the measured trace length between the cutoffs
+/// (result.json "fault_trace_length_m", CONTRACTS.md §D), or the length `smear predict`
+/// uses, Lf = (throw + Tc)/sin(dip) (MODELS.md), from the run's throw, Tc and fault dip.
+enum class LfChoice { measured, model };
 
 /// CASES.csv: a header with at least phi_clay_deg, phi_sand_deg, clay_thickness_m,
 /// fault_trace_length_m, smear_thickness_mean_m (any order; an "id" column is used as the
@@ -108,9 +114,11 @@ calibrate::FrictionMap load_friction_map(const std::string& path);
 /// calibration.json (CONTRACTS.md §B) from the k fit (and the CSP fit when it succeeded).
 /// `assigned`, when given, holds the cases with their assigned angles (before a friction
 /// map); each case entry then carries both.
+/// `measured_lf`, when given, holds the measured Lf of each case (written beside the model Lf).
 nlohmann::ordered_json calibration_to_json(const calibrate::FitSummary& k_fit,
                                            const std::vector<calibrate::SmearCase>& cases,
                                            const std::vector<calibrate::SmearCase>* assigned,
+                                           const std::vector<double>* measured_lf,
                                            const calibrate::FitSummary* csp_fit,
                                            const calibrate::FitOptions& options,
                                            nlohmann::ordered_json provenance);
