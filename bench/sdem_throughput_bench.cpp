@@ -120,6 +120,7 @@ int main(int argc, char** argv) {
     if (!lammps.empty()) write_lammps_data(sim, lammps);
   } else {
     ckpt = load;
+    if (!lammps.empty()) write_lammps_data(load_checkpoint(load), lammps);
   }
   std::printf("# dense packing: %zu discs, radii uniform 0.2-2.0 mm, kn = %g Pa\n", n, kStiffness);
   std::printf("# particles-steps/s, %llu steps after 20 warm-up steps, best of %d\n",

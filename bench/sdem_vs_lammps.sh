@@ -8,8 +8,13 @@
 # CORES OpenMP threads, with the Mohr-Coulomb regulation on (the engine as SDEM uses it) and
 # off (the plain DEM that LAMMPS runs). Prints `ratio: X` last (ours, regulation on, over LAMMPS).
 #
-# usage: bench/sdem_vs_lammps.sh [BUILD_DIR]   env: N (100000), STEPS (500), CORES (2)
+# usage: bench/sdem_vs_lammps.sh [BUILD_DIR]   env: N (100000), STEPS (500), CORES (2),
+#        WORK_DIR (keep/reuse the prepared packing there)
+# On a machine shared with other jobs both sides are told to yield while waiting
+# (OMP_WAIT_POLICY=passive for ours, mpi_yield_when_idle for OpenMPI): spinning threads
+# that lose their core to another process make every barrier cost a time slice.
 set -euo pipefail
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 BUILD=${1:-build}
 N=${N:-100000}
 STEPS=${STEPS:-500}
@@ -18,10 +23,20 @@ if ! command -v lmp > /dev/null; then
   echo "installing Debian's lammps ..." >&2
   apt-get install -y lammps > /dev/null
 fi
-WORK=$(mktemp -d)
-trap 'rm -rf "$WORK"' EXIT
-"$BUILD/bench/sdem_throughput_bench" --particles "$N" --steps "$STEPS" --repeat 1 \
-  --save "$WORK/packing.ckpt" --lammps-data "$WORK/packing.data" | tee "$WORK/ours.txt"
+if [ -n "${WORK_DIR:-}" ]; then
+  WORK=$WORK_DIR
+  mkdir -p "$WORK"
+else
+  WORK=$(mktemp -d)
+  trap 'rm -rf "$WORK"' EXIT
+fi
+if [ -f "$WORK/packing.ckpt" ]; then
+  SOURCE=(--load "$WORK/packing.ckpt")
+else
+  SOURCE=(--particles "$N" --save "$WORK/packing.ckpt")
+fi
+"$BUILD/bench/sdem_throughput_bench" "${SOURCE[@]}" --steps "$STEPS" --repeat 1 \
+  --lammps-data "$WORK/packing.data" | tee "$WORK/ours.txt"
 DT=$(awk '$1 == "on" || $1 == "off" {print $4; exit}' "$WORK/ours.txt")
 OURS_ON=$(awk -v c="$CORES" '$1 == "on" && $2 == c {print $3}' "$WORK/ours.txt")
 OURS_OFF=$(awk -v c="$CORES" '$1 == "off" && $2 == c {print $3}' "$WORK/ours.txt")
@@ -51,7 +66,7 @@ run 20
 run $STEPS
 LMP
 echo "LAMMPS: $CORES MPI ranks, $STEPS steps, dt = $DT s" >&2
-(cd "$WORK" && mpirun --allow-run-as-root --oversubscribe -np "$CORES" lmp -in in.lmp -log none -screen lammps.out) || {
+(cd "$WORK" && mpirun --allow-run-as-root --oversubscribe --mca mpi_yield_when_idle 1 -np "$CORES" lmp -in in.lmp -log none -screen lammps.out) || {
   echo "LAMMPS failed; its output:" >&2; tail -20 "$WORK/lammps.out" >&2; exit 1; }
 # "Loop time of T on P procs for S steps with N atoms" (the last run)
 LOOP=$(awk '/^Loop time of/ {t=$4} END {print t}' "$WORK/lammps.out")
