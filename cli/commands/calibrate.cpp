@@ -204,6 +204,7 @@ struct FitCliOptions {
   std::string batch, table, out, plot, algorithm = "LD_LBFGS", measured_friction, lf = "measured";
   int bootstrap = 2000;
   long long seed = 1;
+  std::vector<std::string> notes;
 };
 
 void run_fit(const FitCliOptions& o) {
@@ -328,6 +329,7 @@ void run_fit(const FitCliOptions& o) {
           ? "model: Lf = (throw + Tc)/sin(dip) from each run's throw, clay thickness and fault dip "
             "(MODELS.md, the Lf smear predict uses); the measured Lf is kept per case"
           : "measured: fault_trace_length_m of each input (result.json or table)";
+  if (!o.notes.empty()) provenance["user_notes"] = o.notes;
   provenance["date"] = utc_now_iso8601();
   provenance["smear_version"] = version_string();
 
@@ -409,6 +411,7 @@ void add_calibrate_command(CLI::App& root) {
       ->check(CLI::Range(0, 10000000));
   f->add_option("--seed", fit->seed, "seed of the bootstrap")->check(CLI::Range(0LL, (1LL << 62)));
   f->add_option("--algorithm", fit->algorithm, "NLopt algorithm (LD_LBFGS, LD_MMA, LN_COBYLA, ...)");
+  f->add_option("--note", fit->notes, "a line for the provenance (repeatable)");
   f->add_option("--lf", fit->lf,
                 "Lf of SDEM results: \"measured\" (result.json, default) or \"model\" "
                 "((throw + Tc)/sin dip, as smear predict)");
