@@ -390,3 +390,24 @@ TEST_F(CalibrateCli, ModelLfUsesThrowClayThicknessAndDip) {
   r = run("calibrate fit '" + batch + "' --lf modelled --out '" + path("cal3.json") + "'");
   EXPECT_EQ(r.code, 2);
 }
+
+TEST_F(CalibrateCli, RealRunnerRunsSmearSdemRunForACase) {
+  // One tiny case (1,500 discs, 5 cm of throw; ~10 s) through the default runner
+  // `smear sdem run --resume --threads 1 CASE --out BATCH/runs/<id>`.
+  const std::string sweep = write("sweep.json", R"({"preset": "tiny", "phi_clay_deg": [5],
+      "clay_thickness_m": []})");
+  const std::string batch = path("batch");
+  ASSERT_EQ(run("calibrate plan '" + sweep + "' --out '" + batch + "'").code, 0);
+  const auto m = nlohmann::json::parse(slurp(batch + "/manifest.json"));
+  ASSERT_EQ(m["cases"].size(), 1u);
+  const std::string id = m["cases"][0]["id"];
+  auto r = run("calibrate run '" + batch + "' --threads 1");
+  ASSERT_EQ(r.code, 0) << r.err << slurp(batch + "/logs/" + id + ".log");
+  EXPECT_NE(r.err.find("1 done, 0 failed"), std::string::npos) << r.err;
+  ASSERT_TRUE(fs::exists(batch + "/runs/" + id + "/result.json"));
+  EXPECT_NE(slurp(batch + "/logs/" + id + ".log").find("smear sdem run"), std::string::npos);
+  // 5 cm of throw < Tc: the beds still touch, so the fit has nothing to use.
+  r = run("calibrate fit '" + batch + "' --out '" + path("cal.json") + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("no case has a usable result"), std::string::npos) << r.err;
+}

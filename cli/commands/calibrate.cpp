@@ -149,12 +149,15 @@ void run_batch(const RunOptions& o) {
   if (o.runner.empty()) {
     const fs::path exe = cal::self_executable();
     if (exe.empty()) throw std::runtime_error("cannot find the running smear (/proc/self/exe)");
-    runner = {exe.string(), "sdem", "run", "--resume"};
-  } else {
-    runner = {o.runner};
   }
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
   const int threads = o.threads > 0 ? o.threads : std::max(1, static_cast<int>(hw) / o.jobs);
+  if (o.runner.empty()) {
+    runner = {cal::self_executable().string(), "sdem", "run", "--resume", "--threads",
+              std::to_string(threads)};
+  } else {
+    runner = {o.runner};
+  }
   fs::create_directories(layout.root / "runs");
   fs::create_directories(layout.root / "logs");
 
