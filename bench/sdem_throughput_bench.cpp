@@ -4,7 +4,7 @@
 //
 // usage: sdem_throughput_bench [--particles N] [--steps S] [--repeat R]
 //                              [--save CKPT] [--load CKPT] [--lammps-data FILE]
-//                              [--only on|off] [--threads T]
+//                              [--only on|off] [--threads T] [--regulation-interval K]
 // The packing is prepared by random placement at reduced radii, radius expansion in
 // 10 stages and relaxation under gravity (a dense packing at rest); --save keeps it so the
 // LAMMPS comparison (bench/sdem_vs_lammps.sh) runs on exactly the same discs.
@@ -97,6 +97,7 @@ int main(int argc, char** argv) {
   int repeat = 3;
   std::string save, load, lammps, only;
   int only_threads = 0;
+  int interval = 1;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i], v = argv[i + 1];
     if (k == "--particles") n = std::stoul(v);
@@ -107,6 +108,7 @@ int main(int argc, char** argv) {
     else if (k == "--lammps-data") lammps = v;
     else if (k == "--only") only = v;
     else if (k == "--threads") only_threads = std::stoi(v);
+    else if (k == "--regulation-interval") interval = std::stoi(v);
     else {
       std::fprintf(stderr, "unknown option %s\n", k.c_str());
       return 2;
@@ -140,6 +142,7 @@ int main(int argc, char** argv) {
         SimulationOptions o = p->options();
         o.threads = threads;
         o.regulation = reg != 0;
+        o.regulation_interval = interval;
         o.damping = DampingMode::local_mean;
         Simulation run(p->state(), p->materials(), p->walls(), o);
         run.step(20);

@@ -61,7 +61,9 @@ struct SimulationOptions {
   int regulation_smoothing_passes = 4;
   /// Jacobi correction passes per regulated step (recipe step 5).
   int regulation_correction_passes = 1;
-  /// Regulate every k-th step (the correction is stored in the contact state).
+  /// Regulate every k-th step (the correction is stored in the contact state). 2 keeps φ
+  /// within 1.1° at 5–35° but reads c 24.5% low (bar 25%), so 1 stays the default
+  /// (docs/validation-sdem.md).
   int regulation_interval = 1;
   /// Cap on the plastic overlap as a fraction of the pair's mean radius (recipe step 4).
   double plastic_overlap_cap = 0.05;
