@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <random>
 #include <string>
@@ -66,4 +67,32 @@ TEST(SdemBiaxialCli, BadInputExitsWithCode2) {
   EXPECT_EQ(std::system((exe + " sdem biaxial --phi 95 --out /tmp/x.json 2>/dev/null").c_str()) >> 8, 2);
   EXPECT_EQ(std::system((exe + " sdem biaxial --phi 20 --out /nonexistent-dir/x.json 2>/dev/null").c_str()) >> 8, 2);
   EXPECT_EQ(std::system((exe + " sdem settle /nonexistent.json --out /tmp/xx 2>/dev/null").c_str()) >> 8, 2);
+}
+
+TEST(SdemSettleCli, WritesStateVtpAndSummary) {
+  const std::string exe = SMEAR_EXE;
+  const std::string dir = std::string(SMEAR_BINARY_DIR) + "/sdem_settle_cli_test";
+  const std::string cfg = dir + ".json";
+  {
+    std::FILE* f = std::fopen(cfg.c_str(), "w");
+    std::fputs(R"({"box": {"width_m": 0.03, "height_m": 0.01},
+      "particles": {"radius_min_m": 0.0005, "radius_max_m": 0.001, "size_distribution": "uniform", "seed": 2},
+      "material": {"friction_angle_deg": 5, "normal_stiffness_pa": 1e6},
+      "settling": {"max_time_s": 0.5}, "engine": {"threads": 1}})", f);
+    std::fclose(f);
+  }
+  ASSERT_EQ(std::system((exe + " sdem settle " + cfg + " --out " + dir + " 2>/dev/null").c_str()), 0);
+  for (const char* name : {"/state.ckpt", "/state.vtp", "/walls.vtp", "/settle.json"}) {
+    std::FILE* f = std::fopen((dir + name).c_str(), "r");
+    EXPECT_NE(f, nullptr) << name;
+    if (f) std::fclose(f);
+  }
+  // unknown key -> exit code 2
+  {
+    std::FILE* f = std::fopen(cfg.c_str(), "w");
+    std::fputs(R"({"box": {"width_m": 0.03, "height_m": 0.01, "depth_m": 1},
+      "particles": {"radius_min_m": 0.0005, "radius_max_m": 0.001}})", f);
+    std::fclose(f);
+  }
+  EXPECT_EQ(std::system((exe + " sdem settle " + cfg + " --out " + dir + " 2>/dev/null").c_str()) >> 8, 2);
 }
