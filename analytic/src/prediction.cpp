@@ -91,6 +91,7 @@ struct CutoffTable {
 /// One bed's smear profile placed on the fault.
 struct PlacedProfile {
   double origin_m;  // depth of the top of the footwall cutoff (s = 0)
+  double base_m;    // depth of the base of the hanging-wall cutoff (s = Lf)
   SmearProfile profile;
 };
 
@@ -247,6 +248,10 @@ Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibrat
           "not modelled, no smear";
     } else if (b.throw_m == 0.0) {
       b.note = "the bed is not offset (throw 0): no slip has moved clay into the fault, no smear";
+    } else if (b.unstable_volume_m2 <= 0.0 && b.phi_clay_deg < b.phi_sand_deg) {
+      b.note = "Eq. 4 gives V = " + fmt(b.unstable_volume_m2) +
+               " m2 for clay thickness " + fmt(b.clay_thickness_m) +
+               " m (too thin to yield a smear in floating point), so no smear";
     } else if (b.unstable_volume_m2 <= 0.0) {
       b.note = "phi_clay " + fmt(b.phi_clay_deg) + " deg >= phi_sand " + fmt(b.phi_sand_deg) +
                " deg: the clay is not weaker than the bounding sand, Mohr-Coulomb predicts no "
@@ -255,7 +260,7 @@ Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibrat
       b.smear_thickness_mean_m =
           mean_smear_thickness_m(calibration.k, b.unstable_volume_m2, b.fault_trace_length_m);
       b.continuous = smear_is_continuous(b.ssf, fault.ssf_critical);
-      profiles.push_back({z1, SmearProfile::make(b.smear_thickness_mean_m, b.fault_trace_length_m,
+      profiles.push_back({z1, z4, SmearProfile::make(b.smear_thickness_mean_m, b.fault_trace_length_m,
                                                  b.clay_thickness_m)});
     }
     out.beds.push_back(std::move(b));
@@ -288,11 +293,13 @@ Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibrat
   add_cutoffs(fw, fw_layers);
   add_cutoffs(hw, hw_layers);
   // Depth extent of each smear profile, to skip beds that do not reach a station.
+  // The base is the hanging-wall cutoff's base depth itself (not origin + Lf·sin δ, which can
+  // round below it), and s is clamped to Lf, so a station exactly at the base of a cutoff gets
+  // the profile's end value instead of 0 (found by helper qa; Lf·sin δ and the depth differ
+  // in the last bit for round inputs, e.g. throw 50, Tc 10, dip 70).
   std::vector<double> profile_base_m;
   profile_base_m.reserve(profiles.size());
-  for (const auto& p : profiles) {
-    profile_base_m.push_back(p.origin_m + p.profile.trace_length_m / inv_sin_dip);
-  }
+  for (const auto& p : profiles) profile_base_m.push_back(p.base_m);
 
   // 4. Stations. Depths increase, so each wall is walked with forward-only cursors.
   const int n = fault.stations;
@@ -319,7 +326,8 @@ Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibrat
     double thickness = 0.0;
     for (std::size_t b = 0; b < profiles.size(); ++b) {
       if (z < profiles[b].origin_m || z > profile_base_m[b]) continue;
-      thickness += profiles[b].profile.thickness_m((z - profiles[b].origin_m) * inv_sin_dip);
+      thickness += profiles[b].profile.thickness_m(std::min(
+          (z - profiles[b].origin_m) * inv_sin_dip, profiles[b].profile.trace_length_m));
     }
     st.smear_thickness_m = thickness;
     st.afpd_bar = across_fault_pressure_difference_bar(st.sgr_pct, std::max(fault.max_burial_m, z));

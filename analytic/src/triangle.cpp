@@ -47,7 +47,7 @@ class ThrowProfiles {
     inv_sin_dip_ = 1.0 / std::sin(p.dip_deg * (std::numbers::pi / 180.0));
     for (const auto& b : p.beds) {
       if (b.smear_thickness_mean_m > 0) {
-        placed_.push_back({b.footwall_cutoff_top_m,
+        placed_.push_back({b.footwall_cutoff_top_m, b.hanging_wall_cutoff_base_m,
                            SmearProfile::make(b.smear_thickness_mean_m, b.fault_trace_length_m,
                                               b.clay_thickness_m),
                            b.continuous});
@@ -58,7 +58,11 @@ class ThrowProfiles {
     double thickness = 0.0;
     breached = false;
     for (const auto& pl : placed_) {
-      const double tk = pl.profile.thickness_m((z - pl.origin_m) * inv_sin_dip_);
+      // As predict(): depth window [top of footwall cutoff, base of hanging-wall cutoff],
+      // s clamped to Lf (a point exactly at the cutoff base gets the profile's end value).
+      if (z < pl.origin_m || z > pl.base_m) continue;
+      const double tk = pl.profile.thickness_m(
+          std::min((z - pl.origin_m) * inv_sin_dip_, pl.profile.trace_length_m));
       thickness += tk;
       breached = breached || (tk > 0 && !pl.continuous);
     }
@@ -68,6 +72,7 @@ class ThrowProfiles {
  private:
   struct Placed {
     double origin_m;
+    double base_m;
     SmearProfile profile;
     bool continuous;
   };

@@ -35,6 +35,20 @@ void require_writable_dir(const std::string& option, const std::string& path) {
     throw InputError(option + " " + path + ": directory " + parent.string() + " does not exist");
   }
   if (fs::is_directory(path, ec)) throw InputError(option + " " + path + ": is a directory");
+  require_creatable_output(option, path);  // read-only directory: bad usage (exit 2), not exit 1
+}
+
+/// An output must not overwrite an input of the same run (found by helper qa: `--out S.json`
+/// silently replaced the stratigraphy).
+void require_not_an_input(const std::string& option, const std::string& out,
+                          const PredictOptions& o) {
+  if (out.empty()) return;
+  for (const std::string* in : {&o.strat, &o.fault, &o.calibration}) {
+    if (!in->empty() && same_file(out, *in)) {
+      throw InputError(option + " " + out + ": is also an input of this run (" + *in +
+                       "): choose another output path");
+    }
+  }
 }
 
 analytic::Calibration choose_calibration(const PredictOptions& o) {
@@ -47,11 +61,18 @@ analytic::Calibration choose_calibration(const PredictOptions& o) {
 }
 
 void run_predict(const PredictOptions& o) {
+  require_not_an_input("--out", o.out, o);
+  require_not_an_input("--csv", o.csv, o);
+  require_not_an_input("--plot", o.extras.plot, o);
   if (!o.out.empty()) require_writable_dir("--out", o.out);
   if (!o.csv.empty()) require_writable_dir("--csv", o.csv);
-  if (!o.out.empty() && !o.csv.empty() &&
-      std::filesystem::absolute(o.out) == std::filesystem::absolute(o.csv)) {
+  if (!o.out.empty() && !o.csv.empty() && same_file(o.out, o.csv)) {
     throw InputError("--out and --csv name the same file: " + o.out);
+  }
+  for (const std::string* other : {&o.out, &o.csv}) {
+    if (!o.extras.plot.empty() && !other->empty() && same_file(o.extras.plot, *other)) {
+      throw InputError("--plot and --out/--csv name the same file: " + o.extras.plot);
+    }
   }
   // Issue 6: plain numbers, or with --samples distributions (then the base case at the means).
   const LoadedModel model = load_predict_model(o.extras, o.strat, o.fault);
@@ -68,7 +89,7 @@ void run_predict(const PredictOptions& o) {
   std::optional<AtomicOutput> json_out, csv_out;
   auto write_tmp = [](AtomicOutput& out, const std::string& path, const std::string& text) {
     std::FILE* f = std::fopen(out.tmp().c_str(), "wb");
-    if (f == nullptr) throw std::runtime_error(path + ": cannot open for writing");
+    if (f == nullptr) throw InputError(path + ": cannot open for writing");
     const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
     if (std::fclose(f) != 0 || !ok) throw std::runtime_error(path + ": write failed");
   };
@@ -78,11 +99,15 @@ void run_predict(const PredictOptions& o) {
   }
   if (!o.csv.empty()) {
     csv_out.emplace(o.csv);
-    write_tmp(*csv_out, o.csv, stations_csv_text(prediction));
+    // With --samples: p10_/p50_/p90_sgr_pct columns (helper qa).
+    write_tmp(*csv_out, o.csv,
+              stations_csv_text(prediction, distribution ? &*distribution : nullptr));
   }
+  // The figure first (it is written atomically itself): if drawing fails, the temporary
+  // JSON/CSV files are removed and no output is left behind (found by helper qa).
+  write_predict_plot(o.extras, model, prediction, distribution);  // issue 6: --plot
   if (json_out) json_out->commit();
   if (csv_out) csv_out->commit();
-  write_predict_plot(o.extras, model, prediction, distribution);  // issue 6: --plot
   if (o.out.empty()) std::cout << json << std::flush;
 }
 

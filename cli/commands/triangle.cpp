@@ -46,6 +46,24 @@ void run_triangle(const TriangleOptions& o) {
     throw InputError("--max-throw " + v.str() + " is outside (0, 100000] m");
   }
   const auto strat = load_stratigraphy(JsonNode::load_file(o.strat), deterministic_number_reader());
+  // The diagram pairs every footwall layer with every hanging-wall layer: 10^5 layers ran for
+  // hours (found by helper qa); a readable diagram has far fewer.
+  constexpr std::size_t kMaxTriangleLayers = 5000;
+  for (const auto* wall : {&strat.footwall, &strat.hanging_wall}) {
+    if (wall->size() > kMaxTriangleLayers) {
+      throw InputError(o.strat + ": " + std::to_string(wall->size()) +
+                       " layers in a wall: smear triangle draws at most " +
+                       std::to_string(kMaxTriangleLayers) +
+                       " per wall (smear predict takes up to any number)");
+    }
+  }
+  for (const std::string* in : {&o.strat, &o.fault, &o.calibration}) {
+    std::error_code eq;
+    if (!in->empty() && (o.out == *in || fs::equivalent(o.out, *in, eq))) {
+      throw InputError("--out " + o.out + ": is also an input of this run (" + *in +
+                       "): choose another path");
+    }
+  }
   analytic::Fault fault;
   if (!o.fault.empty()) fault = load_fault(JsonNode::load_file(o.fault), deterministic_number_reader());
   analytic::Calibration calibration;

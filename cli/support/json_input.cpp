@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 namespace smear::cli {
@@ -39,6 +40,76 @@ std::string short_dump(const nlohmann::json& j) {
   if (s.size() > 40) s = s.substr(0, 37) + "...";
   return s;
 }
+
+/// SAX pass that finds the first repeated key of an object (nlohmann::json keeps the last
+/// silently, which would hide a typo or a pasted-over value: found by helper qa). Iterative
+/// (an explicit stack), so deeply nested input cannot overflow the call stack.
+class DuplicateKeyFinder : public nlohmann::json_sax<nlohmann::json> {
+ public:
+  std::string duplicate_path;  ///< JSON path of the repeated key, empty when none
+
+  bool null() override { return value(); }
+  bool boolean(bool) override { return value(); }
+  bool number_integer(number_integer_t) override { return value(); }
+  bool number_unsigned(number_unsigned_t) override { return value(); }
+  bool number_float(number_float_t, const string_t&) override { return value(); }
+  bool string(string_t&) override { return value(); }
+  bool binary(binary_t&) override { return value(); }
+  bool start_object(std::size_t) override { return open(true); }
+  bool start_array(std::size_t) override { return open(false); }
+  bool end_object() override { return close(); }
+  bool end_array() override { return close(); }
+  bool key(string_t& k) override {
+    Frame& f = stack_.back();
+    if (!f.keys.insert(k).second) {
+      f.last_key = k;
+      duplicate_path = path_of_stack();
+      return false;
+    }
+    f.last_key = k;
+    return true;
+  }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override {
+    return false;
+  }
+
+ private:
+  // No path strings per frame (that was quadratic in the depth): the path is built from the
+  // stack only when a duplicate is found.
+  struct Frame {
+    bool object = false;
+    std::size_t index = 0;
+    std::string last_key;
+    std::set<std::string> keys;
+  };
+  std::vector<Frame> stack_;
+
+  std::string path_of_stack() const {
+    std::string path;
+    for (const Frame& f : stack_) {
+      if (f.object) {
+        path += (path.empty() ? "" : ".") + f.last_key;
+      } else {
+        path += "[" + std::to_string(f.index) + "]";
+      }
+    }
+    return path;
+  }
+  bool value() {
+    if (!stack_.empty() && !stack_.back().object) ++stack_.back().index;
+    return true;
+  }
+  bool open(bool object) {
+    Frame f;
+    f.object = object;
+    stack_.push_back(std::move(f));
+    return true;
+  }
+  bool close() {
+    stack_.pop_back();
+    return value();
+  }
+};
 
 }  // namespace
 
@@ -78,6 +149,13 @@ JsonNode JsonNode::parse(std::string_view text, const std::string& file) {
     const auto pos = what.find("] ");
     throw InputError(file + ": not valid JSON: " +
                      std::string(pos == std::string_view::npos ? what : what.substr(pos + 2)));
+  }
+  DuplicateKeyFinder duplicates;
+  nlohmann::json::sax_parse(text.begin(), text.end(), &duplicates,
+                            nlohmann::json::input_format_t::json, true, false);
+  if (!duplicates.duplicate_path.empty()) {
+    throw InputError(file + ": " + duplicates.duplicate_path +
+                     ": duplicate key (each key may appear once in an object)");
   }
   const nlohmann::json* node = root.get();
   return JsonNode(root, node, std::make_shared<const std::string>(file), "");

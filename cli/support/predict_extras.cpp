@@ -1,6 +1,9 @@
 #include "support/predict_extras.hpp"
 
+#include <cerrno>
 #include <chrono>
+#include <cstdio>
+#include <cstring>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -21,6 +24,26 @@ nlohmann::ordered_json number(double v) {
 }
 
 }  // namespace
+
+bool same_file(const std::string& a, const std::string& b) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::exists(a, ec) && fs::exists(b, ec)) {
+    const bool same = fs::equivalent(a, b, ec);
+    if (!ec) return same;
+  }
+  return fs::absolute(a, ec).lexically_normal() == fs::absolute(b, ec).lexically_normal();
+}
+
+void require_creatable_output(const std::string& option, const std::string& path) {
+  AtomicOutput probe(path);  // its destructor removes the probe file
+  std::FILE* f = std::fopen(probe.tmp().c_str(), "wb");
+  if (f == nullptr) {
+    throw InputError(option + " " + path + ": cannot create a file in its directory (" +
+                     std::strerror(errno) + ")");
+  }
+  std::fclose(f);
+}
 
 void add_predict_extras(CLI::App& cmd, PredictExtras& extras) {
   cmd.add_option("--samples", extras.samples,
@@ -54,6 +77,7 @@ LoadedModel load_predict_model(const PredictExtras& extras, const std::string& s
     if (!fs::is_directory(parent, ec)) {
       throw InputError("--plot " + extras.plot + ": directory " + parent.string() + " does not exist");
     }
+    require_creatable_output("--plot", extras.plot);
   }
   const JsonNode strat_root = JsonNode::load_file(strat_path);
   const JsonNode fault_root = JsonNode::load_file(fault_path);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 namespace smear::cli {
 namespace {
@@ -76,16 +77,28 @@ std::string prediction_json_text(const analytic::Prediction& p, const analytic::
   return prediction_to_json(p, fault).dump(2) + "\n";
 }
 
-std::string stations_csv_text(const analytic::Prediction& p) {
+std::string stations_csv_text(const analytic::Prediction& p,
+                              const analytic::PredictionDistribution* distribution) {
+  if (distribution && distribution->stations.size() != p.stations.size()) {
+    throw std::logic_error("stations_csv_text: the distribution's stations do not match");
+  }
   std::string out =
-      "depth_m,distance_m,sgr_pct,csp,smear_thickness_m,juxtaposition,afpd_bar,column_height_m\n";
-  out.reserve(out.size() + p.stations.size() * 96);
-  char line[256];
-  for (const auto& s : p.stations) {
-    std::snprintf(line, sizeof line, "%.10g,%.10g,%.10g,%.10g,%.10g,%s,%.10g,%.10g\n", s.depth_m,
+      "depth_m,distance_m,sgr_pct,csp,smear_thickness_m,juxtaposition,afpd_bar,column_height_m";
+  out += distribution ? ",p10_sgr_pct,p50_sgr_pct,p90_sgr_pct\n" : "\n";
+  out.reserve(out.size() + p.stations.size() * (distribution ? 150 : 96));
+  char line[320];
+  for (std::size_t i = 0; i < p.stations.size(); ++i) {
+    const auto& s = p.stations[i];
+    std::snprintf(line, sizeof line, "%.10g,%.10g,%.10g,%.10g,%.10g,%s,%.10g,%.10g", s.depth_m,
                   s.distance_m, s.sgr_pct, s.csp, s.smear_thickness_m,
                   analytic::to_string(s.juxtaposition), s.afpd_bar, s.column_height_m);
     out += line;
+    if (distribution) {
+      const auto& q = distribution->stations[i].sgr_pct;
+      std::snprintf(line, sizeof line, ",%.10g,%.10g,%.10g", q.p10, q.p50, q.p90);
+      out += line;
+    }
+    out += '\n';
   }
   return out;
 }

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "smear/analytic/prediction.hpp"
+#include "smear/analytic/uncertainty.hpp"
 
 namespace smear::cli {
 
@@ -19,6 +20,9 @@ std::string prediction_json_text(const analytic::Prediction& p, const analytic::
 
 /// The station table as CSV: a header line, then one line per station:
 /// depth_m,distance_m,sgr_pct,csp,smear_thickness_m,juxtaposition,afpd_bar,column_height_m
-std::string stations_csv_text(const analytic::Prediction& p);
+/// With `distribution` (smear predict --samples) three more columns, p10_sgr_pct,p50_sgr_pct,
+/// p90_sgr_pct (the station percentiles of the JSON output); it must have one entry per station.
+std::string stations_csv_text(const analytic::Prediction& p,
+                              const analytic::PredictionDistribution* distribution = nullptr);
 
 }  // namespace smear::cli

@@ -1,0 +1,202 @@
+// Helper qa: regressions for what a demanding user found in `smear predict` / `smear triangle`
+// (hand-checked numbers, hostile inputs, outputs), through the real binary.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+class QaPredict : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("smear_qa_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string write(const std::string& name, const std::string& text) const {
+    const auto p = (dir_ / name).string();
+    std::ofstream(p) << text;
+    return p;
+  }
+  static std::string slurp(const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  int run(const std::string& args, std::string* err = nullptr) const {
+    const auto out = dir_ / "stdout.txt", e = dir_ / "stderr.txt";
+    const std::string cmd = std::string("'") + SMEAR_EXE + "' " + args + " >'" + out.string() +
+                            "' 2>'" + e.string() + "'";
+    const int status = std::system(cmd.c_str());
+    if (err) *err = slurp(e);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  /// Files in the test directory other than the ones the test wrote or the captured streams.
+  int leftovers(int expected) const {
+    int n = 0;
+    for (const auto& e : fs::directory_iterator(dir_)) (void)e, ++n;
+    return n - expected - 2;
+  }
+  fs::path dir_;
+};
+
+const char* kStrat = R"({"layers":[
+  {"name":"upper sand","thickness_m":20,"lithology":"sand","friction_angle_deg":35,"vshale":0.1},
+  {"name":"clay A","thickness_m":10,"lithology":"clay","friction_angle_deg":12,"vshale":0.8},
+  {"name":"lower sand","thickness_m":30,"lithology":"sand","friction_angle_deg":35,"vshale":0.15}]})";
+
+}  // namespace
+
+// Stations every 10 m from 1200 to 1310: station 8 lies exactly at the base of the hanging-wall
+// cutoff (1280 m). The profile's end value there, by hand: T̄ = 0.4529584 m, Lf = 60/sin 70°,
+// a = 5 m, A = T̄·Lf/(2(1 + ln(Lf/a))), T = A(1/Lf + 1/a) = 0.879209 m (was 0: rounding).
+// Station 3 (1230 m): SGR 24 % (both windows 12 m of shale in 50 m), CSP = 100/5 + 100/(40/sin 70°)
+// = 22.3492, AFPD = 10^(24/27 − 0.5) = 2.44844 bar (burial 2500 m < 3 km).
+TEST_F(QaPredict, HandCheckedStationsIncludingTheCutoffBase) {
+  const auto s = write("s.json", kStrat);
+  const auto f = write("f.json", R"({"throw_m":50,"dip_deg":70,"depth_top_m":1200,
+                                     "max_burial_m":2500,"stations":12})");
+  ASSERT_EQ(run("predict --uncalibrated --strat '" + s + "' --fault '" + f + "' --out '" +
+                (dir_ / "r.json").string() + "'"),
+            0);
+  const auto j = nlohmann::json::parse(slurp(dir_ / "r.json"));
+  const double pi = std::acos(-1.0), lf = 60.0 / std::sin(70 * pi / 180), tm = 0.4529584407;
+  const double amp = tm * lf / (2 * (1 + std::log(lf / 5)));
+  EXPECT_DOUBLE_EQ(j["stations"][8]["depth_m"].get<double>(), 1280.0);
+  EXPECT_NEAR(j["stations"][8]["smear_thickness_m"].get<double>(), amp * (1 / lf + 1 / 5.0), 1e-8);
+  EXPECT_NEAR(j["stations"][3]["sgr_pct"].get<double>(), 24.0, 1e-9);
+  EXPECT_NEAR(j["stations"][3]["csp"].get<double>(), 20 + 100 / (40 / std::sin(70 * pi / 180)),
+              1e-9);
+  EXPECT_NEAR(j["stations"][3]["afpd_bar"].get<double>(), std::pow(10.0, 24.0 / 27 - 0.5), 1e-9);
+}
+
+// Vcl-only layers, burial constant 0.25 (3100 m) and 0 (3660 m), by hand: sh1 (Vcl 0.6 -> φ 10°)
+// between s1 (Vcl 0.1 -> 32°) and s2 (Vcl 0.3 -> 32 − 22·0.1/0.3 = 24.667°); the window holds
+// 60 m of each: φs 28.333°, θs 59.1667°, V = (cot 50° − cot 59.1667°)·400 = 96.8765 m².
+TEST_F(QaPredict, VshaleOnlyLayersAndBurialConstants) {
+  const auto s = write("s.json", R"({"layers":[{"name":"s1","thickness_m":50,"vshale":0.1},
+    {"name":"sh1","thickness_m":20,"vshale":0.6},{"name":"s2","thickness_m":100,"vshale":0.3},
+    {"name":"sh2","thickness_m":30,"vshale":0.45},{"name":"s3","thickness_m":300,"vshale":0.05}]})");
+  const auto f = write("f.json", R"({"throw_m":60,"dip_deg":60,"depth_top_m":3100,"stations":100,
+    "water_density_kg_m3":1100,"hydrocarbon_density_kg_m3":250})");
+  ASSERT_EQ(run("predict --uncalibrated --strat '" + s + "' --fault '" + f + "' --out '" +
+                (dir_ / "r.json").string() + "'"),
+            0);
+  const auto j = nlohmann::json::parse(slurp(dir_ / "r.json"));
+  const auto& b = j["beds"][0];
+  EXPECT_NEAR(b["theta_sand_deg"].get<double>(), 45 + 85.0 / 6, 1e-9);
+  EXPECT_NEAR(b["unstable_volume_m2"].get<double>(), 96.8764805803, 1e-8);
+  EXPECT_NEAR(j["beds"][1]["phi_clay_deg"].get<double>(), 32 - 22 * 0.25 / 0.3, 1e-9);
+  EXPECT_NEAR(j["stations"][0]["afpd_bar"].get<double>(), std::pow(10.0, 10.0 / 27 - 0.25), 1e-9);
+  EXPECT_NEAR(j["stations"][99]["afpd_bar"].get<double>(), std::pow(10.0, 5.0 / 27), 1e-9);
+  EXPECT_NEAR(j["stations"][0]["column_height_m"].get<double>(),
+              std::pow(10.0, 10.0 / 27 - 0.25) * 1e5 / (850 * 9.81), 1e-9);
+}
+
+TEST_F(QaPredict, DuplicateKeysAndDeepNestingAreErrorsNotCrashes) {
+  const auto f = write("f.json", R"({"throw_m":10,"dip_deg":60})");
+  std::string err;
+  const auto dup = write("dup.json", R"({"layers":[{"name":"s","thickness_m":-5,"thickness_m":10,
+                                         "lithology":"sand"}]})");
+  EXPECT_EQ(run("predict --uncalibrated --strat '" + dup + "' --fault '" + f + "'", &err), 2);
+  EXPECT_NE(err.find("dup.json: layers[0].thickness_m: duplicate key"), std::string::npos) << err;
+  const auto deep = write("deep.json", "{\"layers\":" + std::string(100000, '[') +
+                                           std::string(100000, ']') + "}");
+  EXPECT_EQ(run("predict --uncalibrated --strat '" + deep + "' --fault '" + f + "'", &err), 2);
+  EXPECT_NE(err.find("deep.json: layers[0]: expected an object"), std::string::npos);
+}
+
+TEST_F(QaPredict, OutputsMustNotOverwriteInputsOrOutliveAFailedRun) {
+  const auto s = write("s.json", kStrat);
+  const auto f = write("f.json", R"({"throw_m":50,"dip_deg":70})");
+  std::string err;
+  EXPECT_EQ(run("predict --uncalibrated --strat '" + s + "' --fault '" + f + "' --out '" + s + "'",
+                &err),
+            2);
+  EXPECT_NE(err.find("is also an input"), std::string::npos) << err;
+  EXPECT_EQ(slurp(s), kStrat);
+  // A figure that cannot be written is found before anything is written (exit 2), and no
+  // --out/--csv file is left (before: exit 1 with r.json already in place).
+  EXPECT_EQ(run("predict --uncalibrated --strat '" + s + "' --fault '" + f + "' --out '" +
+                    (dir_ / "r.json").string() + "' --plot /proc/smear-qa.png",
+                &err),
+            2);
+  EXPECT_NE(err.find("--plot /proc/smear-qa.png: cannot create"), std::string::npos) << err;
+  EXPECT_EQ(run("predict --uncalibrated --strat '" + s + "' --fault '" + f +
+                    "' --out /proc/smear-qa.json",
+                &err),
+            2);
+  EXPECT_EQ(leftovers(2), 0);
+}
+
+TEST_F(QaPredict, CsvHasPercentileColumnsWithSamples) {
+  const auto s = write("s.json", R"({"layers":[
+    {"name":"upper sand","thickness_m":20,"lithology":"sand","friction_angle_deg":35,"vshale":0.1},
+    {"name":"clay A","thickness_m":{"dist":"uniform","min":8,"max":12},"lithology":"clay",
+     "friction_angle_deg":12,"vshale":0.8},
+    {"name":"lower sand","thickness_m":30,"lithology":"sand","friction_angle_deg":35,"vshale":0.15}]})");
+  const auto f = write("f.json", R"({"throw_m":50,"dip_deg":70,"stations":20})");
+  const auto csv = dir_ / "st.csv", json = dir_ / "r.json";
+  ASSERT_EQ(run("predict --uncalibrated --samples 300 --seed 3 --strat '" + s + "' --fault '" + f +
+                "' --csv '" + csv.string() + "' --out '" + json.string() + "'"),
+            0);
+  std::istringstream lines(slurp(csv));
+  std::string header, row;
+  std::getline(lines, header);
+  EXPECT_EQ(header,
+            "depth_m,distance_m,sgr_pct,csp,smear_thickness_m,juxtaposition,afpd_bar,"
+            "column_height_m,p10_sgr_pct,p50_sgr_pct,p90_sgr_pct");
+  const auto j = nlohmann::json::parse(slurp(json));
+  int n = 0;
+  while (std::getline(lines, row)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(row);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    ASSERT_EQ(cells.size(), 11u) << row;
+    const auto& st = j["stations"][n];
+    EXPECT_NEAR(std::stod(cells[8]), st["p10_sgr_pct"].get<double>(), 1e-8);
+    EXPECT_NEAR(std::stod(cells[9]), st["p50_sgr_pct"].get<double>(), 1e-8);
+    EXPECT_NEAR(std::stod(cells[10]), st["p90_sgr_pct"].get<double>(), 1e-8);
+    EXPECT_LE(std::stod(cells[8]), std::stod(cells[10]));
+    ++n;
+  }
+  EXPECT_EQ(n, 20);
+  // Without --samples the table keeps its 8 columns.
+  ASSERT_EQ(run("predict --uncalibrated --strat '" + write("s2.json", kStrat) + "' --fault '" + f +
+                "' --csv '" + csv.string() + "' --out '" + json.string() + "'"),
+            0);
+  std::istringstream plain(slurp(csv));
+  std::getline(plain, header);
+  EXPECT_EQ(header,
+            "depth_m,distance_m,sgr_pct,csp,smear_thickness_m,juxtaposition,afpd_bar,column_height_m");
+}
+
+TEST_F(QaPredict, TriangleRefusesHugeStratigraphiesAndInputsAsOutput) {
+  std::string layers = "{\"layers\":[";
+  for (int i = 0; i < 5001; ++i) {
+    layers += std::string(i ? "," : "") + "{\"name\":\"l" + std::to_string(i) +
+              "\",\"thickness_m\":1,\"lithology\":\"" + (i % 3 ? "sand" : "clay") + "\"}";
+  }
+  const auto big = write("big.json", layers + "]}");
+  std::string err;
+  EXPECT_EQ(run("triangle --uncalibrated --strat '" + big + "' --max-throw 10 --out '" +
+                    (dir_ / "t.png").string() + "'",
+                &err),
+            2);
+  EXPECT_NE(err.find("at most 5000"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir_ / "t.png"));
+}
