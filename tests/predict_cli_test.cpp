@@ -127,6 +127,16 @@ TEST_F(PredictCli, CalibrationFileSetsK) {
   EXPECT_EQ(j["k"], 2.0);
   EXPECT_EQ(j["calibration"]["source"], cal);
   EXPECT_NEAR(j["beds"][0]["smear_thickness_mean_m"].get<double>(), 2 * 0.452958, 1e-5);
+  EXPECT_EQ(j["calibration"]["r2"], 0.9);
+  EXPECT_EQ(j["calibration"]["n_cases"], 3);
+  EXPECT_FALSE(j["calibration"].contains("warning"));
+  // A poor fit is passed on to the user as a warning.
+  const auto poor = write("poor.json", R"({"schema":"smear-calibration/1","k":2,"r2":0.09})");
+  const auto rp = run("predict --strat '" + write("s.json", kStrat) + "' --fault '" +
+                      write("f.json", kFault) + "' --calibration '" + poor + "'");
+  ASSERT_EQ(rp.code, 0) << rp.err;
+  const auto jp = nlohmann::json::parse(rp.out);
+  EXPECT_NE(jp["calibration"]["warning"].get<std::string>().find("provisional"), std::string::npos);
   // --uncalibrated with --calibration is a usage error.
   const auto both = run("predict --strat '" + write("s.json", kStrat) + "' --fault '" +
                         write("f.json", kFault) + "' --calibration '" + cal + "' --uncalibrated");
@@ -217,7 +227,7 @@ TEST_F(PredictCli, EveryClassOfBadInputExits2WithFilePathAndRange) {
        nullptr,
        R"({"throw_m":1,"dip_deg":0})",
        nullptr,
-       {"@: dip_deg: 0 is outside (0, 90]"}},
+       {"@: dip_deg: 0 is outside [1, 90]"}},
       {"stations",
        nullptr,
        R"({"throw_m":1,"stations":1})",

@@ -196,9 +196,9 @@ analytic::Calibration load_calibration(const JsonNode& root, const std::string& 
   c.k_ci95 = read_interval("k_ci95");
   read_interval("csp_c_ci95");
   c.csp_c = root.number_or("csp_c", 1.0, Range::open_closed(0.0, 1.0e6));
-  root.number_or("r2", 0.0, Range::closed(-1.0e308, 1.0));
+  if (root.find("r2")) c.r2 = root.number("r2", Range::closed(-1.0e308, 1.0));
   root.number_or("rmse", 0.0, Range::non_negative());
-  root.integer_or("n_cases", 0, 0, 1000000000LL);
+  if (root.find("n_cases")) c.n_cases = root.integer("n_cases", 0, 1000000000LL);
   if (auto cases = root.find("cases")) {
     for (const auto& e : cases->elements()) e.require_object();
   }

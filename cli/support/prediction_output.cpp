@@ -25,6 +25,12 @@ nlohmann::ordered_json prediction_to_json(const analytic::Prediction& p,
   if (p.calibration.k_ci95) {
     cal["k_ci95"] = {number((*p.calibration.k_ci95)[0]), number((*p.calibration.k_ci95)[1])};
   }
+  if (p.calibration.r2) cal["r2"] = number(*p.calibration.r2);
+  if (p.calibration.n_cases) cal["n_cases"] = *p.calibration.n_cases;
+  if (p.calibration.r2 && *p.calibration.r2 < 0.5) {
+    cal["warning"] = "the calibration fits its cases poorly (R2 < 0.5): treat k, and so "
+                     "smear_thickness_mean_m, as provisional (docs/calibration.md)";
+  }
   if (!p.calibration.method.empty()) cal["method"] = p.calibration.method;
   cal["csp_c"] = number(p.calibration.csp_c);
   j["calibration"] = std::move(cal);
