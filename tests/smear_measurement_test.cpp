@@ -100,7 +100,9 @@ TEST(SmearMeasurement, BreachedBand) {
   EXPECT_FALSE(m.continuous);
   EXPECT_LT(m.thickness_min_m, 0.001);
   for (const auto& s : m.profile) {
-    if (s.d_over_lf > 0.45 && s.d_over_lf < 0.55) EXPECT_FALSE(s.sealed) << s.d_over_lf;
+    if (s.d_over_lf > 0.45 && s.d_over_lf < 0.55) {
+      EXPECT_FALSE(s.sealed) << s.d_over_lf;
+    }
   }
   EXPECT_TRUE(m.profile.front().sealed);
   EXPECT_TRUE(m.profile.back().sealed);
