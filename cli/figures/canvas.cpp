@@ -1,5 +1,7 @@
 #include "canvas.hpp"
 
+#include "figure_text.hpp"
+
 #include <cairo-pdf.h>
 #include <cairo-svg.h>
 #include <cairo.h>
@@ -22,21 +24,6 @@ std::string extension_of(const std::string& path) {
 }
 
 void set_color(cairo_t* cr, Color c) { cairo_set_source_rgba(cr, c.r, c.g, c.b, c.a); }
-
-std::string tick_label(double v, double step) {
-  if (std::abs(v) < step * 1e-9) v = 0.0;
-  std::ostringstream os;
-  // Enough decimals to show the step exactly (a step of 0.25 needs 2, not 1).
-  int decimals = 0;
-  while (decimals < 6 && std::abs(step * std::pow(10.0, decimals) -
-                                  std::round(step * std::pow(10.0, decimals))) > 1e-6) {
-    ++decimals;
-  }
-  os.setf(std::ios::fixed);
-  os.precision(decimals);
-  os << v;
-  return os.str();
-}
 
 }  // namespace
 
@@ -111,7 +98,7 @@ void Panel::draw_axes(bool grid) {
     cairo_move_to(cr, X, y_ + h_);
     cairo_line_to(cr, X, y_ + h_ + 4);
     cairo_stroke(cr);
-    canvas_.text(X, y_ + h_ + 15, tick_label(v, xstep), 9, palette::black, 0.5);
+    canvas_.text(X, y_ + h_ + 15, format_tick(v, xstep), 9, palette::black, 0.5);
   }
   for (double v : yt) {
     double Y = py(v);
@@ -125,7 +112,7 @@ void Panel::draw_axes(bool grid) {
     cairo_move_to(cr, x_ - 4, Y);
     cairo_line_to(cr, x_, Y);
     cairo_stroke(cr);
-    canvas_.text(x_ - 6, Y + 3, tick_label(v, ystep), 9, palette::black, 1.0);
+    canvas_.text(x_ - 6, Y + 3, format_tick(v, ystep), 9, palette::black, 1.0);
   }
   cairo_set_line_width(cr, 1.0);
   set_color(cr, palette::black);
