@@ -10,7 +10,10 @@ foreach(src ${SMEAR_TEST_SOURCES})
     SMEAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SMEAR_BINARY_DIR="${PROJECT_BINARY_DIR}")
   add_dependencies(${name} smear)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  # ctest -j2 runs two tests at once on a 2-core machine: yielding OpenMP waits keep a
+  # 2-thread test from spinning against its neighbour (results do not depend on it).
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT 300 ENVIRONMENT "OMP_WAIT_POLICY=passive")
 endforeach()
 
 # Installed-package consumer: cmake --install into a temporary prefix, then build and run
