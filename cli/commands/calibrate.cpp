@@ -24,13 +24,7 @@
 #include "support/calibrate_io.hpp"
 #include "support/json_input.hpp"
 #include "support/sdem_case.hpp"
-
-#ifndef SMEAR_INSTALL_DATA_DIR
-#define SMEAR_INSTALL_DATA_DIR ""
-#endif
-#ifndef SMEAR_SOURCE_DATA_DIR
-#define SMEAR_SOURCE_DATA_DIR ""
-#endif
+#include "data_dirs.hpp"
 
 namespace smear::cli {
 namespace {
@@ -39,7 +33,7 @@ namespace fs = std::filesystem;
 namespace cal = smear::calibrate;
 using ojson = nlohmann::ordered_json;
 
-DataDirs data_dirs() { return {SMEAR_INSTALL_DATA_DIR, SMEAR_SOURCE_DATA_DIR}; }
+DataDirs data_dirs() { return {kInstalledDataDir, kSourceDataDir}; }
 
 std::string duration_text(double s) {
   std::ostringstream os;

@@ -9,13 +9,7 @@
 #include "support/model_input.hpp"
 #include "support/predict_extras.hpp"  // issue 6 (helper geologist): --samples, --plot
 #include "support/prediction_output.hpp"
-
-#ifndef SMEAR_INSTALL_DATA_DIR
-#define SMEAR_INSTALL_DATA_DIR ""
-#endif
-#ifndef SMEAR_SOURCE_DATA_DIR
-#define SMEAR_SOURCE_DATA_DIR ""
-#endif
+#include "data_dirs.hpp"
 
 namespace smear::cli {
 namespace {
@@ -51,15 +45,6 @@ void require_not_an_input(const std::string& option, const std::string& out,
   }
 }
 
-analytic::Calibration choose_calibration(const PredictOptions& o) {
-  if (o.uncalibrated) return {};
-  if (!o.calibration.empty()) return load_calibration_file(o.calibration);
-  if (auto path = find_default_calibration(SMEAR_INSTALL_DATA_DIR, SMEAR_SOURCE_DATA_DIR)) {
-    return load_calibration_file(*path);
-  }
-  return {};
-}
-
 void run_predict(const PredictOptions& o) {
   require_not_an_input("--out", o.out, o);
   require_not_an_input("--csv", o.csv, o);
@@ -78,7 +63,8 @@ void run_predict(const PredictOptions& o) {
   const LoadedModel model = load_predict_model(o.extras, o.strat, o.fault);
   const auto& strat = model.strat;
   const auto& fault = model.fault;
-  const auto calibration = choose_calibration(o);
+  const auto calibration =
+      choose_calibration(o.calibration, o.uncalibrated, kInstalledDataDir, kSourceDataDir);
   const auto prediction = analytic::predict(strat, fault, calibration);
 
   nlohmann::ordered_json doc = prediction_to_json(prediction, fault);

@@ -11,13 +11,7 @@
 #include "support/json_input.hpp"
 #include "support/model_input.hpp"
 #include "support/uncertain_input.hpp"
-
-#ifndef SMEAR_INSTALL_DATA_DIR
-#define SMEAR_INSTALL_DATA_DIR ""
-#endif
-#ifndef SMEAR_SOURCE_DATA_DIR
-#define SMEAR_SOURCE_DATA_DIR ""
-#endif
+#include "data_dirs.hpp"
 
 namespace smear::cli {
 namespace {
@@ -66,14 +60,8 @@ void run_triangle(const TriangleOptions& o) {
   }
   analytic::Fault fault;
   if (!o.fault.empty()) fault = load_fault(JsonNode::load_file(o.fault), deterministic_number_reader());
-  analytic::Calibration calibration;
-  if (!o.uncalibrated) {
-    if (!o.calibration.empty()) {
-      calibration = load_calibration_file(o.calibration);
-    } else if (auto path = find_default_calibration(SMEAR_INSTALL_DATA_DIR, SMEAR_SOURCE_DATA_DIR)) {
-      calibration = load_calibration_file(*path);
-    }
-  }
+  const analytic::Calibration calibration =
+      choose_calibration(o.calibration, o.uncalibrated, kInstalledDataDir, kSourceDataDir);
   figures::TrianglePlotInput in;
   in.strat = &strat;
   in.fault = &fault;

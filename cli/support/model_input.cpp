@@ -233,4 +233,15 @@ std::optional<std::string> find_default_calibration(const std::string& installed
   return std::nullopt;
 }
 
+analytic::Calibration choose_calibration(const std::string& explicit_path, bool uncalibrated,
+                                         const std::string& installed_data_dir,
+                                         const std::string& source_data_dir) {
+  if (uncalibrated) return {};
+  if (!explicit_path.empty()) return load_calibration_file(explicit_path);
+  if (auto path = find_default_calibration(installed_data_dir, source_data_dir)) {
+    return load_calibration_file(*path);
+  }
+  return {};
+}
+
 }  // namespace smear::cli

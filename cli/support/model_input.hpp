@@ -64,4 +64,10 @@ analytic::Calibration load_calibration_file(const std::string& path);
 std::optional<std::string> find_default_calibration(const std::string& installed_data_dir,
                                                     const std::string& source_data_dir);
 
+/// The calibration a command uses (CONTRACTS.md §B): k = 1 when `uncalibrated`, else the file
+/// `explicit_path` when given, else the default file (find_default_calibration), else k = 1.
+analytic::Calibration choose_calibration(const std::string& explicit_path, bool uncalibrated,
+                                         const std::string& installed_data_dir,
+                                         const std::string& source_data_dir);
+
 }  // namespace smear::cli
