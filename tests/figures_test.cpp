@@ -3,6 +3,8 @@
 // triangle diagram's analytic pieces (juxtaposition polygons, SGR and smear thickness at a
 // point) agree with predict().
 #include <gtest/gtest.h>
+
+#include "support/cli_fixture.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -24,39 +26,10 @@ using namespace smear::analytic;
 
 namespace {
 
-struct CliResult {
-  int code = -1;
-  std::string err;
-};
+using smear::test::CliResult;
 
-class FiguresCli : public ::testing::Test {
+class FiguresCli : public smear::test::CliTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("smear_figures_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  static std::string example(const std::string& name) {
-    return std::string(SMEAR_SOURCE_DIR) + "/data/examples/" + name;
-  }
-  CliResult run(const std::string& args) const {
-    const auto err = dir_ / "stderr.txt";
-    const std::string cmd = std::string("'") + SMEAR_EXE + "' " + args + " >/dev/null 2>'" +
-                            err.string() + "'";
-    const int status = std::system(cmd.c_str());
-    CliResult r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    std::ifstream in(err);
-    std::stringstream s;
-    s << in.rdbuf();
-    r.err = s.str();
-    return r;
-  }
   static std::string head(const std::string& file, std::size_t n) {
     std::ifstream in(file, std::ios::binary);
     std::string s(n, '\0');
@@ -82,7 +55,6 @@ class FiguresCli : public ::testing::Test {
     }
     return true;
   }
-  fs::path dir_;
 };
 
 TEST_F(FiguresCli, PredictPlotPngHasTheExpectedSize) {

@@ -2,6 +2,8 @@
 // calibration options, every class of bad input (exit 2, file + JSON path + range in the
 // message, no output file left) and the no-smear cases (exit 0 with a reason).
 #include <gtest/gtest.h>
+
+#include "support/cli_fixture.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -18,50 +20,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct CliResult {
-  int code = -1;
-  std::string out, err;
-};
+using smear::test::CliResult;
+using smear::test::slurp;
 
-class PredictCli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("smear_predict_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string write(const std::string& name, const std::string& text) const {
-    const auto p = (dir_ / name).string();
-    std::ofstream(p) << text;
-    return p;
-  }
-  static std::string slurp(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
-  CliResult run(const std::string& args) const {
-    const auto out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = std::string("'") + SMEAR_EXE + "' " + args + " >'" + out.string() +
-                            "' 2>'" + err.string() + "'";
-    const int status = std::system(cmd.c_str());
-    CliResult r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
-  }
-  static std::string example(const std::string& name) {
-    return std::string(SMEAR_SOURCE_DIR) + "/data/examples/" + name;
-  }
-
-  fs::path dir_;
-};
+class PredictCli : public smear::test::CliTest {};
 
 const char* kStrat = R"({"layers":[
   {"name":"upper sand","thickness_m":20,"lithology":"sand","friction_angle_deg":35,"vshale":0.1},

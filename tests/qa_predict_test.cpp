@@ -1,6 +1,8 @@
 // Helper qa: regressions for what a demanding user found in `smear predict` / `smear triangle`
 // (hand-checked numbers, hostile inputs, outputs), through the real binary.
 #include <gtest/gtest.h>
+
+#include "support/cli_fixture.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -16,34 +18,15 @@ namespace fs = std::filesystem;
 
 namespace {
 
-class QaPredict : public ::testing::Test {
+using smear::test::slurp;
+
+class QaPredict : public smear::test::CliTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("smear_qa_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string write(const std::string& name, const std::string& text) const {
-    const auto p = (dir_ / name).string();
-    std::ofstream(p) << text;
-    return p;
-  }
-  static std::string slurp(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
+  /// Exit code of `smear ARGS`; stderr into *err when given.
   int run(const std::string& args, std::string* err = nullptr) const {
-    const auto out = dir_ / "stdout.txt", e = dir_ / "stderr.txt";
-    const std::string cmd = std::string("'") + SMEAR_EXE + "' " + args + " >'" + out.string() +
-                            "' 2>'" + e.string() + "'";
-    const int status = std::system(cmd.c_str());
-    if (err) *err = slurp(e);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    const auto r = CliTest::run(args);
+    if (err) *err = r.err;
+    return r.code;
   }
   /// Files in the test directory other than the ones the test wrote or the captured streams.
   int leftovers(int expected) const {
@@ -51,7 +34,6 @@ class QaPredict : public ::testing::Test {
     for (const auto& e : fs::directory_iterator(dir_)) (void)e, ++n;
     return n - expected - 2;
   }
-  fs::path dir_;
 };
 
 const char* kStrat = R"({"layers":[

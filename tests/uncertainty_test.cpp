@@ -1,6 +1,8 @@
 // Probabilistic prediction: distributions (moments, validation), percentiles, the
 // Monte-Carlo driver (determinism, zero width) and `smear predict --samples` end to end.
 #include <gtest/gtest.h>
+
+#include "support/cli_fixture.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -605,36 +607,15 @@ TEST(UncertainModel, OverlappingDensitiesAreRejected) {
 
 // ---- smear predict --samples end to end ---------------------------------------------------
 
-class PredictSamplesCli : public ::testing::Test {
+class PredictSamplesCli : public smear::test::CliTest {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("smear_uncertainty_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::string path(const std::string& n) const { return (dir_ / n).string(); }
-  std::string write(const std::string& n, const std::string& text) const {
-    std::ofstream(path(n)) << text;
-    return path(n);
-  }
-  static std::string slurp(const std::string& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
+  static std::string slurp(const std::string& p) { return smear::test::slurp(p); }
   /// Exit code; stderr into err_.
   int run(const std::string& args) {
-    const std::string cmd = std::string("'") + SMEAR_EXE + "' " + args + " >/dev/null 2>'" +
-                            path("err.txt") + "'";
-    const int status = std::system(cmd.c_str());
-    err_ = slurp(path("err.txt"));
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    const auto r = CliTest::run(args);
+    err_ = r.err;
+    return r.code;
   }
-  std::filesystem::path dir_;
   std::string err_;
 };
 
