@@ -58,6 +58,30 @@ std::string number(double v, int precision = 3) {
   return os.str();
 }
 
+/// The Eq. 5 line of a panel (x, k·V/Lf) with its k_ci95 band (lo, hi) [mm].
+struct Eq5Line {
+  std::vector<double> x, y, lo, hi;
+};
+
+/// Panels A and B: measured points, the Eq. 5 line and its interval band.
+void draw_series_panel(Panel& p, const std::vector<double>& x, const std::vector<double>& y,
+                       const Eq5Line& line, double x_hi, const std::string& x_label,
+                       const std::string& title, const std::string& empty_text) {
+  std::vector<double> all = y;
+  all.insert(all.end(), line.hi.begin(), line.hi.end());
+  limits_from(p, 0.0, x_hi, all);
+  p.set_labels(x_label, "mean smear thickness [mm]");
+  p.set_title(title);
+  p.draw_axes();
+  p.clip();
+  p.line(line.x, line.lo, palette::grey, 1.0, true);
+  p.line(line.x, line.hi, palette::grey, 1.0, true);
+  p.line(line.x, line.y, palette::clay, 2.0);
+  p.markers(x, y, palette::black, 3.5, true);
+  p.unclip();
+  if (x.empty()) p.text(x_hi * 0.1, p.y_hi() * 0.5, empty_text, 10);
+}
+
 }  // namespace
 
 void draw_calibration_plot(const std::string& path, const CalibrationPlotInput& in) {
@@ -115,19 +139,9 @@ void draw_calibration_plot(const std::string& path, const CalibrationPlotInput& 
       llo.push_back(k_lo * v);
       lhi.push_back(k_hi * v);
     }
-    std::vector<double> all = y;
-    all.insert(all.end(), lhi.begin(), lhi.end());
-    limits_from(p, 0.0, x_hi, all);
-    p.set_labels("clay friction angle φc [deg]", "mean smear thickness [mm]");
-    p.set_title("A  Tc = " + number(line_tc) + " m, φs = " + number(base_phis) + "°");
-    p.draw_axes();
-    p.clip();
-    p.line(lx, llo, palette::grey, 1.0, true);
-    p.line(lx, lhi, palette::grey, 1.0, true);
-    p.line(lx, ly, palette::clay, 2.0);
-    p.markers(x, y, palette::black, 3.5, true);
-    p.unclip();
-    if (x.empty()) p.text(x_hi * 0.1, p.y_hi() * 0.5, "no cases at this Tc", 10);
+    draw_series_panel(p, x, y, {lx, ly, llo, lhi}, x_hi, "clay friction angle φc [deg]",
+                      "A  Tc = " + number(line_tc) + " m, φs = " + number(base_phis) + "°",
+                      "no cases at this Tc");
     p.legend(legend);
   }
   // (B) against the clay thickness, at the base φc and φs; Lf(Tc) from a line through the
@@ -171,19 +185,9 @@ void draw_calibration_plot(const std::string& path, const CalibrationPlotInput& 
       llo.push_back(k_lo * v);
       lhi.push_back(k_hi * v);
     }
-    std::vector<double> all = y;
-    all.insert(all.end(), lhi.begin(), lhi.end());
-    limits_from(p, 0.0, x_hi, all);
-    p.set_labels("clay thickness Tc [m]", "mean smear thickness [mm]");
-    p.set_title("B  φc = " + number(base_phic) + "°, φs = " + number(base_phis) + "°");
-    p.draw_axes();
-    p.clip();
-    p.line(lx, llo, palette::grey, 1.0, true);
-    p.line(lx, lhi, palette::grey, 1.0, true);
-    p.line(lx, ly, palette::clay, 2.0);
-    p.markers(x, y, palette::black, 3.5, true);
-    p.unclip();
-    if (x.empty()) p.text(x_hi * 0.1, p.y_hi() * 0.5, "no cases at this φc", 10);
+    draw_series_panel(p, x, y, {lx, ly, llo, lhi}, x_hi, "clay thickness Tc [m]",
+                      "B  φc = " + number(base_phic) + "°, φs = " + number(base_phis) + "°",
+                      "no cases at this φc");
   }
   // (C) measured against predicted, every case.
   {
