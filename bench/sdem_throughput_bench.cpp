@@ -18,6 +18,7 @@
 #include <string>
 
 #include "smear/sdem/checkpoint.hpp"
+#include "smear/sdem/deposition.hpp"
 #include "smear/sdem/packing.hpp"
 
 using namespace smear::sdem;
@@ -26,19 +27,22 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDensity = 2650, kStiffness = 1e7;
 
+/// A settled dense packing: discs deposited "drop and roll" (deposition.hpp, nearly static,
+/// no overlaps) into a box 2.5× wider than the fill height, then relaxed under gravity with
+/// the regulation off until the kinetic energy is below 1e-7 of Σ m g y (or 0.03 s).
 Simulation prepare(std::size_t n, int threads) {
-  std::mt19937_64 rng(42);
-  std::uniform_real_distribution<double> u(0.0002, 0.002);
-  std::vector<double> radii(n);
-  double solid = 0;
-  for (double& r : radii) {
-    r = u(rng);
-    solid += kPi * r * r;
-  }
-  const double height = std::sqrt(solid / 0.80 / 2.0), width = 2 * height;
-  const double shrink = std::sqrt(0.5 / 0.80);
-  for (double& r : radii) r *= shrink;
-  ParticleState s = place_random(radii, width, height, 43, 0);
+  PackingOptions po;
+  po.target_count = n;
+  po.radius_min_m = 0.0002;
+  po.radius_max_m = 0.002;
+  po.distribution = SizeDistribution::uniform;
+  const double solid = static_cast<double>(n) * kPi * (0.0002 * 0.0002 + 0.0002 * 0.002 + 0.002 * 0.002) / 3.0;
+  const double height = std::sqrt(solid / 0.82 / 2.5);
+  po.box_width_m = 2.5 * height;
+  po.fill_height_m = height;
+  po.seed = 42;
+  const auto t0 = std::chrono::steady_clock::now();
+  ParticleState s = deposit_packing(po);
   Material m;
   m.name = "grain";
   m.density_kg_m3 = kDensity;
@@ -49,16 +53,17 @@ Simulation prepare(std::size_t n, int threads) {
   SimulationOptions o;
   o.threads = threads;
   o.regulation = false;
-  o.damping = DampingMode::local_absolute;
+  o.damping = DampingMode::local_mean;  // the engine default, as in the sandbox runs
   o.gravity_y = -9.81;
-  Simulation sim(std::move(s), {m, wall}, box_walls(width, 1.3 * height, 1, true), o);
-  const int stages = 10;
-  for (int k = 0; k < stages; ++k) {
-    sim.scale_radii(std::pow(1.0 / shrink, 1.0 / stages));
-    sim.step(200);
-  }
-  sim.step(1500);
-  std::fprintf(stderr, "prepared: %s\n", sim.summary().one_line().c_str());
+  Simulation sim(std::move(s), {m, wall}, box_walls(po.box_width_m, 2.0 * height, 1, true), o);
+  SettleOptions so;
+  so.max_time_s = 0.03;
+  so.kinetic_ratio = 1e-7;
+  so.check_interval_s = 0.002;
+  const SettleSummary ss = settle(sim, so);
+  std::fprintf(stderr, "prepared in %.0f s: %s; %s, max speed %.3g m/s\n",
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+               ss.one_line().c_str(), sim.summary().one_line().c_str(), sim.max_speed());
   return sim;
 }
 
@@ -117,7 +122,7 @@ int main(int argc, char** argv) {
   const double rss0 = vm_rss_kib();
   std::string ckpt = save.empty() ? "/tmp/sdem_throughput_bench.ckpt" : save;
   if (load.empty()) {
-    Simulation sim = prepare(n, 1);
+    Simulation sim = prepare(n, 2);
     sim.save_checkpoint(ckpt);
     if (!lammps.empty()) write_lammps_data(sim, lammps);
   } else {
@@ -127,7 +132,7 @@ int main(int argc, char** argv) {
   std::printf("# dense packing: %zu discs, radii uniform 0.2-2.0 mm, kn = %g Pa\n", n, kStiffness);
   std::printf("# particles-steps/s, %llu steps after 20 warm-up steps, best of %d\n",
               static_cast<unsigned long long>(steps), repeat);
-  std::printf("%-12s %-8s %-14s %-10s %-12s\n", "regulation", "threads", "p-steps/s", "dt [s]", "bytes/particle");
+  std::printf("%-12s %-8s %-14s %-10s %-14s %-10s\n", "regulation", "threads", "p-steps/s", "dt [s]", "bytes/particle", "rebuilds");
   double base[2][3] = {{0, 0, 0}, {0, 0, 0}};
   for (int reg = 1; reg >= 0; --reg) {
     if ((only == "on" && reg == 0) || (only == "off" && reg == 1)) continue;
@@ -135,26 +140,31 @@ int main(int argc, char** argv) {
       if (only_threads && threads != only_threads) continue;
       double best = 0;
       double mem = 0, dt = 0;
+      std::uint64_t rebuilds = 0;
       for (int r = 0; r < repeat; ++r) {
-        Simulation sim = load_checkpoint(ckpt);
-        Simulation* p = &sim;
-        // options are fixed in the checkpoint: rebuild a Simulation with the wanted ones
-        SimulationOptions o = p->options();
-        o.threads = threads;
-        o.regulation = reg != 0;
-        o.regulation_interval = interval;
-        o.damping = DampingMode::local_mean;
-        Simulation run(p->state(), p->materials(), p->walls(), o);
+        // The checkpoint keeps the contact history (a settled packing stays settled); only
+        // the regulation and the thread count change.
+        Simulation run = load_checkpoint(ckpt);
+        run.set_threads(threads);
+        run.set_regulation(reg != 0);
+        if (interval != 1) {
+          SimulationOptions o = run.options();
+          o.regulation_interval = interval;
+          run = Simulation(run.state(), run.materials(), run.walls(), o);
+        }
         run.step(20);
+        const std::uint64_t rebuilds0 = run.summary().neighbour_rebuilds;
         const auto t0 = std::chrono::steady_clock::now();
         run.step(steps);
         const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         best = std::max(best, static_cast<double>(run.state().size()) * steps / el);
         mem = static_cast<double>(run.summary().memory_bytes) / run.state().size();
         dt = run.dt();
+        rebuilds = run.summary().neighbour_rebuilds - rebuilds0;
       }
       base[reg][threads] = best;
-      std::printf("%-12s %-8d %-14.4g %-10.3g %-12.0f\n", reg ? "on" : "off", threads, best, dt, mem);
+      std::printf("%-12s %-8d %-14.4g %-10.3g %-14.0f %-10llu\n", reg ? "on" : "off", threads, best, dt, mem,
+                  static_cast<unsigned long long>(rebuilds));
     }
   }
   if (base[1][1] > 0 && base[1][2] > 0) std::printf("speed-up 1->2 threads, regulation on: %.2f\n", base[1][2] / base[1][1]);

@@ -209,6 +209,33 @@ TEST(SdemCheckpoint, ResumedRunIsBitIdenticalToAnUninterruptedOne) {
   EXPECT_EQ(a.random_uniform(), b.random_uniform());
 }
 
+TEST(SdemCheckpoint, LoadedStateHasTheSavedStressesAndAnyThreadCountContinuesIt) {
+  Simulation a = settled_box(1, 0.02);
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("sdem_ckpt_stress_" + std::to_string(::getpid()))).string();
+  a.save_checkpoint(path);
+  Simulation b = load_checkpoint(path);
+  Simulation c = load_checkpoint(path);
+  std::filesystem::remove(path);
+  // the stresses a reader sees right after loading are those of the saved step, not zeros
+  double p_sum = 0;
+  for (std::size_t i = 0; i < a.state().size(); ++i) {
+    ASSERT_EQ(a.state().sxx[i], b.state().sxx[i]) << i;
+    ASSERT_EQ(a.state().sxy[i], b.state().sxy[i]) << i;
+    p_sum += b.state().mean_stress_pa(i);
+  }
+  EXPECT_GT(p_sum, 0.0);  // a settled column is in compression
+  b.set_threads(1);
+  c.set_threads(2);
+  b.step(200);
+  c.step(200);
+  for (std::size_t i = 0; i < b.state().size(); ++i) {
+    ASSERT_EQ(b.state().x[i], c.state().x[i]) << i;
+    ASSERT_EQ(b.state().syy[i], c.state().syy[i]) << i;
+  }
+  EXPECT_THROW(b.set_threads(-1), std::invalid_argument);
+}
+
 TEST(SdemCheckpoint, CorruptFileIsRejectedWithItsName) {
   const std::string path =
       (std::filesystem::temp_directory_path() / ("sdem_bad_ckpt_" + std::to_string(::getpid()))).string();

@@ -105,6 +105,7 @@ void transfer(IO& io, Impl& m) {
 }  // namespace
 
 void Simulation::save_checkpoint(const std::string& path) const {
+  state();  // brings the particle stresses up to date, so a loaded state has them too
   Writer w;
   w.out.append(kMagic, sizeof kMagic);
   w.pod(kVersion);
@@ -176,8 +177,13 @@ Simulation Simulation::load_checkpoint(const std::string& path) {
   m.recompute_params();
   const std::size_t np = m.nl.partner.size();
   m.touching.assign(np, 0);
-  for (auto* v : {&m.fn, &m.nx, &m.ny, &m.delta, &m.fn_damp}) v->assign(np, 0.0);
-  m.stress_stale = true;
+  m.pc.assign(np, {});
+  m.fn_damp.assign(np, 0.0);
+  m.build_adjacency();
+  m.collect_wall_particles();
+  // The saved particle stresses are those of the saved step (save_checkpoint refreshes
+  // them); the contact arrays they came from are recomputed at the next step.
+  m.stress_stale = false;
   return Simulation(std::move(impl));
 }
 

@@ -429,6 +429,7 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
   if (checkpoints && run.resume && read_driver_state(driver_file, d)) {
     const auto engine_path = std::filesystem::path(run.checkpoint_dir) / d.engine_file;
     sim = std::make_unique<Simulation>(Simulation::load_checkpoint(engine_path.string()));
+    sim->set_threads(run.threads);  // --threads of this invocation, not of the first one
     ++d.resumes;
     resumed = true;
   } else {

@@ -137,6 +137,8 @@ void Simulation::Impl::resize_particle_arrays(std::size_t n) {
   for (auto& set : smooth)
     for (auto& v : set) v.resize(n, 0.0);
   for (auto& v : lam) v.resize(n, 0.0);
+  for (auto& v : fabric) v.resize(n, 0.0);
+  weight_sum.resize(n, 0.0);
   corrected.resize(n, 0);
   wall_id.resize(n * kWallSlots, -1);
   for (auto* v : {&wall_ft, &wall_dp, &wall_fn, &wall_nx, &wall_ny, &wall_a, &wall_delta})
@@ -271,7 +273,9 @@ void Simulation::Impl::rebuild() {
   dp.assign(np, 0.0);
   bonded.assign(np, 0);
   touching.assign(np, 0);
-  for (auto* v : {&fn, &nx, &ny, &delta, &fn_damp}) v->assign(np, 0.0);
+  pc.assign(np, {});
+  fn_damp.assign(np, 0.0);
+  build_adjacency();
   const long ln = static_cast<long>(n);
   const bool have_old = !old.row_start.empty();
 #pragma omp parallel for schedule(static) num_threads(threads)
@@ -292,7 +296,9 @@ void Simulation::Impl::rebuild() {
         }
     }
   }
-  // Wall slots: walls within r + skin, in wall order, keeping their history.
+  // Wall slots: walls within r + skin, in wall order, keeping their history. Forces are
+  // recomputed for the particles that have a slot (collect_wall_particles); all others 0.
+  std::fill(wall_fn.begin(), wall_fn.end(), 0.0);
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (long li = 0; li < ln; ++li) {
     const auto i = static_cast<std::size_t>(li);
@@ -326,6 +332,7 @@ void Simulation::Impl::rebuild() {
     x_ref[i] = s.x[i];
     y_ref[i] = s.y[i];
   }
+  collect_wall_particles();
   std::fill(wall_shift_x.begin(), wall_shift_x.end(), 0.0);
   std::fill(wall_shift_y.begin(), wall_shift_y.end(), 0.0);
   need_rebuild = false;
@@ -354,7 +361,7 @@ void Simulation::Impl::compute_pair_contacts() {
         touching[k] = 0;
         ft[k] = 0;
         dp[k] = 0;
-        fn[k] = 0;
+        pc[k].fn = 0;
         continue;
       }
       const PairParams& pp = pair_params[s.material[i] * nm + s.material[j]];
@@ -372,7 +379,7 @@ void Simulation::Impl::compute_pair_contacts() {
         // Open contact: no force. Forget the history once the discs no longer overlap.
         bonded[k] = 0;
         touching[k] = 0;
-        fn[k] = 0;
+        pc[k].fn = 0;
         ft[k] = 0;
         if (overlap <= 0) dp[k] = 0;
         continue;
@@ -385,11 +392,8 @@ void Simulation::Impl::compute_pair_contacts() {
       const double tx = -uy, ty = ux;
       const double vt = dvx * tx + dvy * ty - s.omega[i] * ai - s.omega[j] * aj;
       ft[k] = contact::tangential_spring_force({pp.kt}, ft[k], vt, h);
-      fn[k] = outcome.fn + fdamp;
+      pc[k] = {outcome.fn + fdamp, ux, uy, overlap};
       fn_damp[k] = fdamp;
-      nx[k] = ux;
-      ny[k] = uy;
-      delta[k] = overlap;
       touching[k] = 1;
     }
   }
@@ -397,13 +401,13 @@ void Simulation::Impl::compute_pair_contacts() {
 
 void Simulation::Impl::compute_wall_contacts() {
   if (walls.empty()) return;
-  const std::size_t n = s.size();
   const std::size_t nm = materials.size();
-  const long ln = static_cast<long>(n);
+  // Slots of particles without a wall stay empty (wall_fn = 0) from the last rebuild on.
+  const long lw = static_cast<long>(wall_particles.size());
   const double zeta = opt.contact_damping_ratio;
 #pragma omp parallel for schedule(static) num_threads(threads)
-  for (long li = 0; li < ln; ++li) {
-    const auto i = static_cast<std::size_t>(li);
+  for (long lq = 0; lq < lw; ++lq) {
+    const std::size_t i = wall_particles[static_cast<std::size_t>(lq)];
     for (int q = 0; q < kWallSlots; ++q) {
       const std::size_t slot = i * kWallSlots + q;
       const int w = wall_id[slot];
@@ -447,25 +451,118 @@ void Simulation::Impl::compute_wall_contacts() {
 // ----------------------------------------------------------------------------------------
 // Love–Weber particle stress: σp = (1/Ap) Σc sym(lpc ⊗ fc) (SDEM.md §1), tension positive.
 
-void Simulation::Impl::compute_stress(std::vector<double>* out[3]) {
+void Simulation::Impl::build_adjacency() {
+  const std::size_t n = s.size();
+  adj_start.assign(n + 1, 0);
+  touch_rows.assign(n, 0);
+  touch_count.assign(n, 0);
+  if (nl.row_start.size() != n + 1) return;
+  for (std::size_t i = 0; i < n; ++i)
+    adj_start[i + 1] = adj_start[i] + (nl.row_start[i + 1] - nl.row_start[i]) +
+                       (nl.col_start[i + 1] - nl.col_start[i]);
+  adj_pair.resize(adj_start[n]);
+  adj_other.resize(adj_start[n]);
+  tadj_pair.assign(adj_start[n], 0);
+  tadj_other.assign(adj_start[n], 0);
+  touch_rows.assign(n, 0);
+  touch_count.assign(n, 0);
+  const long ln = static_cast<long>(n);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (long li = 0; li < ln; ++li) {
+    const auto i = static_cast<std::size_t>(li);
+    std::uint32_t e = adj_start[i];
+    for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k, ++e) {
+      adj_pair[e] = k;
+      adj_other[e] = nl.partner[k];
+    }
+    for (std::uint32_t c = nl.col_start[i]; c < nl.col_start[i + 1]; ++c, ++e) {
+      adj_pair[e] = nl.col_pair[c];
+      adj_other[e] = nl.first[nl.col_pair[c]];
+    }
+  }
+}
+
+void Simulation::Impl::collect_wall_particles() {
+  wall_particles.clear();
+  for (std::size_t i = 0; i < s.size(); ++i)
+    for (int q = 0; q < kWallSlots; ++q)
+      if (wall_id[i * kWallSlots + q] >= 0) {
+        wall_particles.push_back(static_cast<std::uint32_t>(i));
+        break;
+      }
+}
+
+void Simulation::Impl::compact_contacts() {
+  const std::size_t n = s.size();
+  const long ln = static_cast<long>(n);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (long li = 0; li < ln; ++li) {
+    const auto i = static_cast<std::size_t>(li);
+    const std::uint32_t e0 = adj_start[i];
+    const std::uint32_t e_mid = e0 + (nl.row_start[i + 1] - nl.row_start[i]);
+    std::uint32_t out = e0;
+    for (std::uint32_t e = e0; e < e_mid; ++e) {
+      const std::uint32_t k = adj_pair[e];
+      tadj_pair[out] = k;
+      tadj_other[out] = adj_other[e];
+      out += touching[k];
+    }
+    touch_rows[i] = out - e0;
+    for (std::uint32_t e = e_mid; e < adj_start[i + 1]; ++e) {
+      const std::uint32_t k = adj_pair[e];
+      tadj_pair[out] = k;
+      tadj_other[out] = adj_other[e];
+      out += touching[k];
+    }
+    touch_count[i] = out - e0;
+  }
+}
+
+void Simulation::Impl::compute_stress(std::vector<double>* out[3], bool fabric_too, bool compact) {
   const std::size_t n = s.size();
   const long ln = static_cast<long>(n);
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (long li = 0; li < ln; ++li) {
     const auto i = static_cast<std::size_t>(li);
     double sxx = 0, syy = 0, sxy = 0;
+    double gxx = 0, gyy = 0, gxy = 0, w = area[i];
     // sym(n ⊗ f) with f = −fn n + ft t, t = (−ny, nx); weighted by the lever arm a.
     auto add = [&](double a, double f_n, double f_t, double ux, double uy) {
       sxx += a * (-f_n * ux * ux - f_t * ux * uy);
       syy += a * (-f_n * uy * uy + f_t * ux * uy);
       sxy += a * (-f_n * ux * uy + 0.5 * f_t * (ux * ux - uy * uy));
+      if (fabric_too) {
+        gxx += a * a * ux * ux;
+        gyy += a * a * uy * uy;
+        gxy += a * a * ux * uy;
+      }
     };
     const double ri = s.radius[i];
-    for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k)
-      if (touching[k]) add(ri - 0.5 * delta[k], fn[k], ft[k], nx[k], ny[k]);
-    for (std::uint32_t c = nl.col_start[i]; c < nl.col_start[i + 1]; ++c) {
-      const std::uint32_t k = nl.col_pair[c];
-      if (touching[k]) add(ri - 0.5 * delta[k], fn[k], ft[k], nx[k], ny[k]);
+    if (compact) {
+      // the same sweep compacts the touching entries (compact_contacts)
+      const std::uint32_t e0 = adj_start[i];
+      const std::uint32_t e_mid = e0 + (nl.row_start[i + 1] - nl.row_start[i]);
+      std::uint32_t o = e0;
+      for (std::uint32_t e = e0; e < adj_start[i + 1]; ++e) {
+        if (e == e_mid) touch_rows[i] = o - e0;
+        const std::uint32_t k = adj_pair[e];
+        if (!touching[k]) continue;
+        tadj_pair[o] = k;
+        tadj_other[o] = adj_other[e];
+        ++o;
+        const PairStep& c = pc[k];
+        add(ri - 0.5 * c.delta, c.fn, ft[k], c.nx, c.ny);
+        if (fabric_too) w += area[adj_other[e]];
+      }
+      if (e_mid == adj_start[i + 1]) touch_rows[i] = o - e0;
+      touch_count[i] = o - e0;
+    } else {
+      for (std::uint32_t e = adj_start[i]; e < adj_start[i] + touch_count[i]; ++e) {
+        const std::uint32_t k = tadj_pair[e];
+        const PairStep& c = pc[k];
+        add(ri - 0.5 * c.delta, c.fn, ft[k], c.nx, c.ny);
+        if (fabric_too) w += area[tadj_other[e]];
+      }
     }
     for (int q = 0; q < kWallSlots; ++q) {
       const std::size_t slot = i * kWallSlots + q;
@@ -476,6 +573,12 @@ void Simulation::Impl::compute_stress(std::vector<double>* out[3]) {
     (*out[0])[i] = sxx * inv_a;
     (*out[1])[i] = syy * inv_a;
     (*out[2])[i] = sxy * inv_a;
+    if (fabric_too) {
+      fabric[0][i] = gxx;
+      fabric[1][i] = gyy;
+      fabric[2][i] = gxy;
+      weight_sum[i] = w;
+    }
   }
 }
 
@@ -487,78 +590,81 @@ void Simulation::Impl::regulate() {
   const long ln = static_cast<long>(n);
   const std::size_t nm = materials.size();
   long count_corrected = 0;
+  // Steps 3–4 for particle i with smoothed stress (sxx, syy, sxy): excess E, and Λ from
+  // ½(GΛ + ΛG) = −Ap E with the fabric G of compute_stress (regularised by 5% of its trace).
+  auto excess_to_lambda = [&](std::size_t i, double sxx, double syy, double sxy) -> int {
+    const std::uint16_t m = s.material[i];
+    const Stress2 E = mohr_coulomb_excess({sxx, syy, sxy}, sin_phi[m], cos_phi[m],
+                                          materials[m].cohesion_pa);
+    lam[0][i] = lam[1][i] = lam[2][i] = 0;
+    corrected[i] = 0;
+    if (E.xx == 0 && E.yy == 0 && E.xy == 0) return 0;
+    Stress2 G{fabric[0][i], fabric[1][i], fabric[2][i]};
+    const double tr = G.xx + G.yy;
+    if (tr <= 0) return 0;
+    G.xx += 0.05 * tr;
+    G.yy += 0.05 * tr;
+    const double A = area[i];
+    const Stress2 L = solve_fabric_sylvester(G, {-A * E.xx, -A * E.yy, -A * E.xy});
+    lam[0][i] = L.xx;
+    lam[1][i] = L.yy;
+    lam[2][i] = L.xy;
+    corrected[i] = 1;
+    return 1;
+  };
   for (int pass = 0; pass < opt.regulation_correction_passes; ++pass) {
     std::vector<double>* sig[3] = {&s.sxx, &s.syy, &s.sxy};
-    if (pass > 0) compute_stress(sig);
-    // Step 2: area-weighted smoothing over contact neighbours.
-    std::vector<double>* cur[3] = {&s.sxx, &s.syy, &s.sxy};
-    int ping = 0;
-    for (int sp = 0; sp < opt.regulation_smoothing_passes; ++sp) {
-      std::vector<double>* nxt[3] = {&smooth[ping][0], &smooth[ping][1], &smooth[ping][2]};
+    if (pass > 0) compute_stress(sig, true);
+    long corrected_now = 0;
+    const int passes = opt.regulation_smoothing_passes;
+    if (passes == 0) {
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(+ : corrected_now)
+      for (long li = 0; li < ln; ++li) {
+        const auto i = static_cast<std::size_t>(li);
+        corrected_now += excess_to_lambda(i, s.sxx[i], s.syy[i], s.sxy[i]);
+      }
+    } else {
+      // Step 2: area-weighted smoothing over contact neighbours, σ̄i = Σ Aq σq / Σ Aq over
+      // i and its contact neighbours, `passes` times. The iterates are kept as Aq σq
+      // (ping-pong in smooth[]); the last pass goes straight on to steps 3–4.
+      std::vector<double>* cur[3] = {&smooth[1][0], &smooth[1][1], &smooth[1][2]};
 #pragma omp parallel for schedule(static) num_threads(threads)
       for (long li = 0; li < ln; ++li) {
         const auto i = static_cast<std::size_t>(li);
-        double w = area[i];
-        double a = w * (*cur[0])[i], b = w * (*cur[1])[i], c = w * (*cur[2])[i];
-        auto add = [&](std::size_t j) {
-          const double wj = area[j];
-          w += wj;
-          a += wj * (*cur[0])[j];
-          b += wj * (*cur[1])[j];
-          c += wj * (*cur[2])[j];
-        };
-        for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k)
-          if (touching[k]) add(nl.partner[k]);
-        for (std::uint32_t q = nl.col_start[i]; q < nl.col_start[i + 1]; ++q) {
-          const std::uint32_t k = nl.col_pair[q];
-          if (touching[k]) add(nl.first[k]);
-        }
-        (*nxt[0])[i] = a / w;
-        (*nxt[1])[i] = b / w;
-        (*nxt[2])[i] = c / w;
+        (*cur[0])[i] = area[i] * s.sxx[i];
+        (*cur[1])[i] = area[i] * s.syy[i];
+        (*cur[2])[i] = area[i] * s.sxy[i];
       }
-      for (int c = 0; c < 3; ++c) cur[c] = nxt[c];
-      ping ^= 1;
-    }
-    // Steps 3–4: excess E of the smoothed stress, Λ from ½(GΛ + ΛG) = −Ap E.
-    long corrected_now = 0;
+      int ping = 0;
+      for (int sp = 0; sp < passes; ++sp) {
+        const bool last = sp + 1 == passes;
+        std::vector<double>* nxt[3] = {&smooth[ping][0], &smooth[ping][1], &smooth[ping][2]};
+        const double* c0 = cur[0]->data();
+        const double* c1 = cur[1]->data();
+        const double* c2 = cur[2]->data();
 #pragma omp parallel for schedule(static) num_threads(threads) reduction(+ : corrected_now)
-    for (long li = 0; li < ln; ++li) {
-      const auto i = static_cast<std::size_t>(li);
-      const std::uint16_t m = s.material[i];
-      const Stress2 E = mohr_coulomb_excess({(*cur[0])[i], (*cur[1])[i], (*cur[2])[i]},
-                                            sin_phi[m], cos_phi[m], materials[m].cohesion_pa);
-      lam[0][i] = lam[1][i] = lam[2][i] = 0;
-      corrected[i] = 0;
-      if (E.xx == 0 && E.yy == 0 && E.xy == 0) continue;
-      Stress2 G;
-      const double ri = s.radius[i];
-      auto add = [&](double a, double ux, double uy) {
-        G.xx += a * a * ux * ux;
-        G.yy += a * a * uy * uy;
-        G.xy += a * a * ux * uy;
-      };
-      for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k)
-        if (touching[k]) add(ri - 0.5 * delta[k], nx[k], ny[k]);
-      for (std::uint32_t q = nl.col_start[i]; q < nl.col_start[i + 1]; ++q) {
-        const std::uint32_t k = nl.col_pair[q];
-        if (touching[k]) add(ri - 0.5 * delta[k], nx[k], ny[k]);
+        for (long li = 0; li < ln; ++li) {
+          const auto i = static_cast<std::size_t>(li);
+          double a = c0[i], b = c1[i], c = c2[i];
+          for (std::uint32_t e = adj_start[i]; e < adj_start[i] + touch_count[i]; ++e) {
+            const std::uint32_t j = tadj_other[e];
+            a += c0[j];
+            b += c1[j];
+            c += c2[j];
+          }
+          const double w = weight_sum[i];
+          const double sa = a / w, sb = b / w, sc = c / w;
+          if (last) {
+            corrected_now += excess_to_lambda(i, sa, sb, sc);
+          } else {
+            (*nxt[0])[i] = area[i] * sa;
+            (*nxt[1])[i] = area[i] * sb;
+            (*nxt[2])[i] = area[i] * sc;
+          }
+        }
+        for (int q = 0; q < 3; ++q) cur[q] = nxt[q];
+        ping ^= 1;
       }
-      for (int q = 0; q < kWallSlots; ++q) {
-        const std::size_t slot = i * kWallSlots + q;
-        if (wall_fn[slot] != 0) add(wall_a[slot], wall_nx[slot], wall_ny[slot]);
-      }
-      const double tr = G.xx + G.yy;
-      if (tr <= 0) continue;
-      G.xx += 0.05 * tr;
-      G.yy += 0.05 * tr;
-      const double A = area[i];
-      const Stress2 L = solve_fabric_sylvester(G, {-A * E.xx, -A * E.yy, -A * E.xy});
-      lam[0][i] = L.xx;
-      lam[1][i] = L.yy;
-      lam[2][i] = L.xy;
-      corrected[i] = 1;
-      ++corrected_now;
     }
     if (pass == 0) count_corrected = corrected_now;
     if (corrected_now == 0) break;
@@ -569,19 +675,20 @@ void Simulation::Impl::regulate() {
     for (long li = 0; li < ln; ++li) {
       const auto i = static_cast<std::size_t>(li);
       const double ri = s.radius[i];
-      for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
-        if (!touching[k]) continue;
-        const std::uint32_t j = nl.partner[k];
+      for (std::uint32_t e = adj_start[i]; e < adj_start[i] + touch_rows[i]; ++e) {
+        const std::uint32_t k = tadj_pair[e];
+        const std::uint32_t j = tadj_other[e];
         if (!corrected[i] && !corrected[j]) continue;
-        const double ux = nx[k], uy = ny[k];
-        const double ai = ri - 0.5 * delta[k], aj = s.radius[j] - 0.5 * delta[k];
+        PairStep& pk = pc[k];
+        const double ux = pk.nx, uy = pk.ny;
+        const double ai = ri - 0.5 * pk.delta, aj = s.radius[j] - 0.5 * pk.delta;
         const double lxx = 0.5 * (ai * lam[0][i] + aj * lam[0][j]);
         const double lyy = 0.5 * (ai * lam[1][i] + aj * lam[1][j]);
         const double lxy = 0.5 * (ai * lam[2][i] + aj * lam[2][j]);
         const double dfx = lxx * ux + lxy * uy, dfy = lxy * ux + lyy * uy;
         const PairParams& pp = pair_params[s.material[i] * nm + s.material[j]];
         const double limit = bonded[k] ? contact::tension_limit(pp.cohesion, ri, s.radius[j]) : 0.0;
-        double fel = fn[k] - fn_damp[k] - (dfx * ux + dfy * uy);
+        double fel = pk.fn - fn_damp[k] - (dfx * ux + dfy * uy);
         // frictionless pairs (kt = 0) carry no tangential force, corrected or not
         double f_t = pp.kt > 0 ? ft[k] + (-dfx * uy + dfy * ux) : 0.0;
         if (fel < -limit) {
@@ -589,17 +696,17 @@ void Simulation::Impl::regulate() {
           f_t = 0;
         }
         const double cap = cap_frac * 0.5 * (ri + s.radius[j]);
-        double plastic = delta[k] - fel / pp.kn;
+        double plastic = pk.delta - fel / pp.kn;
         if (plastic > cap) {
           plastic = cap;
-          fel = pp.kn * (delta[k] - cap);
+          fel = pp.kn * (pk.delta - cap);
         } else if (plastic < -cap) {
           plastic = -cap;
-          fel = pp.kn * (delta[k] + cap);
+          fel = pp.kn * (pk.delta + cap);
         }
         dp[k] = plastic;
         ft[k] = f_t;
-        fn[k] = fel + fn_damp[k];
+        pk.fn = fel + fn_damp[k];
       }
       if (!corrected[i]) continue;
       for (int q = 0; q < kWallSlots; ++q) {
@@ -640,25 +747,44 @@ void Simulation::Impl::regulate() {
 void Simulation::Impl::integrate() {
   const std::size_t n = s.size();
   const long ln = static_cast<long>(n);
-  // Net contact force and torque per particle, summed in a fixed order.
+  // Net contact force and torque per particle, summed in a fixed order; with local_mean
+  // damping, in the same sweep, the mean velocity of i and its contact neighbours.
+  std::vector<double>& vrx = smooth[0][0];
+  std::vector<double>& vry = smooth[0][1];
+  const bool mean_ref = opt.damping == DampingMode::local_mean;
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (long li = 0; li < ln; ++li) {
     const auto i = static_cast<std::size_t>(li);
     double fxi = 0, fyi = 0, ti = 0;
+    double sx = s.vx[i], sy = s.vy[i];
+    int cnt = 1;
     const double ri = s.radius[i];
-    for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
-      if (!touching[k]) continue;
+    const std::uint32_t e0 = adj_start[i];
+    const std::uint32_t e_mid = e0 + touch_rows[i];
+    for (std::uint32_t e = e0; e < e_mid; ++e) {
+      const std::uint32_t k = tadj_pair[e];
+      const PairStep& c = pc[k];
       // force on i: −fn n + ft t
-      fxi += -fn[k] * nx[k] - ft[k] * ny[k];
-      fyi += -fn[k] * ny[k] + ft[k] * nx[k];
-      ti += (ri - 0.5 * delta[k]) * ft[k];
+      fxi += -c.fn * c.nx - ft[k] * c.ny;
+      fyi += -c.fn * c.ny + ft[k] * c.nx;
+      ti += (ri - 0.5 * c.delta) * ft[k];
+      if (mean_ref) {
+        sx += s.vx[tadj_other[e]];
+        sy += s.vy[tadj_other[e]];
+        ++cnt;
+      }
     }
-    for (std::uint32_t c = nl.col_start[i]; c < nl.col_start[i + 1]; ++c) {
-      const std::uint32_t k = nl.col_pair[c];
-      if (!touching[k]) continue;
-      fxi += fn[k] * nx[k] + ft[k] * ny[k];
-      fyi += fn[k] * ny[k] - ft[k] * nx[k];
-      ti += (ri - 0.5 * delta[k]) * ft[k];
+    for (std::uint32_t e = e_mid; e < e0 + touch_count[i]; ++e) {
+      const std::uint32_t k = tadj_pair[e];
+      const PairStep& c = pc[k];
+      fxi += c.fn * c.nx + ft[k] * c.ny;
+      fyi += c.fn * c.ny - ft[k] * c.nx;
+      ti += (ri - 0.5 * c.delta) * ft[k];
+      if (mean_ref) {
+        sx += s.vx[tadj_other[e]];
+        sy += s.vy[tadj_other[e]];
+        ++cnt;
+      }
     }
     for (int q = 0; q < kWallSlots; ++q) {
       const std::size_t slot = i * kWallSlots + q;
@@ -670,40 +796,19 @@ void Simulation::Impl::integrate() {
     fx[i] = fxi + grav_mass[i] * opt.gravity_x;
     fy[i] = fyi + grav_mass[i] * opt.gravity_y;
     torque[i] = ti;
-  }
-  // Reference velocity for local damping.
-  std::vector<double>& vrx = smooth[0][0];
-  std::vector<double>& vry = smooth[0][1];
-  if (opt.damping == DampingMode::local_mean) {
-#pragma omp parallel for schedule(static) num_threads(threads)
-    for (long li = 0; li < ln; ++li) {
-      const auto i = static_cast<std::size_t>(li);
-      double sx = s.vx[i], sy = s.vy[i];
-      int cnt = 1;
-      for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k)
-        if (touching[k]) {
-          sx += s.vx[nl.partner[k]];
-          sy += s.vy[nl.partner[k]];
-          ++cnt;
-        }
-      for (std::uint32_t c = nl.col_start[i]; c < nl.col_start[i + 1]; ++c) {
-        const std::uint32_t k = nl.col_pair[c];
-        if (!touching[k]) continue;
-        const std::uint32_t j = nl.first[k];
-        sx += s.vx[j];
-        sy += s.vy[j];
-        ++cnt;
-      }
+    if (mean_ref) {
       vrx[i] = sx / cnt;
       vry[i] = sy / cnt;
     }
-  } else if (opt.damping == DampingMode::local_affine) {
+  }
+  // Reference velocity for the other local damping modes.
+  if (opt.damping == DampingMode::local_affine) {
     const double* L = affine;
     for (std::size_t i = 0; i < n; ++i) {
       vrx[i] = L[0] * (s.x[i] - L[4]) + L[1] * (s.y[i] - L[5]) + L[6];
       vry[i] = L[2] * (s.x[i] - L[4]) + L[3] * (s.y[i] - L[5]) + L[7];
     }
-  } else {
+  } else if (!mean_ref) {
     std::fill(vrx.begin(), vrx.begin() + static_cast<long>(n), 0.0);
     std::fill(vry.begin(), vry.begin() + static_cast<long>(n), 0.0);
   }
@@ -720,7 +825,7 @@ void Simulation::Impl::integrate() {
   }
   // Walls: forces (serial, fixed order) and motion.
   for (auto& wf : wall_forces) wf = {};
-  for (std::size_t i = 0; i < n; ++i)
+  for (const std::uint32_t i : wall_particles)
     for (int q = 0; q < kWallSlots; ++q) {
       const std::size_t slot = i * kWallSlots + q;
       if (wall_fn[slot] == 0) continue;
@@ -749,10 +854,11 @@ void Simulation::Impl::one_step() {
   const bool reg = opt.regulation && (steps % static_cast<std::uint64_t>(opt.regulation_interval) == 0);
   if (reg) {
     std::vector<double>* sig[3] = {&s.sxx, &s.syy, &s.sxy};
-    compute_stress(sig);
+    compute_stress(sig, true, true);
     regulate();
     stress_stale = true;  // forces changed since the stress was computed
   } else {
+    compact_contacts();
     stress_stale = true;
   }
   integrate();
@@ -801,7 +907,7 @@ SimulationSummary Simulation::summary() const {
   for (std::size_t k = 0; k < m.touching.size(); ++k)
     if (m.touching[k]) {
       ++out.contacts;
-      out.max_overlap_ratio = std::max(out.max_overlap_ratio, m.delta[k] / r_mean);
+      out.max_overlap_ratio = std::max(out.max_overlap_ratio, m.pc[k].delta / r_mean);
     }
   out.neighbour_rebuilds = m.rebuilds;
   out.regulated_fraction = m.regulated_fraction;
@@ -811,12 +917,14 @@ SimulationSummary Simulation::summary() const {
   for (const auto* v : {&m.s.x, &m.s.y, &m.s.vx, &m.s.vy, &m.s.radius, &m.s.ux, &m.s.uy, &m.s.sxx,
                         &m.s.syy, &m.s.sxy, &m.s.omega, &m.inv_mass, &m.grav_mass, &m.fx, &m.fy,
                         &m.torque, &m.x_ref, &m.y_ref, &m.area, &m.wall_ft, &m.wall_dp, &m.wall_fn,
-                        &m.wall_nx, &m.wall_ny, &m.wall_a, &m.wall_delta, &m.ft, &m.dp, &m.fn,
-                        &m.nx, &m.ny, &m.delta, &m.fn_damp})
+                        &m.wall_nx, &m.wall_ny, &m.wall_a, &m.wall_delta, &m.ft, &m.dp, &m.fn_damp})
     add(*v);
   for (const auto& set : m.smooth)
     for (const auto& v : set) add(v);
   for (const auto& v : m.lam) add(v);
+  for (const auto& v : m.fabric) add(v);
+  add(m.weight_sum); add(m.pc); add(m.adj_start); add(m.adj_pair); add(m.adj_other);
+  add(m.touch_rows); add(m.touch_count); add(m.tadj_pair); add(m.tadj_other);
   add(m.s.material); add(m.s.tag); add(m.s.id); add(m.corrected); add(m.list_slot);
   add(m.wall_id); add(m.bonded); add(m.touching); add(m.index_of_id);
   add(m.nl.row_start); add(m.nl.partner); add(m.nl.first); add(m.nl.col_start); add(m.nl.col_pair);
@@ -983,6 +1091,12 @@ void Simulation::set_affine_field(double lxx, double lxy, double lyx, double lyy
 }
 
 void Simulation::set_regulation(bool on) { impl_->opt.regulation = on; }
+
+void Simulation::set_threads(int threads) {
+  if (threads < 0 || threads > 256) bad("threads", threads, "must be in [0, 256]");
+  impl_->opt.threads = threads;
+  impl_->threads = threads > 0 ? threads : omp_get_max_threads();
+}
 
 void Simulation::set_love_weber_porosity(double n0) {
   if (!(n0 >= 0 && n0 < 0.9)) bad("porosity_n0", n0, "must be in [0, 0.9)");

@@ -17,6 +17,13 @@ struct PairParams {
 
 inline constexpr int kWallSlots = 3;
 
+/// One pair's contact in this step (recomputed every step, not history): normal force
+/// including the viscous part [N/m], unit normal from the first to the second particle,
+/// overlap [m]. One struct so that a gather touches one cache line per contact.
+struct PairStep {
+  double fn = 0, nx = 0, ny = 0, delta = 0;
+};
+
 struct Simulation::Impl {
   SimulationOptions opt;
   ParticleState s;
@@ -34,18 +41,32 @@ struct Simulation::Impl {
   std::vector<double> area;          // Love–Weber area Ap
   std::vector<double> smooth[2][3];  // ping-pong smoothed stress (xx, yy, xy)
   std::vector<double> lam[3];        // Λ per particle (regulation)
+  std::vector<double> fabric[3];     // G = Σ a² n⊗n per particle (regulation), xx yy xy
+  std::vector<double> weight_sum;    // Ap + Σ Aq over contact neighbours (smoothing)
   std::vector<std::uint8_t> corrected;
   std::vector<std::uint32_t> list_slot;  // index at the last list build (UINT32_MAX = new)
   // wall contact slots, kWallSlots per particle
   std::vector<std::int16_t> wall_id;  // −1 = empty
   std::vector<double> wall_ft, wall_dp, wall_fn, wall_nx, wall_ny, wall_a, wall_delta;
+  std::vector<std::uint32_t> wall_particles;  // particles with a wall slot, increasing (derived)
 
   // per pair (aligned with nl.partner)
   NeighbourList nl;
   std::vector<double> ft, dp;          // history: tangential force, plastic overlap
   std::vector<std::uint8_t> bonded;    // history: cohesive bond intact
   std::vector<std::uint8_t> touching;  // this step: in contact
-  std::vector<double> fn, nx, ny, delta, fn_damp;
+  std::vector<PairStep> pc;            // this step: the contact (fn, normal, overlap)
+  std::vector<double> fn_damp;         // this step: viscous part of fn
+  // Full adjacency derived from nl (rebuilt with it, not checkpointed): the entries of
+  // particle i are [adj_start[i], adj_start[i+1]); first its row pairs (i is the first
+  // particle, in nl order), then its column pairs (nl.col_pair order); adj_pair is the pair
+  // index, adj_other the other particle. Same order as the row + column loops it replaces.
+  std::vector<std::uint32_t> adj_start, adj_pair, adj_other;
+  // The touching entries of the adjacency this step, compacted in place order (same order,
+  // so sums over them equal the sums over all entries with a touching test): particle i's
+  // are [adj_start[i], adj_start[i] + touch_count[i]), the first touch_rows[i] of them
+  // row pairs.
+  std::vector<std::uint32_t> touch_rows, touch_count, tadj_pair, tadj_other;
 
   // walls: displacement since last build, last force
   std::vector<double> wall_shift_x, wall_shift_y;
@@ -74,7 +95,12 @@ struct Simulation::Impl {
   void rebuild();
   void compute_pair_contacts();
   void compute_wall_contacts();
-  void compute_stress(std::vector<double>* out[3]);
+  void build_adjacency();
+  void collect_wall_particles();
+  void compact_contacts();
+  /// Love–Weber stress into out; with `fabric_too` also G and the smoothing weights; with
+  /// `compact` it also does compact_contacts() in the same sweep.
+  void compute_stress(std::vector<double>* out[3], bool fabric_too = false, bool compact = false);
   void regulate();
   void integrate();
   void one_step();

@@ -158,6 +158,9 @@ class Simulation {
   /// Velocity field v = L·(x − x0) + v0 used by DampingMode::local_affine (biaxial tests).
   void set_affine_field(double lxx, double lxy, double lyx, double lyy, double x0, double y0,
                         double v0x = 0.0, double v0y = 0.0);
+  /// OpenMP threads from the next step on (0 = omp_get_max_threads()); results do not
+  /// depend on it (e.g. a run resumed from a checkpoint on another machine).
+  void set_threads(int threads);
   /// Turns the Mohr–Coulomb regulation on or off from the next step on.
   void set_regulation(bool on);
   /// Porosity n0 used in the Love–Weber area Ap = π r²/(1 − n0) from now on.
