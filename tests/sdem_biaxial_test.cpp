@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <algorithm>
 #include <random>
 #include <string>
 
@@ -33,6 +34,80 @@ TEST(SdemBiaxial, RegulatedAssemblyShowsTheAssignedAngleAndUnregulatedDoesNot) {
   EXPECT_GT(off.friction_angle_peak_deg, 45.0) << off.summary;
   ASSERT_GT(on.curve.size(), 10u);
   EXPECT_NEAR(on.curve.back().axial_strain, 0.06, 0.005);
+}
+
+TEST(SdemBiaxial, FlexibleLateralBoundaryHoldsTheConfiningStress) {
+  // The segmented lateral boundary: each segment on its own servo; σ3 (total lateral force
+  // over the height) stays at the target once shearing (the rigid-wall servo of the first
+  // version let it run to +85% in the first 1% of strain), and the stack follows the
+  // specimen (segments at different x at the end: the boundary is flexible).
+  BiaxialOptions o = small(25);
+  const BiaxialResult r = run_biaxial(o);
+  EXPECT_GE(r.lateral_segments, 5u);
+  ASSERT_EQ(r.lateral_profile_y.size(), r.lateral_segments);
+  for (const auto& c : r.curve) {
+    if (c.axial_strain < 0.005) continue;
+    EXPECT_NEAR(c.sigma3_pa, o.confining_pa, 0.2 * o.confining_pa) << "at strain " << c.axial_strain;
+  }
+  double lo = 1e9, hi = -1e9;
+  for (double x : r.lateral_profile_right_x) {
+    lo = std::min(lo, x);
+    hi = std::max(hi, x);
+  }
+  EXPECT_GT(hi - lo, 1e-6) << "segments moved as one rigid wall";
+  // the specimen widens (dilates) against σ3 while shortening
+  const double w_end = r.lateral_profile_right_x[0] - r.lateral_profile_left_x[0];
+  EXPECT_GT(w_end, 0.0);
+  EXPECT_LT(r.curve.back().volumetric_strain, 0.0) << r.summary;
+  EXPECT_NEAR(r.friction_angle_peak_deg, 25.0, 4.0) << r.summary;
+}
+
+TEST(SdemBiaxial, BadLateralSegmentLengthIsRejected) {
+  BiaxialOptions o = small(25);
+  o.lateral_segment_diameters = 1.0;  // a disc could touch more than three walls
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+  o.lateral_segment_diameters = 0.0;  // rigid walls: allowed
+  EXPECT_NO_THROW(o.validate());
+}
+
+TEST(SdemBiaxial, IncrementalShearStrainOfAHomogeneousFieldIsExact) {
+  // u = (γ0/2)·(y, x) on a grid: pure shear with engineering shear strain γ0 everywhere;
+  // u = (e, −e)·(x, y): γ = 2e. Worked out by hand from γ = √((Fxx − Fyy)² + (Fxy + Fyx)²).
+  std::vector<double> xa, ya, xb, yb, xc, yc;
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 20; ++j) {
+      const double x = i * 1e-3, y = j * 1e-3;
+      xa.push_back(x);
+      ya.push_back(y);
+      xb.push_back(x + 0.5 * 0.02 * y);
+      yb.push_back(y + 0.5 * 0.02 * x);
+      xc.push_back(x + 0.01 * x);
+      yc.push_back(y - 0.01 * y);
+    }
+  const auto g = incremental_shear_strain(xa, ya, xb, yb, 2.5e-3);
+  const auto h = incremental_shear_strain(xa, ya, xc, yc, 2.5e-3);
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    EXPECT_NEAR(g[i], 0.02, 1e-12);
+    EXPECT_NEAR(h[i], 0.02, 1e-12);
+  }
+}
+
+TEST(SdemBiaxial, DirectionCorrelationFindsTheBandDirection) {
+  // shear strain high in stripes along 62.5° (period 6 units): the [60°, 65°) bin is the largest
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0, 40);
+  std::vector<double> x, y, g;
+  const double nx = -std::sin(62.5 * M_PI / 180), ny = std::cos(62.5 * M_PI / 180);
+  for (int i = 0; i < 3000; ++i) {
+    x.push_back(u(rng));
+    y.push_back(u(rng));
+    const double d = std::fmod(std::fabs(x.back() * nx + y.back() * ny), 6.0);
+    g.push_back(d < 1.5 ? 1.0 : 0.0);
+  }
+  const auto c = shear_strain_direction_correlation(x, y, g, 1.0, 4.0, 36);
+  const auto best = std::max_element(c.begin(), c.end()) - c.begin();
+  EXPECT_EQ(best, 12);  // bin [60°, 65°)
+  EXPECT_LT(c[30], c[12]);  // across the stripes (152.5°): weaker
 }
 
 TEST(SdemBiaxial, EnvelopeFitRecoversPhiAndCohesion) {
@@ -66,6 +141,7 @@ TEST(SdemBiaxialCli, BadInputExitsWithCode2) {
   const std::string exe = SMEAR_EXE;
   EXPECT_EQ(std::system((exe + " sdem biaxial --phi 95 --out /tmp/x.json 2>/dev/null").c_str()) >> 8, 2);
   EXPECT_EQ(std::system((exe + " sdem biaxial --phi 20 --out /nonexistent-dir/x.json 2>/dev/null").c_str()) >> 8, 2);
+  EXPECT_EQ(std::system((exe + " sdem biaxial --phi 20 --lateral-segment-diameters 1 --out /tmp/x.json 2>/dev/null").c_str()) >> 8, 2);
   EXPECT_EQ(std::system((exe + " sdem settle /nonexistent.json --out /tmp/xx 2>/dev/null").c_str()) >> 8, 2);
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <memory>
 
 #include "commands.hpp"
@@ -97,6 +98,7 @@ struct BiaxialArgs {
   double strain = 0;
   bool no_regulation = false;
   int smoothing = -1, correction = -1, interval = -1;
+  double segment_diameters = std::numeric_limits<double>::quiet_NaN();  // NaN: default
   std::string out;
 };
 
@@ -113,6 +115,7 @@ void run_biaxial_cmd(const BiaxialArgs& a) {
   if (a.smoothing >= 0) o.engine.regulation_smoothing_passes = a.smoothing;
   if (a.correction >= 0) o.engine.regulation_correction_passes = a.correction;
   if (a.interval >= 0) o.engine.regulation_interval = a.interval;
+  if (!std::isnan(a.segment_diameters)) o.lateral_segment_diameters = a.segment_diameters;
   std::vector<double> conf = a.confining.empty() ? std::vector<double>{10e3} : a.confining;
   try {
     for (double s3 : conf) {
@@ -242,6 +245,9 @@ void add_sdem_commands(CLI::App& root) {
   bx->add_option("--smoothing-passes", b->smoothing, "stress smoothing passes")->check(CLI::Range(0, 16));
   bx->add_option("--correction-passes", b->correction, "Jacobi correction passes per step")->check(CLI::Range(1, 16));
   bx->add_option("--regulation-interval", b->interval, "regulate every k-th step")->check(CLI::Range(1, 100));
+  bx->add_option("--lateral-segment-diameters", b->segment_diameters,
+                 "length of the lateral boundary's servo segments in mean diameters (default 4; "
+                 "0 = one rigid wall per side)");
   bx->add_option("--out", b->out, "result file R.json")->required();
   bx->callback([b] { run_biaxial_cmd(*b); });
 

@@ -102,7 +102,7 @@ std::string biaxial_result_json(const sdem::BiaxialOptions& o,
   out["shear_band_angle_deg"] = band_mean / n;
   out["shear_band_expected_deg"] = 45.0 + 0.5 * o.friction_angle_deg;
   out["shear_band_method"] =
-      "per-particle shear strain from the least-squares displacement gradient (peak to end, "
+      "per-particle shear strain from the least-squares displacement gradient (band window, "
       "neighbours within 2.5 mean diameters); orientation scan for the 3-diameter band holding "
       "the most shear strain; dip from the sigma3 (horizontal) direction";
   out["peak_stress_ratio"] = first.peak_stress_ratio;
@@ -117,6 +117,7 @@ std::string biaxial_result_json(const sdem::BiaxialOptions& o,
                      {"stiffness_over_confining", o.stiffness_over_confining},
                      {"inertial_number", o.inertial_number},
                      {"final_axial_strain", o.final_axial_strain}, {"seed", o.seed},
+                     {"lateral_segment_diameters", o.lateral_segment_diameters},
                      {"regulation", o.engine.regulation},
                      {"smoothing_passes", o.engine.regulation_smoothing_passes},
                      {"correction_passes", o.engine.regulation_correction_passes},
@@ -137,6 +138,9 @@ std::string biaxial_result_json(const sdem::BiaxialOptions& o,
     j["peak_q_pa"] = r.peak_q_pa;
     j["shear_band_angle_deg"] = r.shear_band_angle_deg;
     j["shear_band_score"] = r.shear_band_score;
+    j["shear_band_correlation_angle_deg"] = r.shear_band_correlation_angle_deg;
+    j["band_window_strain"] = {r.band_from_strain, r.band_to_strain};
+    j["lateral_segments"] = r.lateral_segments;
     j["porosity_initial"] = r.porosity_initial;
     j["dt_s"] = r.dt_s;
     j["steps"] = r.steps;

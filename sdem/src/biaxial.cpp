@@ -22,32 +22,77 @@ constexpr double kDeg = kPi / 180.0;
   throw std::invalid_argument(field + " = " + buf + ": " + rule);
 }
 
-enum WallIndex { kBottom = 0, kRight = 1, kTop = 2, kLeft = 3 };
+// Walls: the two platens first, then the lateral boundary: `nseg` vertical segments on
+// the right (bottom to top), then `nseg` on the left. nseg = 1 is the rigid-wall test.
+constexpr std::size_t kBottom = 0, kTop = 1, kFirstLateral = 2;
 
-struct Box {
-  double xl, xr, yb, yt;
+struct Lateral {
+  std::size_t nseg = 1;
+  std::size_t right(std::size_t i) const { return kFirstLateral + i; }
+  std::size_t left(std::size_t i) const { return kFirstLateral + nseg + i; }
 };
 
-Box box_of(const Simulation& sim) {
+struct Box {
+  double xl, xr, yb, yt;  ///< mean lateral positions, platen positions
+};
+
+Box box_of(const Simulation& sim, const Lateral& lat) {
   const auto& w = sim.walls();
-  return {w[kLeft].x0, w[kRight].x0, w[kBottom].y0, w[kTop].y0};
+  double xl = 0, xr = 0;
+  for (std::size_t i = 0; i < lat.nseg; ++i) {
+    xr += w[lat.right(i)].x0;
+    xl += w[lat.left(i)].x0;
+  }
+  return {xl / static_cast<double>(lat.nseg), xr / static_cast<double>(lat.nseg), w[kBottom].y0, w[kTop].y0};
 }
 
-/// Stresses on the walls, compression positive: {σxx from the lateral walls, σyy from the platens}.
-std::pair<double, double> wall_stresses(const Simulation& sim) {
-  const Box b = box_of(sim);
-  const double sxx = 0.5 * (sim.wall_force(kRight).fx - sim.wall_force(kLeft).fx) / (b.yt - b.yb);
+/// Outward force of the particles on lateral segment i of one side (right: +x, left: −x).
+double outward_force(const Simulation& sim, const Lateral& lat, std::size_t i, bool right_side) {
+  return right_side ? sim.wall_force(lat.right(i)).fx : -sim.wall_force(lat.left(i)).fx;
+}
+
+/// Stresses on the walls, compression positive: {σxx = total lateral force / current height,
+/// σyy = platen force / current width}.
+std::pair<double, double> wall_stresses(const Simulation& sim, const Lateral& lat) {
+  const Box b = box_of(sim, lat);
+  double fl = 0;
+  for (std::size_t i = 0; i < lat.nseg; ++i)
+    fl += outward_force(sim, lat, i, true) + outward_force(sim, lat, i, false);
+  const double sxx = 0.5 * fl / (b.yt - b.yb);
   const double syy = 0.5 * (sim.wall_force(kTop).fy - sim.wall_force(kBottom).fy) / (b.xr - b.xl);
   return {sxx, syy};
 }
 
-void set_affine(Simulation& sim) {
-  const Box b = box_of(sim);
+/// Lays the lateral segments of both sides end to end over the current height at the
+/// given x (each reaching `overlap` past its share of the height, so the stack has no gap).
+void tile_lateral(Simulation& sim, const Lateral& lat, double xl, double xr, double overlap) {
   const auto& w = sim.walls();
-  const double lxx = (w[kRight].vx - w[kLeft].vx) / (b.xr - b.xl);
+  const double yb = w[kBottom].y0, yt = w[kTop].y0;
+  const double pitch = (yt - yb) / static_cast<double>(lat.nseg);
+  for (std::size_t i = 0; i < lat.nseg; ++i) {
+    const double y0 = yb + static_cast<double>(i) * pitch - overlap;
+    const double y1 = yb + static_cast<double>(i + 1) * pitch + overlap;
+    const double lo = i == 0 ? y0 - 4 * overlap : y0, hi = i + 1 == lat.nseg ? y1 + 4 * overlap : y1;
+    sim.set_wall_geometry(lat.right(i), xr, lo, xr, hi);
+    sim.set_wall_geometry(lat.left(i), xl, lo, xl, hi);
+  }
+}
+
+/// Damping reference: the affine field of the platens and of the mean lateral motion.
+void set_affine(Simulation& sim, const Lateral& lat) {
+  const Box b = box_of(sim, lat);
+  const auto& w = sim.walls();
+  double vr = 0, vl = 0;
+  for (std::size_t i = 0; i < lat.nseg; ++i) {
+    vr += w[lat.right(i)].vx;
+    vl += w[lat.left(i)].vx;
+  }
+  vr /= static_cast<double>(lat.nseg);
+  vl /= static_cast<double>(lat.nseg);
+  const double lxx = (vr - vl) / (b.xr - b.xl);
   const double lyy = (w[kTop].vy - w[kBottom].vy) / (b.yt - b.yb);
-  sim.set_affine_field(lxx, 0, 0, lyy, 0.5 * (b.xl + b.xr), 0.5 * (b.yb + b.yt),
-                       0.5 * (w[kRight].vx + w[kLeft].vx), 0.5 * (w[kTop].vy + w[kBottom].vy));
+  sim.set_affine_field(lxx, 0, 0, lyy, 0.5 * (b.xl + b.xr), 0.5 * (b.yb + b.yt), 0.5 * (vr + vl),
+                       0.5 * (w[kTop].vy + w[kBottom].vy));
 }
 
 }  // namespace
@@ -79,6 +124,11 @@ void BiaxialOptions::validate() const {
     bad("final_axial_strain", final_axial_strain, "must be in (0, 0.4]");
   if (!(record_interval_strain > 0 && record_interval_strain < final_axial_strain))
     bad("record_interval_strain", record_interval_strain, "must be in (0, final_axial_strain)");
+  if (!(lateral_segment_diameters == 0 || (lateral_segment_diameters >= 2.5 && lateral_segment_diameters <= 1e6)))
+    bad("lateral_segment_diameters", lateral_segment_diameters,
+        "must be 0 (rigid walls) or >= 2.5 (a disc touches at most two segments)");
+  if (!(band_increment_strain > 0 && band_increment_strain <= final_axial_strain))
+    bad("band_increment_strain", band_increment_strain, "must be in (0, final_axial_strain]");
   engine.validate();
 }
 
@@ -146,6 +196,107 @@ std::pair<double, double> shear_band_orientation(const std::vector<double>& x,
   return {dip, best_score};
 }
 
+std::vector<double> shear_strain_direction_correlation(const std::vector<double>& x,
+                                                      const std::vector<double>& y,
+                                                      const std::vector<double>& gamma, double r_lo,
+                                                      double r_hi, int bins) {
+  const std::size_t n = x.size();
+  std::vector<double> corr(static_cast<std::size_t>(bins), 0.0), cnt(static_cast<std::size_t>(bins), 0.0);
+  if (n < 2) return corr;
+  double mean = 0, var = 0;
+  for (double g : gamma) mean += g;
+  mean /= static_cast<double>(n);
+  for (double g : gamma) var += (g - mean) * (g - mean);
+  var /= static_cast<double>(n);
+  if (var <= 0) return corr;
+  double xmin = x[0], ymin = y[0], xmax = x[0], ymax = y[0];
+  for (std::size_t i = 0; i < n; ++i) {
+    xmin = std::min(xmin, x[i]);
+    xmax = std::max(xmax, x[i]);
+    ymin = std::min(ymin, y[i]);
+    ymax = std::max(ymax, y[i]);
+  }
+  const auto nx = static_cast<long>((xmax - xmin) / r_hi) + 1, ny = static_cast<long>((ymax - ymin) / r_hi) + 1;
+  std::vector<std::vector<std::size_t>> cells(static_cast<std::size_t>(nx * ny));
+  for (std::size_t i = 0; i < n; ++i)
+    cells[static_cast<std::size_t>(static_cast<long>((y[i] - ymin) / r_hi) * nx +
+                                   static_cast<long>((x[i] - xmin) / r_hi))]
+        .push_back(i);
+  for (std::size_t i = 0; i < n; ++i) {
+    const long ci = static_cast<long>((x[i] - xmin) / r_hi), cj = static_cast<long>((y[i] - ymin) / r_hi);
+    for (long cy = std::max(0L, cj - 1); cy <= std::min(ny - 1, cj + 1); ++cy)
+      for (long cx = std::max(0L, ci - 1); cx <= std::min(nx - 1, ci + 1); ++cx)
+        for (std::size_t j : cells[static_cast<std::size_t>(cy * nx + cx)]) {
+          if (j <= i) continue;
+          const double dx = x[j] - x[i], dy = y[j] - y[i], r2 = dx * dx + dy * dy;
+          if (r2 < r_lo * r_lo || r2 > r_hi * r_hi) continue;
+          double a = std::atan2(dy, dx) / kDeg;  // (−180, 180]
+          if (a < 0) a += 180.0;
+          if (a >= 180.0) a -= 180.0;
+          const auto b = std::min(bins - 1, static_cast<int>(a / 180.0 * bins));
+          corr[static_cast<std::size_t>(b)] += (gamma[i] - mean) * (gamma[j] - mean) / var;
+          cnt[static_cast<std::size_t>(b)] += 1;
+        }
+  }
+  for (int b = 0; b < bins; ++b)
+    if (cnt[static_cast<std::size_t>(b)] > 0) corr[static_cast<std::size_t>(b)] /= cnt[static_cast<std::size_t>(b)];
+  return corr;
+}
+
+std::vector<double> incremental_shear_strain(const std::vector<double>& xa, const std::vector<double>& ya,
+                                             const std::vector<double>& xb, const std::vector<double>& yb,
+                                             double radius) {
+  const std::size_t n = xa.size();
+  std::vector<double> gamma(n, -1.0);
+  // cell grid on the reference positions (cells of one radius)
+  double xmin = xa.empty() ? 0 : xa[0], xmax = xmin, ymin = ya.empty() ? 0 : ya[0], ymax = ymin;
+  for (std::size_t i = 0; i < n; ++i) {
+    xmin = std::min(xmin, xa[i]);
+    xmax = std::max(xmax, xa[i]);
+    ymin = std::min(ymin, ya[i]);
+    ymax = std::max(ymax, ya[i]);
+  }
+  const auto nx = static_cast<long>((xmax - xmin) / radius) + 1, ny = static_cast<long>((ymax - ymin) / radius) + 1;
+  std::vector<std::vector<std::size_t>> cells(static_cast<std::size_t>(nx * ny));
+  auto cell_of = [&](double x, double y) {
+    return std::pair<long, long>{static_cast<long>((x - xmin) / radius), static_cast<long>((y - ymin) / radius)};
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto [cx, cy] = cell_of(xa[i], ya[i]);
+    cells[static_cast<std::size_t>(cy * nx + cx)].push_back(i);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    // least squares: du = F·dx over neighbours within `radius`
+    double sxx = 0, sxy = 0, syy = 0, bxx = 0, bxy = 0, byx = 0, byy = 0;
+    int cnt = 0;
+    const auto [ci, cj] = cell_of(xa[i], ya[i]);
+    for (long cy = std::max(0L, cj - 1); cy <= std::min(ny - 1, cj + 1); ++cy)
+      for (long cx = std::max(0L, ci - 1); cx <= std::min(nx - 1, ci + 1); ++cx)
+        for (std::size_t j : cells[static_cast<std::size_t>(cy * nx + cx)]) {
+          const double dx = xa[j] - xa[i], dy = ya[j] - ya[i];
+          if (j == i || dx * dx + dy * dy > radius * radius) continue;
+          const double dux = (xb[j] - xa[j]) - (xb[i] - xa[i]);
+          const double duy = (yb[j] - ya[j]) - (yb[i] - ya[i]);
+          sxx += dx * dx;
+          sxy += dx * dy;
+          syy += dy * dy;
+          bxx += dux * dx;
+          bxy += dux * dy;
+          byx += duy * dx;
+          byy += duy * dy;
+          ++cnt;
+        }
+    const double det = sxx * syy - sxy * sxy;
+    if (cnt < 4 || det <= 0) continue;
+    // F = B S⁻¹
+    const double ixx = syy / det, ixy = -sxy / det, iyy = sxx / det;
+    const double fxx = bxx * ixx + bxy * ixy, fxy = bxx * ixy + bxy * iyy;
+    const double fyx = byx * ixx + byy * ixy, fyy = byx * ixy + byy * iyy;
+    gamma[i] = std::sqrt((fxx - fyy) * (fxx - fyy) + (fxy + fyx) * (fxy + fyx));
+  }
+  return gamma;
+}
+
 BiaxialResult run_biaxial(const BiaxialOptions& o, const BiaxialProgress& progress) {
   o.validate();
   const auto t0 = std::chrono::steady_clock::now();
@@ -180,12 +331,32 @@ BiaxialResult run_biaxial(const BiaxialOptions& o, const BiaxialProgress& progre
   Material platen = grain;
   platen.name = "frictionless wall";
   platen.tangential_stiffness_ratio = 0;
+  // Lateral boundary: segments of about lateral_segment_diameters·d̄ over the height the
+  // specimen will have after consolidation (≈ h0·√(0.5/0.83)); at least 1 (a rigid wall).
+  Lateral lat;
+  // segment overlap at each joint (the stack never opens a gap)
+  const double overlap = 0.25 * o.radius_min_m;
+  if (o.lateral_segment_diameters > 0) {
+    const double h_dense = h0 * std::sqrt(0.5 / 0.83);
+    lat.nseg = std::max<std::size_t>(
+        1, static_cast<std::size_t>(std::floor(h_dense / (o.lateral_segment_diameters * d_mean))));
+    // A disc may touch at most 3 walls (the engine's kWallSlots): two neighbouring
+    // segments and a platen. The part of a segment its neighbours do not overlap,
+    // pitch·(1 − 2ε_final) − 2·overlap, must stay longer than a disc's reach 2(r_max + skin).
+    const double skin = o.engine.verlet_skin_m > 0 ? o.engine.verlet_skin_m : 0.5 * o.radius_min_m;
+    const double reach = 2 * (o.radius_max_m + skin) + 2 * overlap;
+    const auto nmax = static_cast<std::size_t>(
+        std::floor(0.9 * h_dense * (1 - 2 * o.final_axial_strain) / reach));
+    lat.nseg = std::clamp<std::size_t>(lat.nseg, 1, std::max<std::size_t>(1, nmax));
+  }
   const double ext = 0.4 * w0;
-  std::vector<Wall> walls(4);
+  std::vector<Wall> walls(kFirstLateral + 2 * lat.nseg);
   walls[kBottom] = {-ext, 0, w0 + ext, 0, 1, 0, 0};
-  walls[kRight] = {w0, -ext, w0, h0 + ext, 1, 0, 0};
   walls[kTop] = {-ext, h0, w0 + ext, h0, 1, 0, 0};
-  walls[kLeft] = {0, -ext, 0, h0 + ext, 1, 0, 0};
+  for (std::size_t i = 0; i < lat.nseg; ++i) {
+    walls[lat.right(i)] = {w0, 0, w0, h0, 1, 0, 0};
+    walls[lat.left(i)] = {0, 0, 0, h0, 1, 0, 0};
+  }
   SimulationOptions eo = o.engine;
   eo.gravity_x = eo.gravity_y = 0;
   // small specimens: one thread (OpenMP barriers cost more than they save below ~20k discs)
@@ -194,6 +365,7 @@ BiaxialResult run_biaxial(const BiaxialOptions& o, const BiaxialProgress& progre
   const bool regulation = eo.regulation;
   eo.regulation = false;
   Simulation sim(std::move(s), {consolidation, platen}, walls, eo);
+  tile_lateral(sim, lat, 0, w0, overlap);
   const double dt = sim.dt();
   const double kn = grain.normal_stiffness_pa;
   const double sigma3 = o.confining_pa;
@@ -204,12 +376,27 @@ BiaxialResult run_biaxial(const BiaxialOptions& o, const BiaxialProgress& progre
     const double v = (measured - target) * length / (0.5 * kn * 1000.0 * dt);
     return std::clamp(v, -vmax, vmax);
   };
-  // --- isotropic consolidation -----------------------------------------------------
+  // Lateral segments: vx given per segment (outward positive), vy the affine vertical
+  // motion of the platens at the segment's centre (the stack shortens with the specimen).
+  auto drive_lateral = [&](const std::vector<double>& v_right, const std::vector<double>& v_left) {
+    const auto& w = sim.walls();
+    const double yb = w[kBottom].y0, yt = w[kTop].y0, vb = w[kBottom].vy, vt = w[kTop].vy;
+    for (std::size_t i = 0; i < lat.nseg; ++i) {
+      for (const bool right : {true, false}) {
+        const std::size_t k = right ? lat.right(i) : lat.left(i);
+        const double yc = 0.5 * (w[k].y0 + w[k].y1);
+        const double vy = vb + (yc - yb) / (yt - yb) * (vt - vb);
+        sim.set_wall_velocity(k, right ? v_right[i] : -v_left[i], vy);
+      }
+    }
+  };
+  std::vector<double> v_right(lat.nseg, 0.0), v_left(lat.nseg, 0.0);
+  // --- isotropic consolidation (lateral segments kept in line: rigid walls) ----------
   const double v_consolidate = 5e-3 * o.radius_min_m / dt;
   double sxx = 0, syy = 0;
   std::uint64_t settled_checks = 0;
   for (int block = 0; block < 4000; ++block) {
-    const Box b = box_of(sim);
+    const Box b = box_of(sim, lat);
     // far from the target: walls close at the capped speed; near it: servo
     auto speed = [&](double measured, double length) {
       if (measured < 0.5 * sigma3) return -v_consolidate;
@@ -217,51 +404,115 @@ BiaxialResult run_biaxial(const BiaxialOptions& o, const BiaxialProgress& progre
     };
     const double vx = speed(sxx, b.xr - b.xl);
     const double vy = speed(syy, b.yt - b.yb);
-    sim.set_wall_velocity(kLeft, -0.5 * vx, 0);
-    sim.set_wall_velocity(kRight, 0.5 * vx, 0);
     sim.set_wall_velocity(kBottom, 0, -0.5 * vy);
     sim.set_wall_velocity(kTop, 0, 0.5 * vy);
-    set_affine(sim);
+    tile_lateral(sim, lat, b.xl, b.xr, overlap);
+    std::fill(v_right.begin(), v_right.end(), 0.5 * vx);
+    std::fill(v_left.begin(), v_left.end(), 0.5 * vx);
+    drive_lateral(v_right, v_left);
+    set_affine(sim, lat);
     sim.step(50);
-    std::tie(sxx, syy) = wall_stresses(sim);
+    std::tie(sxx, syy) = wall_stresses(sim, lat);
     const bool near = std::fabs(sxx - sigma3) < 0.02 * sigma3 && std::fabs(syy - sigma3) < 0.02 * sigma3;
     settled_checks = near ? settled_checks + 1 : 0;
     if (settled_checks >= 10) break;
+  }
+  {
+    const Box b = box_of(sim, lat);
+    tile_lateral(sim, lat, b.xl, b.xr, overlap);
   }
   // switch to the assigned material and let the specimen find equilibrium at σ3
   sim.set_material_parameters(0, grain);
   sim.set_regulation(regulation);
   {
-    const Box b = box_of(sim);
-    sim.set_love_weber_porosity(
-        porosity_between(sim.state(), b.xl, b.xr, b.yb, b.yt));
+    const Box b = box_of(sim, lat);
+    sim.set_love_weber_porosity(porosity_between(sim.state(), b.xl, b.xr, b.yb, b.yt));
+  }
+  // Flexible boundary: each segment servo-controlled on its own to σ3 × its share of the
+  // height (proportional + integral on the block-mean force; same stress gain as a rigid
+  // wall's servo). Forces are averaged over the block's steps.
+  std::vector<double> f_right(lat.nseg), f_left(lat.nseg), i_right(lat.nseg, 0.0), i_left(lat.nseg, 0.0);
+  double f_top = 0, f_bottom = 0;
+  auto step_block = [&](std::uint64_t nsteps) {
+    std::fill(f_right.begin(), f_right.end(), 0.0);
+    std::fill(f_left.begin(), f_left.end(), 0.0);
+    f_top = f_bottom = 0;
+    for (std::uint64_t k = 0; k < nsteps; ++k) {
+      sim.step(1);
+      for (std::size_t i = 0; i < lat.nseg; ++i) {
+        f_right[i] += outward_force(sim, lat, i, true);
+        f_left[i] += outward_force(sim, lat, i, false);
+      }
+      f_top += sim.wall_force(kTop).fy;
+      f_bottom -= sim.wall_force(kBottom).fy;
+    }
+    const double inv = 1.0 / static_cast<double>(nsteps);
+    double fl = 0;
+    for (std::size_t i = 0; i < lat.nseg; ++i) {
+      f_right[i] *= inv;
+      f_left[i] *= inv;
+      fl += f_right[i] + f_left[i];
+    }
+    const Box b = box_of(sim, lat);
+    sxx = 0.5 * fl / (b.yt - b.yb);
+    syy = 0.5 * (f_top + f_bottom) * inv / (b.xr - b.xl);
+  };
+  // Gains in shear: 4× the rigid wall's proportional gain and an integral time of 500
+  // steps keep σ3 within ~10% (the rigid-wall servo, gain 1 and 2000 steps, let σ3 run
+  // up to +85% in the first 1% of strain).
+  const double servo_gain = 4.0;
+  const double servo_integral_steps = 500.0;
+  auto servo_lateral = [&](double vmax, double integral_per_block) {
+    const Box b = box_of(sim, lat);
+    const double pitch = (b.yt - b.yb) / static_cast<double>(lat.nseg);
+    for (const bool right : {true, false}) {
+      const auto& f = right ? f_right : f_left;
+      auto& vi = right ? i_right : i_left;
+      auto& v = right ? v_right : v_left;
+      for (std::size_t i = 0; i < lat.nseg; ++i) {
+        const double vp = 0.5 * servo_gain * servo_speed(f[i] / pitch, sigma3, b.xr - b.xl, 2 * vmax);
+        vi[i] = std::clamp(vi[i] + vp * integral_per_block, -vmax, vmax);
+        v[i] = std::clamp(vp + vi[i], -vmax, vmax);
+      }
+    }
+    drive_lateral(v_right, v_left);
+  };
+  for (std::size_t i = 0; i < lat.nseg; ++i) {
+    f_right[i] = outward_force(sim, lat, i, true);
+    f_left[i] = outward_force(sim, lat, i, false);
   }
   for (int block = 0; block < 40; ++block) {
-    const Box b = box_of(sim);
-    const double vx = servo_speed(sxx, sigma3, b.xr - b.xl, v_consolidate);
+    const Box b = box_of(sim, lat);
     const double vy = servo_speed(syy, sigma3, b.yt - b.yb, v_consolidate);
-    sim.set_wall_velocity(kLeft, -0.5 * vx, 0);
-    sim.set_wall_velocity(kRight, 0.5 * vx, 0);
     sim.set_wall_velocity(kBottom, 0, -0.5 * vy);
     sim.set_wall_velocity(kTop, 0, 0.5 * vy);
-    set_affine(sim);
-    sim.step(50);
-    std::tie(sxx, syy) = wall_stresses(sim);
+    servo_lateral(0.5 * v_consolidate, 0.0);
+    set_affine(sim, lat);
+    step_block(50);
   }
   BiaxialResult res;
   res.confining_pa = sigma3;
   res.particles = o.particles;
+  res.lateral_segments = lat.nseg;
   res.dt_s = dt;
   {
-    const Box b = box_of(sim);
+    const Box b = box_of(sim, lat);
     res.porosity_initial = porosity_between(sim.state(), b.xl, b.xr, b.yb, b.yt);
   }
   // --- axial compression -----------------------------------------------------------
-  const Box b0 = box_of(sim);
+  const Box b0 = box_of(sim, lat);
   const double H0 = b0.yt - b0.yb, W0 = b0.xr - b0.xl, A0 = H0 * W0;
   const double rate = o.inertial_number * std::sqrt(sigma3 / o.density_kg_m3) / d_mean;
   res.strain_rate_per_s = rate;
-  const double v_lateral_max = 5.0 * rate * W0;
+  const double v_lateral_max = 2.5 * rate * W0;
+  // Specimen area: between the platens and the lateral segments (each segment's share).
+  auto specimen_area = [&]() {
+    const auto& w = sim.walls();
+    const double pitch = (w[kTop].y0 - w[kBottom].y0) / static_cast<double>(lat.nseg);
+    double a = 0;
+    for (std::size_t i = 0; i < lat.nseg; ++i) a += (w[lat.right(i)].x0 - w[lat.left(i)].x0) * pitch;
+    return a;
+  };
   // record positions (by id) for the band measurement
   std::vector<std::vector<double>> rec_x, rec_y;
   auto record_positions = [&]() {
@@ -279,28 +530,23 @@ BiaxialResult run_biaxial(const BiaxialOptions& o, const BiaxialProgress& progre
   double next_record = o.record_interval_strain;
   double eps = 0;
   const std::uint64_t block_steps = 20;
-  // lateral servo: proportional + integral (the integral term carries the dilation speed)
-  double v_integral = 0;
   const std::uint64_t consolidation_steps = sim.step_count();
+  // start the integral terms at zero lateral speed
+  std::fill(i_right.begin(), i_right.end(), 0.0);
+  std::fill(i_left.begin(), i_left.end(), 0.0);
   while (eps < o.final_axial_strain) {
-    const Box b = box_of(sim);
+    const Box b = box_of(sim, lat);
     const double H = b.yt - b.yb;
     const double vp = 0.5 * rate * H;
-    const double v_prop = servo_speed(sxx, sigma3, b.xr - b.xl, v_lateral_max);
-    v_integral = std::clamp(v_integral + v_prop * (static_cast<double>(block_steps) / 2000.0),
-                            -v_lateral_max, v_lateral_max);
-    const double vx = std::clamp(v_prop + v_integral, -v_lateral_max, v_lateral_max);
     sim.set_wall_velocity(kBottom, 0, vp);
     sim.set_wall_velocity(kTop, 0, -vp);
-    sim.set_wall_velocity(kLeft, -0.5 * vx, 0);
-    sim.set_wall_velocity(kRight, 0.5 * vx, 0);
-    set_affine(sim);
-    sim.step(block_steps);
-    std::tie(sxx, syy) = wall_stresses(sim);
-    const Box bn = box_of(sim);
+    servo_lateral(v_lateral_max, static_cast<double>(block_steps) / servo_integral_steps);
+    set_affine(sim, lat);
+    step_block(block_steps);
+    const Box bn = box_of(sim, lat);
     eps = 1.0 - (bn.yt - bn.yb) / H0;
     if (eps >= next_record) {
-      const double vol = 1.0 - (bn.yt - bn.yb) * (bn.xr - bn.xl) / A0;
+      const double vol = 1.0 - specimen_area() / A0;
       res.curve.push_back({eps, vol, syy, sxx});
       record_positions();
       next_record += o.record_interval_strain;
@@ -351,8 +597,7 @@ BiaxialResult run_biaxial(const BiaxialOptions& o, const BiaxialProgress& progre
       ++rn;
     }
   res.friction_angle_residual_deg = rn ? std::asin(std::clamp(rs / rn, -1.0, 1.0)) / kDeg : 0.0;
-  // shear band from the incremental displacement between the peak and the end (at least
-  // the last 5% of strain)
+  // shear band from the incremental displacement over the band window
   const double window = o.band_window_strain > 0 ? o.band_window_strain : 1.0;
   const double from_strain = o.band_start_strain >= 0 ? o.band_start_strain : res.curve[kpeak].axial_strain;
   std::size_t kfrom = 0;
@@ -360,60 +605,78 @@ BiaxialResult run_biaxial(const BiaxialOptions& o, const BiaxialProgress& progre
   kfrom = std::min(kfrom, nc > 8 ? nc - 8 : 0);
   std::size_t kto = kfrom;
   while (kto + 1 < nc && res.curve[kto].axial_strain < res.curve[kfrom].axial_strain + window) ++kto;
-  const auto& xa = rec_x[kfrom];
-  const auto& ya = rec_y[kfrom];
-  const auto& xb = rec_x[kto];
-  const auto& yb = rec_y[kto];
-  const std::size_t n = xa.size();
-  const double radius = 2.5 * d_mean;
+  res.band_from_strain = res.curve[kfrom].axial_strain;
+  res.band_to_strain = res.curve[kto].axial_strain;
+  const auto& wf = sim.walls();
+  const double pitch_f = (wf[kTop].y0 - wf[kBottom].y0) / static_cast<double>(lat.nseg);
+  // shear strain between two records, particles away from the walls (2 d̄ from the platens
+  // and from the lateral segment at the particle's height at the end)
   std::vector<double> gx, gy, gamma;
-  const Box bf = box_of(sim);
-  for (std::size_t i = 0; i < n; ++i) {
-    // stay 2 d̄ away from the walls at the end
-    if (xb[i] < bf.xl + 2 * d_mean || xb[i] > bf.xr - 2 * d_mean || yb[i] < bf.yb + 2 * d_mean ||
-        yb[i] > bf.yt - 2 * d_mean)
-      continue;
-    // least squares: du = F·dx over neighbours
-    double sxx_ = 0, sxy_ = 0, syy_ = 0, bxx = 0, bxy = 0, byx = 0, byy = 0;
-    int cnt = 0;
-    for (std::size_t j = 0; j < n; ++j) {
-      const double dx = xa[j] - xa[i], dy = ya[j] - ya[i];
-      if (dx * dx + dy * dy > radius * radius || j == i) continue;
-      const double dux = (xb[j] - xa[j]) - (xb[i] - xa[i]);
-      const double duy = (yb[j] - ya[j]) - (yb[i] - ya[i]);
-      sxx_ += dx * dx;
-      sxy_ += dx * dy;
-      syy_ += dy * dy;
-      bxx += dux * dx;
-      bxy += dux * dy;
-      byx += duy * dx;
-      byy += duy * dy;
-      ++cnt;
+  auto interior_field = [&](std::size_t ka, std::size_t kb) {
+    gx.clear();
+    gy.clear();
+    gamma.clear();
+    const auto& xb = rec_x[kb];
+    const auto& yb = rec_y[kb];
+    const std::vector<double> gamma_all =
+        incremental_shear_strain(rec_x[ka], rec_y[ka], xb, yb, 2.5 * d_mean);
+    for (std::size_t i = 0; i < gamma_all.size(); ++i) {
+      if (gamma_all[i] < 0) continue;
+      if (yb[i] < wf[kBottom].y0 + 2 * d_mean || yb[i] > wf[kTop].y0 - 2 * d_mean) continue;
+      const auto seg = static_cast<std::size_t>(
+          std::clamp((yb[i] - wf[kBottom].y0) / pitch_f, 0.0, static_cast<double>(lat.nseg) - 1e-9));
+      if (xb[i] < wf[lat.left(seg)].x0 + 2 * d_mean || xb[i] > wf[lat.right(seg)].x0 - 2 * d_mean) continue;
+      gx.push_back(xb[i]);
+      gy.push_back(yb[i]);
+      gamma.push_back(gamma_all[i]);
     }
-    const double det = sxx_ * syy_ - sxy_ * sxy_;
-    if (cnt < 4 || det <= 0) continue;
-    // F = B S⁻¹
-    const double ixx = syy_ / det, ixy = -sxy_ / det, iyy = sxx_ / det;
-    const double fxx = bxx * ixx + bxy * ixy, fxy = bxx * ixy + bxy * iyy;
-    const double fyx = byx * ixx + byy * ixy, fyy = byx * ixy + byy * iyy;
-    const double g = std::sqrt((fxx - fyy) * (fxx - fyy) + (fxy + fyx) * (fxy + fyx));
-    gx.push_back(xb[i]);
-    gy.push_back(yb[i]);
-    gamma.push_back(g);
+  };
+  // microbands: direction correlation of the shear strain of short increments, summed
+  const double inc = o.band_increment_strain;
+  const int bins = 36;
+  std::vector<double> corr_sum(bins, 0.0);
+  for (std::size_t ka = kfrom; ka < kto;) {
+    std::size_t kb = ka;
+    while (kb < kto && res.curve[kb].axial_strain < res.curve[ka].axial_strain + inc - 1e-9) ++kb;
+    interior_field(ka, kb);
+    const auto c = shear_strain_direction_correlation(gx, gy, gamma, 1.5 * d_mean, 6.0 * d_mean, bins);
+    for (int b = 0; b < bins; ++b) corr_sum[static_cast<std::size_t>(b)] += c[static_cast<std::size_t>(b)];
+    ka = kb;
   }
+  {
+    // fold θ and 180° − θ (conjugate bands) and report the strongest dip
+    double best = -1e300;
+    for (int b = 0; b < bins / 2; ++b) {
+      const double v = corr_sum[static_cast<std::size_t>(b)] + corr_sum[static_cast<std::size_t>(bins - 1 - b)];
+      if (v > best) {
+        best = v;
+        res.shear_band_correlation_angle_deg = (b + 0.5) * 180.0 / bins;
+      }
+    }
+    res.shear_band_correlation = corr_sum;
+  }
+  interior_field(kfrom, kto);
   std::tie(res.shear_band_angle_deg, res.shear_band_score) =
       shear_band_orientation(gx, gy, gamma, 3.0 * d_mean);
+  res.band_x = gx;
+  res.band_y = gy;
+  res.band_shear_strain = gamma;
+  for (std::size_t i = 0; i < lat.nseg; ++i) {
+    res.lateral_profile_y.push_back(wf[kBottom].y0 + (static_cast<double>(i) + 0.5) * pitch_f);
+    res.lateral_profile_left_x.push_back(wf[lat.left(i)].x0);
+    res.lateral_profile_right_x.push_back(wf[lat.right(i)].x0);
+  }
   const auto sum = sim.summary();
   res.max_overlap_ratio = sum.max_overlap_ratio;
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   char buf[320];
   std::snprintf(buf, sizeof buf,
                 "phi %.1f c %.0f s3 %.0f: peak %.2f deg at %.3f, residual %.2f deg, band %.1f deg "
-                "(score %.2f), n0 %.3f, %llu steps, %.1f s",
+                "(score %.2f) corr %.1f, n0 %.3f, %zu lateral segments, %llu steps, %.1f s",
                 o.friction_angle_deg, o.cohesion_pa, sigma3, res.friction_angle_peak_deg,
                 res.peak_axial_strain, res.friction_angle_residual_deg, res.shear_band_angle_deg,
-                res.shear_band_score, res.porosity_initial, static_cast<unsigned long long>(res.steps),
-                res.wall_time_s);
+                res.shear_band_score, res.shear_band_correlation_angle_deg, res.porosity_initial, lat.nseg,
+                static_cast<unsigned long long>(res.steps), res.wall_time_s);
   res.summary = buf;
   return res;
 }

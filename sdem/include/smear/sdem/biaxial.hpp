@@ -2,21 +2,27 @@
 // angle φ and cohesion c are what the assembly shows.
 //
 // Specimen: N discs (radii uniform in [r_min, r_max], seeded) placed at random in a box of
-// aspect 1:2 and consolidated isotropically to the confining stress σ3 by four servo-
-// controlled frictionless walls (no gravity). Shear: both platens move towards the centre
-// at the axial strain rate ε̇ (quasi-static: ε̇ = I·√(σ3/ρ)/d̄, I the inertial number),
-// the lateral walls are servo-controlled at σ3; local damping acts on the velocity
-// relative to the affine field of the walls.
+// aspect 1:2 and consolidated isotropically to the confining stress σ3 by frictionless
+// platens and lateral walls (no gravity). Lateral boundary: per side a stack of short
+// vertical wall segments (lateral_segment_diameters·d̄ each, overlapping slightly end to
+// end); in line while consolidating, then each segment servo-controlled on its own in x
+// to the force σ3 × its share of the height (a flexible, membrane-like boundary), its
+// vertical speed the affine motion of the platens at its height. Shear: both platens move
+// towards the centre at the axial strain rate ε̇ (quasi-static: ε̇ = I·√(σ3/ρ)/d̄, I the
+// inertial number); local damping acts on the velocity relative to the affine field of
+// the platens and the mean lateral motion.
 //
-// Measured (compression positive): σ1 = platen force / current width, σ3 = lateral force /
-// current height, sin φm = (σ1 − σ3)/(σ1 + σ3) at the peak and on the residual plateau
-// (mean over the last third of the strain); with several confining stresses the envelope
-// q = p sin φ + c cos φ is fitted to the peak (p, q) (least squares). The shear band angle:
-// incremental displacements from 2% axial strain to the end (band_start_strain, band_window_strain) give a per-particle shear strain
-// (least-squares displacement gradient over neighbours within 2.5 d̄); a scan over
-// orientations finds the line whose normal projection concentrates the most shear strain
-// in one band 3 d̄ wide; its dip from the σ3 direction (horizontal) is reported, to compare
-// with θ = 45° + φ/2 (paper Eq. 3).
+// Measured (compression positive): σ1 = platen force / current width, σ3 = total lateral
+// force / current height, sin φm = (σ1 − σ3)/(σ1 + σ3) at the peak and on the residual
+// plateau (mean over the last third of the strain); with several confining stresses the
+// envelope q = p sin φ + c cos φ is fitted to the peak (p, q) (least squares). The shear
+// band angle: incremental displacements over the band window (from band_start_strain,
+// default 2% axial strain, to the end) give a per-particle shear strain (least-squares
+// displacement gradient over neighbours within 2.5 d̄, discs within 2 d̄ of a wall left
+// out); a scan over orientations finds the line whose normal projection concentrates the
+// most shear strain in one band 3 d̄ wide; its dip from the σ3 direction (horizontal) is
+// reported, to compare with θ = 45° + φ/2 (paper Eq. 3). A second, diagnostic angle: the
+// direction of the strongest correlation of the shear strain of 1% increments (microbands).
 #pragma once
 
 #include <cstdint>
@@ -45,6 +51,14 @@ struct BiaxialOptions {
   /// band_window_strain (0: to the end).
   double band_start_strain = 0.02;
   double band_window_strain = 0.0;
+  /// Short increments (axial strain) over which the direction correlation of the shear
+  /// strain is summed (the microband diagnostic, shear_strain_direction_correlation).
+  double band_increment_strain = 0.01;
+  /// Lateral boundary: a stack of short vertical wall segments per side, each about this
+  /// many mean diameters long and servo-controlled on its own to σ3 (a flexible,
+  /// membrane-like boundary that lets a shear band cross the specimen); 0 = one rigid
+  /// servo wall per side.
+  double lateral_segment_diameters = 4.0;
   std::uint64_t seed = 1;
   int threads = 0;  ///< 0 = 1 thread below 20,000 discs, else all
   /// Engine settings (regulation, damping). Defaults: regulation on, local_affine damping.
@@ -68,6 +82,18 @@ struct BiaxialResult {
   double peak_p_pa = 0, peak_q_pa = 0;  ///< (σ1 + σ3)/2, (σ1 − σ3)/2 at the peak
   double shear_band_angle_deg = 0;
   double shear_band_score = 0;  ///< fraction of shear strain inside the band (localisation)
+  /// Microband diagnostic: dip in [0, 90] deg of the strongest direction correlation of the
+  /// shear strain of short increments (band_increment_strain) over the band window, and
+  /// the summed correlation per 5° direction bin over [0, 180) deg.
+  double shear_band_correlation_angle_deg = 0;
+  std::vector<double> shear_band_correlation;
+  double band_from_strain = 0, band_to_strain = 0;  ///< the band window actually used
+  /// Incremental shear strain of the band window per particle (positions at the window's
+  /// end; particles near the walls left out): the field the band angle is measured on.
+  std::vector<double> band_x, band_y, band_shear_strain;
+  std::size_t lateral_segments = 0;  ///< per side (1 = rigid walls)
+  /// Lateral boundary at the end: segment centre heights and their left/right x.
+  std::vector<double> lateral_profile_y, lateral_profile_left_x, lateral_profile_right_x;
   double porosity_initial = 0;
   std::size_t particles = 0;
   double dt_s = 0;
@@ -93,6 +119,22 @@ struct EnvelopeFit {
 
 /// Least-squares fit of q = p sin φ + c cos φ to peak (p, q) pairs (≥ 2 points).
 EnvelopeFit fit_mohr_coulomb_envelope(const std::vector<double>& p, const std::vector<double>& q);
+
+/// Per-particle incremental shear strain γ = √((Fxx − Fyy)² + (Fxy + Fyx)²) of the
+/// least-squares displacement gradient F over the neighbours within `radius` of each
+/// particle (positions a → b, same order); −1 where fewer than 4 neighbours.
+std::vector<double> incremental_shear_strain(const std::vector<double>& xa, const std::vector<double>& ya,
+                                             const std::vector<double>& xb, const std::vector<double>& yb,
+                                             double radius);
+
+/// Direction correlation of a per-particle field: for pairs 1.5–6 d̄ apart (r_lo, r_hi),
+/// the mean of (γi − γ̄)(γj − γ̄)/var(γ) per direction bin of the separation over
+/// [0, 180) deg (`bins` bins). Shear strain concentrated in bands gives the band's
+/// direction the highest value.
+std::vector<double> shear_strain_direction_correlation(const std::vector<double>& x,
+                                                      const std::vector<double>& y,
+                                                      const std::vector<double>& gamma, double r_lo,
+                                                      double r_hi, int bins);
 
 /// Band orientation from positions and a per-particle shear strain (see file comment):
 /// returns {dip from horizontal in [0, 90] deg, score}.
