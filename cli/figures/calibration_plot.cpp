@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <sstream>
@@ -84,7 +85,26 @@ void draw_series_panel(Panel& p, const std::vector<double>& x, const std::vector
 
 }  // namespace
 
-void draw_calibration_plot(const std::string& path, const CalibrationPlotInput& in) {
+std::vector<double> design_levels(const std::vector<double>& values, double relative_tolerance) {
+  std::vector<std::size_t> order(values.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return values[a] < values[b]; });
+  std::vector<double> out(values.size());
+  std::size_t g = 0;
+  while (g < order.size()) {
+    const double first = values[order[g]];
+    std::size_t e = g;
+    double sum = 0;
+    while (e < order.size() && values[order[e]] <= first + relative_tolerance * std::abs(first))
+      sum += values[order[e++]];
+    for (std::size_t q = g; q < e; ++q) out[order[q]] = sum / static_cast<double>(e - g);
+    g = e;
+  }
+  return out;
+}
+
+CalibrationPlotCounts draw_calibration_plot(const std::string& path, const CalibrationPlotInput& in) {
+  CalibrationPlotCounts counts;
   const auto& cases = in.cases;
   const double k = in.fit.k;
   const double k_lo = in.fit.k_ci95[0], k_hi = in.fit.k_ci95[1];
@@ -96,7 +116,19 @@ void draw_calibration_plot(const std::string& path, const CalibrationPlotInput& 
                                                        : cases[i].phi_clay_deg);
     phiss.push_back(cases[i].phi_sand_deg);
   }
-  const double base_tc = in.base_clay_thickness_m.value_or(modal(tcs));
+  // Without planned thicknesses the measured ones scatter around their design levels.
+  if (in.planned_clay_thickness_m.size() < cases.size()) tcs = design_levels(tcs);
+  double base_tc = in.base_clay_thickness_m.value_or(modal(tcs));
+  if (in.base_clay_thickness_m && in.planned_clay_thickness_m.size() < cases.size()) {
+    // a given base Tc selects the design level nearest to it
+    double best = base_tc, dist = std::numeric_limits<double>::infinity();
+    for (double t : tcs)
+      if (std::abs(t - *in.base_clay_thickness_m) < dist) {
+        dist = std::abs(t - *in.base_clay_thickness_m);
+        best = t;
+      }
+    base_tc = best;
+  }
   const double base_phic = in.base_phi_clay_deg.value_or(modal(phics));
   const double base_phis = in.base_phi_sand_deg.value_or(modal(phiss));
 
@@ -126,6 +158,7 @@ void draw_calibration_plot(const std::string& path, const CalibrationPlotInput& 
         tc_sum += c.clay_thickness_m;
       }
     }
+    counts.panel_a = x.size();
     // The line at the mean measured Lf and Tc of the cases shown.
     const double lf = x.empty() ? 1.0 : lf_sum / x.size();
     const double line_tc = x.empty() ? base_tc : tc_sum / x.size();
@@ -157,6 +190,7 @@ void draw_calibration_plot(const std::string& path, const CalibrationPlotInput& 
         lfs.push_back(c.fault_trace_length_m);
       }
     }
+    counts.panel_b = x.size();
     double a = 1.0, b = 0.0;  // Lf = a + b·Tc
     if (!x.empty()) {
       double mx = 0, my = 0;
@@ -244,6 +278,7 @@ void draw_calibration_plot(const std::string& path, const CalibrationPlotInput& 
     p.legend(lg);
   }
   canvas.save();
+  return counts;
 }
 
 }  // namespace smear::cli::figures

@@ -28,7 +28,18 @@ struct CalibrationPlotInput {
   std::string title;
 };
 
+/// How many cases panels A (series in φc) and B (series in Tc) show.
+struct CalibrationPlotCounts {
+  std::size_t panel_a = 0, panel_b = 0;
+};
+
+/// Measured values that belong to one design level, for inputs without planned values (a
+/// `--table`): sorted, a value within 12% of the first value of the current group joins it
+/// (an SDEM run's layer rescaling moves a measured Tc by a few %, design levels differ by
+/// more). Returns each value's group mean, in input order.
+std::vector<double> design_levels(const std::vector<double>& values, double relative_tolerance = 0.12);
+
 /// Draws the figure to `path` (.png, .svg or .pdf, written atomically).
-void draw_calibration_plot(const std::string& path, const CalibrationPlotInput& in);
+CalibrationPlotCounts draw_calibration_plot(const std::string& path, const CalibrationPlotInput& in);
 
 }  // namespace smear::cli::figures

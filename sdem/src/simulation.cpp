@@ -24,6 +24,12 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+// Particle loops hand out chunks of this many particles to whichever thread is free
+// (schedule(dynamic)): every iteration writes only its own particle's outputs and the only
+// reductions are integer counts and a max, so the result does not depend on who ran which
+// chunk, while a thread the OS has descheduled (a busy machine) no longer stalls the
+// others at every barrier.
+constexpr int kChunk = 1024;
 
 [[noreturn]] void bad(const std::string& field, double value, const std::string& rule) {
   char buf[64];
@@ -278,7 +284,7 @@ void Simulation::Impl::rebuild() {
   build_adjacency();
   const long ln = static_cast<long>(n);
   const bool have_old = !old.row_start.empty();
-#pragma omp parallel for schedule(static) num_threads(threads)
+#pragma omp parallel for schedule(dynamic, kChunk) num_threads(threads)
   for (long li = 0; li < ln; ++li) {
     const auto i = static_cast<std::size_t>(li);
     const std::uint32_t oi = list_slot[i];
@@ -299,7 +305,7 @@ void Simulation::Impl::rebuild() {
   // Wall slots: walls within r + skin, in wall order, keeping their history. Forces are
   // recomputed for the particles that have a slot (collect_wall_particles); all others 0.
   std::fill(wall_fn.begin(), wall_fn.end(), 0.0);
-#pragma omp parallel for schedule(static) num_threads(threads)
+#pragma omp parallel for schedule(dynamic, kChunk) num_threads(threads)
   for (long li = 0; li < ln; ++li) {
     const auto i = static_cast<std::size_t>(li);
     std::int16_t ids[kWallSlots];
@@ -348,7 +354,7 @@ void Simulation::Impl::compute_pair_contacts() {
   const long ln = static_cast<long>(n);
   const double zeta = opt.contact_damping_ratio;
   const double h = dt;
-#pragma omp parallel for schedule(static) num_threads(threads)
+#pragma omp parallel for schedule(dynamic, kChunk) num_threads(threads)
   for (long li = 0; li < ln; ++li) {
     const auto i = static_cast<std::size_t>(li);
     const double xi = s.x[i], yi = s.y[i], ri = s.radius[i];
@@ -405,7 +411,7 @@ void Simulation::Impl::compute_wall_contacts() {
   // Slots of particles without a wall stay empty (wall_fn = 0) from the last rebuild on.
   const long lw = static_cast<long>(wall_particles.size());
   const double zeta = opt.contact_damping_ratio;
-#pragma omp parallel for schedule(static) num_threads(threads)
+#pragma omp parallel for schedule(dynamic, kChunk) num_threads(threads)
   for (long lq = 0; lq < lw; ++lq) {
     const std::size_t i = wall_particles[static_cast<std::size_t>(lq)];
     for (int q = 0; q < kWallSlots; ++q) {
@@ -467,7 +473,7 @@ void Simulation::Impl::build_adjacency() {
   touch_rows.assign(n, 0);
   touch_count.assign(n, 0);
   const long ln = static_cast<long>(n);
-#pragma omp parallel for schedule(static) num_threads(threads)
+#pragma omp parallel for schedule(dynamic, kChunk) num_threads(threads)
   for (long li = 0; li < ln; ++li) {
     const auto i = static_cast<std::size_t>(li);
     std::uint32_t e = adj_start[i];
@@ -495,7 +501,7 @@ void Simulation::Impl::collect_wall_particles() {
 void Simulation::Impl::compact_contacts() {
   const std::size_t n = s.size();
   const long ln = static_cast<long>(n);
-#pragma omp parallel for schedule(static) num_threads(threads)
+#pragma omp parallel for schedule(dynamic, kChunk) num_threads(threads)
   for (long li = 0; li < ln; ++li) {
     const auto i = static_cast<std::size_t>(li);
     const std::uint32_t e0 = adj_start[i];
@@ -521,7 +527,7 @@ void Simulation::Impl::compact_contacts() {
 void Simulation::Impl::compute_stress(std::vector<double>* out[3], bool fabric_too, bool compact) {
   const std::size_t n = s.size();
   const long ln = static_cast<long>(n);
-#pragma omp parallel for schedule(static) num_threads(threads)
+#pragma omp parallel for schedule(dynamic, kChunk) num_threads(threads)
   for (long li = 0; li < ln; ++li) {
     const auto i = static_cast<std::size_t>(li);
     double sxx = 0, syy = 0, sxy = 0;
@@ -618,7 +624,7 @@ void Simulation::Impl::regulate() {
     long corrected_now = 0;
     const int passes = opt.regulation_smoothing_passes;
     if (passes == 0) {
-#pragma omp parallel for schedule(static) num_threads(threads) reduction(+ : corrected_now)
+#pragma omp parallel for schedule(dynamic, kChunk) num_threads(threads) reduction(+ : corrected_now)
       for (long li = 0; li < ln; ++li) {
         const auto i = static_cast<std::size_t>(li);
         corrected_now += excess_to_lambda(i, s.sxx[i], s.syy[i], s.sxy[i]);
@@ -628,7 +634,7 @@ void Simulation::Impl::regulate() {
       // i and its contact neighbours, `passes` times. The iterates are kept as Aq σq
       // (ping-pong in smooth[]); the last pass goes straight on to steps 3–4.
       std::vector<double>* cur[3] = {&smooth[1][0], &smooth[1][1], &smooth[1][2]};
-#pragma omp parallel for schedule(static) num_threads(threads)
+#pragma omp parallel for schedule(dynamic, kChunk) num_threads(threads)
       for (long li = 0; li < ln; ++li) {
         const auto i = static_cast<std::size_t>(li);
         (*cur[0])[i] = area[i] * s.sxx[i];
@@ -642,7 +648,7 @@ void Simulation::Impl::regulate() {
         const double* c0 = cur[0]->data();
         const double* c1 = cur[1]->data();
         const double* c2 = cur[2]->data();
-#pragma omp parallel for schedule(static) num_threads(threads) reduction(+ : corrected_now)
+#pragma omp parallel for schedule(dynamic, kChunk) num_threads(threads) reduction(+ : corrected_now)
         for (long li = 0; li < ln; ++li) {
           const auto i = static_cast<std::size_t>(li);
           double a = c0[i], b = c1[i], c = c2[i];
@@ -671,7 +677,7 @@ void Simulation::Impl::regulate() {
     // Step 4 continued: contact force changes, δf_c(on i) = ½(ai Λi + aj Λj)·n, normal
     // force clamped at the tension limit, plastic overlap capped; stored as history.
     const double cap_frac = opt.plastic_overlap_cap;
-#pragma omp parallel for schedule(static) num_threads(threads)
+#pragma omp parallel for schedule(dynamic, kChunk) num_threads(threads)
     for (long li = 0; li < ln; ++li) {
       const auto i = static_cast<std::size_t>(li);
       const double ri = s.radius[i];
@@ -752,7 +758,7 @@ void Simulation::Impl::integrate() {
   std::vector<double>& vrx = smooth[0][0];
   std::vector<double>& vry = smooth[0][1];
   const bool mean_ref = opt.damping == DampingMode::local_mean;
-#pragma omp parallel for schedule(static) num_threads(threads)
+#pragma omp parallel for schedule(dynamic, kChunk) num_threads(threads)
   for (long li = 0; li < ln; ++li) {
     const auto i = static_cast<std::size_t>(li);
     double fxi = 0, fyi = 0, ti = 0;
@@ -815,7 +821,7 @@ void Simulation::Impl::integrate() {
   const double alpha = opt.damping == DampingMode::none ? 0.0 : opt.damping_coefficient;
   const double half_skin2 = 0.25 * skin * skin;
   int moved_far = 0;
-#pragma omp parallel for schedule(static) num_threads(threads) reduction(max : moved_far)
+#pragma omp parallel for schedule(dynamic, kChunk) num_threads(threads) reduction(max : moved_far)
   for (long li = 0; li < ln; ++li) {
     const auto i = static_cast<std::size_t>(li);
     advance_particle(s, i, fx[i], fy[i], torque[i], inv_mass[i], vrx[i], vry[i], alpha, dt,
