@@ -145,6 +145,8 @@ void Simulation::Impl::resize_particle_arrays(std::size_t n) {
   for (auto& v : lam) v.resize(n, 0.0);
   for (auto& v : fabric) v.resize(n, 0.0);
   weight_sum.resize(n, 0.0);
+  vref_x.resize(n, 0.0);
+  vref_y.resize(n, 0.0);
   corrected.resize(n, 0);
   wall_id.resize(n * kWallSlots, -1);
   for (auto* v : {&wall_ft, &wall_dp, &wall_fn, &wall_nx, &wall_ny, &wall_a, &wall_delta})
@@ -521,7 +523,22 @@ void Simulation::Impl::compact_contacts() {
       out += touching[k];
     }
     touch_count[i] = out - e0;
+    if (opt.damping == DampingMode::local_mean) neighbour_mean_velocity(i);
   }
+}
+
+void Simulation::Impl::neighbour_mean_velocity(std::size_t i) {
+  // v_ref of local_mean damping: mean velocity of i and its contact neighbours (velocities
+  // do not change between the contact sweep and the integration).
+  double sx = s.vx[i], sy = s.vy[i];
+  const std::uint32_t e0 = adj_start[i];
+  for (std::uint32_t e = e0; e < e0 + touch_count[i]; ++e) {
+    sx += s.vx[tadj_other[e]];
+    sy += s.vy[tadj_other[e]];
+  }
+  const int cnt = 1 + static_cast<int>(touch_count[i]);
+  vref_x[i] = sx / cnt;
+  vref_y[i] = sy / cnt;
 }
 
 void Simulation::Impl::compute_stress(std::vector<double>* out[3], bool fabric_too, bool compact) {
@@ -562,6 +579,7 @@ void Simulation::Impl::compute_stress(std::vector<double>* out[3], bool fabric_t
       }
       if (e_mid == adj_start[i + 1]) touch_rows[i] = o - e0;
       touch_count[i] = o - e0;
+      if (opt.damping == DampingMode::local_mean) neighbour_mean_velocity(i);
     } else {
       for (std::uint32_t e = adj_start[i]; e < adj_start[i] + touch_count[i]; ++e) {
         const std::uint32_t k = tadj_pair[e];
@@ -584,6 +602,10 @@ void Simulation::Impl::compute_stress(std::vector<double>* out[3], bool fabric_t
       fabric[1][i] = gyy;
       fabric[2][i] = gxy;
       weight_sum[i] = w;
+      // first smoothing iterate Ap σp (regulate())
+      smooth[1][0][i] = area[i] * (*out[0])[i];
+      smooth[1][1][i] = area[i] * (*out[1])[i];
+      smooth[1][2][i] = area[i] * (*out[2])[i];
     }
   }
 }
@@ -632,15 +654,9 @@ void Simulation::Impl::regulate() {
     } else {
       // Step 2: area-weighted smoothing over contact neighbours, σ̄i = Σ Aq σq / Σ Aq over
       // i and its contact neighbours, `passes` times. The iterates are kept as Aq σq
-      // (ping-pong in smooth[]); the last pass goes straight on to steps 3–4.
+      // (ping-pong in smooth[]; compute_stress wrote the first); the last pass goes
+      // straight on to steps 3–4.
       std::vector<double>* cur[3] = {&smooth[1][0], &smooth[1][1], &smooth[1][2]};
-#pragma omp parallel for schedule(dynamic, kChunk) num_threads(threads)
-      for (long li = 0; li < ln; ++li) {
-        const auto i = static_cast<std::size_t>(li);
-        (*cur[0])[i] = area[i] * s.sxx[i];
-        (*cur[1])[i] = area[i] * s.syy[i];
-        (*cur[2])[i] = area[i] * s.sxy[i];
-      }
       int ping = 0;
       for (int sp = 0; sp < passes; ++sp) {
         const bool last = sp + 1 == passes;
@@ -753,17 +769,30 @@ void Simulation::Impl::regulate() {
 void Simulation::Impl::integrate() {
   const std::size_t n = s.size();
   const long ln = static_cast<long>(n);
-  // Net contact force and torque per particle, summed in a fixed order; with local_mean
-  // damping, in the same sweep, the mean velocity of i and its contact neighbours.
-  std::vector<double>& vrx = smooth[0][0];
-  std::vector<double>& vry = smooth[0][1];
-  const bool mean_ref = opt.damping == DampingMode::local_mean;
+  // Reference velocity of local damping: local_mean's was taken in the contact sweep
+  // (neighbour_mean_velocity); the affine field here; none/absolute use 0.
+  std::vector<double>& vrx = vref_x;
+  std::vector<double>& vry = vref_y;
+  if (opt.damping == DampingMode::local_affine) {
+    const double* L = affine;
 #pragma omp parallel for schedule(dynamic, kChunk) num_threads(threads)
+    for (long li = 0; li < ln; ++li) {
+      const auto i = static_cast<std::size_t>(li);
+      vrx[i] = L[0] * (s.x[i] - L[4]) + L[1] * (s.y[i] - L[5]) + L[6];
+      vry[i] = L[2] * (s.x[i] - L[4]) + L[3] * (s.y[i] - L[5]) + L[7];
+    }
+  }
+  const bool zero_ref = opt.damping != DampingMode::local_affine && opt.damping != DampingMode::local_mean;
+  const double alpha = opt.damping == DampingMode::none ? 0.0 : opt.damping_coefficient;
+  const double half_skin2 = 0.25 * skin * skin;
+  int moved_far = 0;
+  // Net contact force and torque per particle, summed in a fixed order (row pairs, column
+  // pairs, wall slots), then the particle is advanced in the same sweep: the gather reads
+  // only pair and wall data, never another particle's position or velocity.
+#pragma omp parallel for schedule(dynamic, kChunk) num_threads(threads) reduction(max : moved_far)
   for (long li = 0; li < ln; ++li) {
     const auto i = static_cast<std::size_t>(li);
     double fxi = 0, fyi = 0, ti = 0;
-    double sx = s.vx[i], sy = s.vy[i];
-    int cnt = 1;
     const double ri = s.radius[i];
     const std::uint32_t e0 = adj_start[i];
     const std::uint32_t e_mid = e0 + touch_rows[i];
@@ -774,11 +803,6 @@ void Simulation::Impl::integrate() {
       fxi += -c.fn * c.nx - ft[k] * c.ny;
       fyi += -c.fn * c.ny + ft[k] * c.nx;
       ti += (ri - 0.5 * c.delta) * ft[k];
-      if (mean_ref) {
-        sx += s.vx[tadj_other[e]];
-        sy += s.vy[tadj_other[e]];
-        ++cnt;
-      }
     }
     for (std::uint32_t e = e_mid; e < e0 + touch_count[i]; ++e) {
       const std::uint32_t k = tadj_pair[e];
@@ -786,11 +810,6 @@ void Simulation::Impl::integrate() {
       fxi += c.fn * c.nx + ft[k] * c.ny;
       fyi += c.fn * c.ny - ft[k] * c.nx;
       ti += (ri - 0.5 * c.delta) * ft[k];
-      if (mean_ref) {
-        sx += s.vx[tadj_other[e]];
-        sy += s.vy[tadj_other[e]];
-        ++cnt;
-      }
     }
     for (int q = 0; q < kWallSlots; ++q) {
       const std::size_t slot = i * kWallSlots + q;
@@ -802,30 +821,8 @@ void Simulation::Impl::integrate() {
     fx[i] = fxi + grav_mass[i] * opt.gravity_x;
     fy[i] = fyi + grav_mass[i] * opt.gravity_y;
     torque[i] = ti;
-    if (mean_ref) {
-      vrx[i] = sx / cnt;
-      vry[i] = sy / cnt;
-    }
-  }
-  // Reference velocity for the other local damping modes.
-  if (opt.damping == DampingMode::local_affine) {
-    const double* L = affine;
-    for (std::size_t i = 0; i < n; ++i) {
-      vrx[i] = L[0] * (s.x[i] - L[4]) + L[1] * (s.y[i] - L[5]) + L[6];
-      vry[i] = L[2] * (s.x[i] - L[4]) + L[3] * (s.y[i] - L[5]) + L[7];
-    }
-  } else if (!mean_ref) {
-    std::fill(vrx.begin(), vrx.begin() + static_cast<long>(n), 0.0);
-    std::fill(vry.begin(), vry.begin() + static_cast<long>(n), 0.0);
-  }
-  const double alpha = opt.damping == DampingMode::none ? 0.0 : opt.damping_coefficient;
-  const double half_skin2 = 0.25 * skin * skin;
-  int moved_far = 0;
-#pragma omp parallel for schedule(dynamic, kChunk) num_threads(threads) reduction(max : moved_far)
-  for (long li = 0; li < ln; ++li) {
-    const auto i = static_cast<std::size_t>(li);
-    advance_particle(s, i, fx[i], fy[i], torque[i], inv_mass[i], vrx[i], vry[i], alpha, dt,
-                     opt.rotations);
+    advance_particle(s, i, fx[i], fy[i], torque[i], inv_mass[i], zero_ref ? 0.0 : vrx[i],
+                     zero_ref ? 0.0 : vry[i], alpha, dt, opt.rotations);
     const double ddx = s.x[i] - x_ref[i], ddy = s.y[i] - y_ref[i];
     if (ddx * ddx + ddy * ddy > half_skin2) moved_far = 1;
   }
@@ -929,7 +926,7 @@ SimulationSummary Simulation::summary() const {
     for (const auto& v : set) add(v);
   for (const auto& v : m.lam) add(v);
   for (const auto& v : m.fabric) add(v);
-  add(m.weight_sum); add(m.pc); add(m.adj_start); add(m.adj_pair); add(m.adj_other);
+  add(m.weight_sum); add(m.vref_x); add(m.vref_y); add(m.pc); add(m.adj_start); add(m.adj_pair); add(m.adj_other);
   add(m.touch_rows); add(m.touch_count); add(m.tadj_pair); add(m.tadj_other);
   add(m.s.material); add(m.s.tag); add(m.s.id); add(m.corrected); add(m.list_slot);
   add(m.wall_id); add(m.bonded); add(m.touching); add(m.index_of_id);

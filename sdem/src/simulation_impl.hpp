@@ -43,6 +43,7 @@ struct Simulation::Impl {
   std::vector<double> lam[3];        // Λ per particle (regulation)
   std::vector<double> fabric[3];     // G = Σ a² n⊗n per particle (regulation), xx yy xy
   std::vector<double> weight_sum;    // Ap + Σ Aq over contact neighbours (smoothing)
+  std::vector<double> vref_x, vref_y;  // reference velocity of local damping this step
   std::vector<std::uint8_t> corrected;
   std::vector<std::uint32_t> list_slot;  // index at the last list build (UINT32_MAX = new)
   // wall contact slots, kWallSlots per particle
@@ -98,6 +99,7 @@ struct Simulation::Impl {
   void build_adjacency();
   void collect_wall_particles();
   void compact_contacts();
+  void neighbour_mean_velocity(std::size_t i);
   /// Love–Weber stress into out; with `fabric_too` also G and the smoothing weights; with
   /// `compact` it also does compact_contacts() in the same sweep.
   void compute_stress(std::vector<double>* out[3], bool fabric_too = false, bool compact = false);
