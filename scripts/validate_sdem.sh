@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Biaxial validation of the SDEM engine (SDEM.md §4.3–4.4): phi in {5, 15, 25, 35} deg with
 # c = 0 at sigma3 = 10 kPa, and c = 2 kPa, phi = 25 deg over sigma3 = 5, 10, 20 kPa (envelope
-# fit). Writes the R.json files, a table (Markdown) and a stress-strain PNG.
+# fit), plus phi = 25 deg without the regulation and with rigid lateral walls (comparison).
+# Writes the R.json files, a table (Markdown) and a stress-strain PNG. ~1.5 min on the
+# 2-core machine (12 Dec 2026, 1,200 discs).
 #
 # usage: scripts/validate_sdem.sh [SMEAR_EXE] [OUT_DIR]     (defaults: build/cli/smear, validation-sdem)
 # Then copy the table into docs/validation-sdem.md (the script prints it).
@@ -18,6 +20,9 @@ done
   --particles "$PARTICLES" --out "$OUT/phi25_c2000.json"
 "$SMEAR" sdem biaxial --phi 25 --cohesion 0 --confining 10000 --particles "$PARTICLES" --no-regulation \
   --out "$OUT/phi25_noreg.json"
+# the lateral boundary of the first version (one rigid servo wall per side), for comparison
+"$SMEAR" sdem biaxial --phi 25 --cohesion 0 --confining 10000 --particles "$PARTICLES" \
+  --lateral-segment-diameters 0 --out "$OUT/phi25_rigid.json"
 "$SMEAR" sdem plot-biaxial "$OUT"/phi5.json "$OUT"/phi15.json "$OUT"/phi25.json "$OUT"/phi35.json \
   --out "$OUT/biaxial_stress_strain.png"
 "$SMEAR" sdem plot-biaxial "$OUT"/phi25_c2000.json --out "$OUT/biaxial_cohesion.png"
@@ -26,24 +31,26 @@ python3 - "$OUT" <<'PY'
 import json, sys, math
 out = sys.argv[1]
 rows = []
-print("| assigned phi [deg] | c [Pa] | sigma3 [kPa] | phi peak [deg] | phi residual [deg] | |dphi| <= 3 | band [deg] | 45+phi/2 | band ok (±5) | steps | wall [s] |")
-print("|---|---|---|---|---|---|---|---|---|---|---|")
-for name in ["phi5", "phi15", "phi25", "phi35", "phi25_noreg"]:
+print("| assigned phi [deg] | c [Pa] | sigma3 [kPa] | phi peak [deg] | phi residual [deg] | |dphi| <= 3 | band [deg] | band score | microband corr. [deg] | 45+phi/2 | band ok (±5) | segments/side | steps | wall [s] |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+for name in ["phi5", "phi15", "phi25", "phi35", "phi25_noreg", "phi25_rigid"]:
     r = json.load(open(f"{out}/{name}.json"))
     run = r["runs"][0]
     phi = r["friction_angle_assigned_deg"]
     exp = 45 + phi / 2
-    label = f"{phi:g}" + (" (regulation off)" if "noreg" in name else "")
+    label = f"{phi:g}" + (" (regulation off)" if "noreg" in name else "") + (" (rigid lateral walls)" if "rigid" in name else "")
     print(f"| {label} | 0 | {run['confining_pa']/1e3:g} | {run['friction_angle_peak_deg']:.1f} | "
           f"{run['friction_angle_residual_deg']:.1f} | {'yes' if abs(run['friction_angle_peak_deg']-phi) <= 3 else 'no'} | "
-          f"{run['shear_band_angle_deg']:.1f} | {exp:.1f} | {'yes' if abs(run['shear_band_angle_deg']-exp) <= 5 else 'no'} | "
+          f"{run['shear_band_angle_deg']:.1f} | {run['shear_band_score']:.2f} | {run['shear_band_correlation_angle_deg']:.1f} | "
+          f"{exp:.1f} | {('yes' if abs(run['shear_band_angle_deg']-exp) <= 5 else 'no') if 'noreg' not in name else '—'} | {run['lateral_segments']} | "
           f"{run['steps']} | {run['wall_time_s']:.0f} |")
 r = json.load(open(f"{out}/phi25_c2000.json"))
 print()
-print("| assigned phi / c | sigma3 [kPa] | peak p [kPa] | peak q [kPa] | phi peak [deg] |")
-print("|---|---|---|---|---|")
+print("| assigned phi / c | sigma3 [kPa] | peak p [kPa] | peak q [kPa] | phi peak [deg] | band [deg] | 45+phi/2 |")
+print("|---|---|---|---|---|---|---|")
 for run in r["runs"]:
-    print(f"| 25 / 2000 Pa | {run['confining_pa']/1e3:g} | {run['peak_p_pa']/1e3:.2f} | {run['peak_q_pa']/1e3:.2f} | {run['friction_angle_peak_deg']:.1f} |")
+    print(f"| 25 / 2000 Pa | {run['confining_pa']/1e3:g} | {run['peak_p_pa']/1e3:.2f} | {run['peak_q_pa']/1e3:.2f} | "
+          f"{run['friction_angle_peak_deg']:.1f} | {run['shear_band_angle_deg']:.1f} | 57.5 |")
 e = r["envelope"]
 print()
 print(f"Envelope fit: phi = {e['friction_angle_deg']:.1f} deg (assigned 25), c = {e['cohesion_pa']:.0f} Pa "

@@ -137,6 +137,28 @@ TEST(SdemBiaxial, BandOrientationFindsAStraightBand) {
   EXPECT_GT(score, 0.8);
 }
 
+TEST(SdemBiaxial, BandScoreOfAFieldWithoutBandIsLowAndABandInATallBoxIsFound) {
+  // 1:2 box like the specimen: uniform random shear strain has no band (score near 0,
+  // whatever orientation the scan returns); a band at 50° (a short line across the
+  // width, not the long diagonal) is found.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> ux(0, 34), uy(0, 66), ug(0, 1);
+  std::vector<double> x, y, g, gb;
+  const double t = std::tan(50 * M_PI / 180);
+  for (int i = 0; i < 1000; ++i) {
+    x.push_back(ux(rng));
+    y.push_back(uy(rng));
+    g.push_back(ug(rng));
+    const double dist = std::fabs((y.back() - 33) - t * (x.back() - 17)) / std::sqrt(1 + t * t);
+    gb.push_back(dist < 2.0 ? 1.0 + ug(rng) : ug(rng));
+  }
+  const auto [dip0, score0] = shear_band_orientation(x, y, g, 4.5);
+  EXPECT_LT(score0, 0.12) << "dip " << dip0;
+  const auto [dip1, score1] = shear_band_orientation(x, y, gb, 4.5);
+  EXPECT_NEAR(dip1, 50.0, 3.0);
+  EXPECT_GT(score1, 0.3);
+}
+
 TEST(SdemBiaxialCli, BadInputExitsWithCode2) {
   const std::string exe = SMEAR_EXE;
   EXPECT_EQ(std::system((exe + " sdem biaxial --phi 95 --out /tmp/x.json 2>/dev/null").c_str()) >> 8, 2);

@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "commands/sdem_group.hpp"
+#include "figures/biaxial_band_plot.hpp"
 #include "figures/canvas.hpp"
 #include "smear/sdem/biaxial.hpp"
 #include "smear/sdem/checkpoint.hpp"
@@ -99,6 +100,7 @@ struct BiaxialArgs {
   bool no_regulation = false;
   int smoothing = -1, correction = -1, interval = -1;
   double segment_diameters = std::numeric_limits<double>::quiet_NaN();  // NaN: default
+  std::string band_figure;
   std::string out;
 };
 
@@ -125,7 +127,14 @@ void run_biaxial_cmd(const BiaxialArgs& a) {
   } catch (const std::invalid_argument& e) {
     throw InputError(std::string("smear sdem biaxial: ") + e.what());
   }
-  // check the output location before the long run
+  // check the output locations before the long run
+  if (!a.band_figure.empty()) {
+    if (!figures::Canvas::supported(a.band_figure))
+      throw InputError(a.band_figure + ": use a .png, .svg or .pdf name");
+    const auto parent = std::filesystem::path(a.band_figure).parent_path();
+    if (!parent.empty() && !std::filesystem::is_directory(parent))
+      throw InputError(a.band_figure + ": the output directory does not exist");
+  }
   {
     const auto parent = std::filesystem::path(a.out).parent_path();
     if (!parent.empty() && !std::filesystem::is_directory(parent))
@@ -160,6 +169,7 @@ void run_biaxial_cmd(const BiaxialArgs& a) {
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_file_atomic(a.out, biaxial_result_json(o, runs, env.get(), wall));
+  if (!a.band_figure.empty()) figures::draw_biaxial_band_plot(a.band_figure, o, runs);
 }
 
 struct PlotArgs {
@@ -248,6 +258,8 @@ void add_sdem_commands(CLI::App& root) {
   bx->add_option("--lateral-segment-diameters", b->segment_diameters,
                  "length of the lateral boundary's servo segments in mean diameters (default 4; "
                  "0 = one rigid wall per side)");
+  bx->add_option("--band-figure", b->band_figure,
+                 "figure (.png/.svg/.pdf) of the incremental shear-strain field the band angle is measured on");
   bx->add_option("--out", b->out, "result file R.json")->required();
   bx->callback([b] { run_biaxial_cmd(*b); });
 

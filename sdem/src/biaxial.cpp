@@ -178,15 +178,19 @@ std::pair<double, double> shear_band_orientation(const std::vector<double>& x,
     const double mx = -std::sin(th), my = std::cos(th);
     for (std::size_t i = 0; i < x.size(); ++i) proj[i] = {x[i] * mx + y[i] * my, w[i]};
     std::sort(proj.begin(), proj.end());
-    // sliding window of width band_width: the largest weight inside one band
+    // sliding window of width band_width: the largest excess of the band's share of the
+    // weight over its share of the particles (a long diagonal line holds more particles
+    // than a short one; without this the scan favours the specimen's long diagonals even
+    // for a field with no band)
     double inside = 0, best = 0;
     std::size_t lo = 0;
+    const double inv_n = 1.0 / static_cast<double>(proj.size());
     for (std::size_t hi = 0; hi < proj.size(); ++hi) {
       inside += proj[hi].second;
       while (proj[hi].first - proj[lo].first > band_width) inside -= proj[lo++].second;
-      best = std::max(best, inside);
+      best = std::max(best, inside / total - static_cast<double>(hi + 1 - lo) * inv_n);
     }
-    const double score = best / total;
+    const double score = best;
     if (score > best_score) {
       best_score = score;
       best_theta = tenth * 0.1;

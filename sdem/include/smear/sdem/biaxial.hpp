@@ -20,7 +20,8 @@
 // default 2% axial strain, to the end) give a per-particle shear strain (least-squares
 // displacement gradient over neighbours within 2.5 d̄, discs within 2 d̄ of a wall left
 // out); a scan over orientations finds the line whose normal projection concentrates the
-// most shear strain in one band 3 d̄ wide; its dip from the σ3 direction (horizontal) is
+// most shear strain in one band 3 d̄ wide (relative to the band's share of the particles, so
+// long diagonals are not favoured); its dip from the σ3 direction (horizontal) is
 // reported, to compare with θ = 45° + φ/2 (paper Eq. 3). A second, diagnostic angle: the
 // direction of the strongest correlation of the shear strain of 1% increments (microbands).
 #pragma once
@@ -81,7 +82,9 @@ struct BiaxialResult {
   double friction_angle_residual_deg = 0;
   double peak_p_pa = 0, peak_q_pa = 0;  ///< (σ1 + σ3)/2, (σ1 − σ3)/2 at the peak
   double shear_band_angle_deg = 0;
-  double shear_band_score = 0;  ///< fraction of shear strain inside the band (localisation)
+  /// Localisation: the band's share of the shear strain (above the median) minus its share
+  /// of the particles; ≈ 0.05–0.1 for a field without a band, → 1 for a sharp band.
+  double shear_band_score = 0;
   /// Microband diagnostic: dip in [0, 90] deg of the strongest direction correlation of the
   /// shear strain of short increments (band_increment_strain) over the band window, and
   /// the summed correlation per 5° direction bin over [0, 180) deg.

@@ -1,0 +1,76 @@
+// The biaxial shear-strain field figure (biaxial_band_plot.hpp).
+#include "figures/biaxial_band_plot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "figures/canvas.hpp"
+
+namespace smear::cli::figures {
+namespace {
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+/// A line through (xc, yc) at `dip_deg` from the horizontal, clipped by the panel.
+void direction_line(Panel& p, double xc, double yc, double dip_deg, double half_length, Color c,
+                    bool dashed) {
+  const double dx = std::cos(dip_deg * kDeg) * half_length, dy = std::sin(dip_deg * kDeg) * half_length;
+  p.line({xc - dx, xc + dx}, {yc - dy, yc + dy}, c, 1.5, dashed);
+}
+}  // namespace
+
+void draw_biaxial_band_plot(const std::string& path, const sdem::BiaxialOptions& o,
+                            const std::vector<sdem::BiaxialResult>& runs) {
+  const double panel_w = 190, panel_h = 360, margin = 55;
+  const double n = static_cast<double>(std::max<std::size_t>(1, runs.size()));
+  Canvas canvas(path, margin + n * (panel_w + margin), panel_h + 150);
+  const double radius = 0.5 * (o.radius_min_m + o.radius_max_m);
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const auto& r = runs[k];
+    if (r.band_x.empty()) continue;
+    const auto [xlo, xhi] = std::minmax_element(r.band_x.begin(), r.band_x.end());
+    const auto [ylo, yhi] = std::minmax_element(r.band_y.begin(), r.band_y.end());
+    const double x0 = *xlo - radius, x1 = *xhi + radius, y0 = *ylo - radius, y1 = *yhi + radius;
+    // keep the aspect ratio: fit the field into the panel box
+    const double scale = std::min(panel_w / (x1 - x0), panel_h / (y1 - y0));
+    const double w = (x1 - x0) * scale, h = (y1 - y0) * scale;
+    Panel p(canvas, margin + static_cast<double>(k) * (panel_w + margin), 50 + (panel_h - h), w, h);
+    p.set_limits(x0 * 1e3, x1 * 1e3, y0 * 1e3, y1 * 1e3);
+    p.set_labels("x [mm]", k == 0 ? "y [mm]" : "");
+    char title[160];
+    std::snprintf(title, sizeof title, "s3 %.0f kPa: band %.1f deg (45+phi/2 = %.1f)",
+                  r.confining_pa / 1e3, r.shear_band_angle_deg, 45.0 + 0.5 * o.friction_angle_deg);
+    p.set_title(title);
+    p.draw_axes(false);
+    std::vector<double> sorted = r.band_shear_strain;
+    std::sort(sorted.begin(), sorted.end());
+    const double lo = sorted[sorted.size() / 2], hi = sorted[sorted.size() * 99 / 100];
+    const double dot = std::max(0.8, radius * scale * 0.9);
+    p.clip();
+    for (std::size_t i = 0; i < r.band_x.size(); ++i) {
+      const double t = hi > lo ? std::clamp((r.band_shear_strain[i] - lo) / (hi - lo), 0.0, 1.0) : 0.0;
+      p.markers({r.band_x[i] * 1e3}, {r.band_y[i] * 1e3}, colormap_viridis(t), dot, false);
+    }
+    const double xc = 0.5 * (x0 + x1) * 1e3, yc = 0.5 * (y0 + y1) * 1e3, half = (y1 - y0) * 1e3;
+    const double coulomb = 45.0 + 0.5 * o.friction_angle_deg;
+    direction_line(p, xc, yc, coulomb, half, palette::orange, true);
+    direction_line(p, xc, yc, 180.0 - coulomb, half, palette::orange, true);
+    direction_line(p, xc, yc, r.shear_band_angle_deg, half, palette::black, false);
+    p.unclip();
+    if (k == 0)
+      p.legend({{"45 + phi/2 (both)", palette::orange}, {"band scan", palette::black}}, true);
+  }
+  if (!runs.empty() && !runs[0].band_shear_strain.empty()) {
+    std::vector<double> sorted = runs[0].band_shear_strain;
+    std::sort(sorted.begin(), sorted.end());
+    char label[160];
+    std::snprintf(label, sizeof label, "phi %g deg, axial strain %.1f-%.1f %%", o.friction_angle_deg,
+                  100 * runs[0].band_from_strain, 100 * runs[0].band_to_strain);
+    canvas.text(margin, panel_h + 102, label, 9);
+    canvas.colorbar(margin, panel_h + 110, 190, 10, sorted[sorted.size() / 2],
+                    sorted[sorted.size() * 99 / 100], "shear strain (P50-P99)");
+  }
+  canvas.save();
+}
+
+}  // namespace smear::cli::figures
