@@ -15,6 +15,9 @@
 #include <sstream>
 #include <string>
 
+#include <cairo.h>
+
+#include "figures/canvas.hpp"
 #include "figures/contour.hpp"
 #include "figures/profile_plot.hpp"
 #include "figures/triangle_plot.hpp"
@@ -237,3 +240,32 @@ TEST(Contour, StraightLevelOfALinearField) {
 }
 
 }  // namespace
+
+TEST(Canvas, LongHorizontalTextIsShrunkToStayOnTheCanvas) {
+  namespace fs = std::filesystem;
+  const std::string path = (fs::temp_directory_path() / ("canvas_text_" + std::to_string(::getpid()) + ".png")).string();
+  {
+    smear::cli::figures::Canvas c(path, 200, 60);
+    c.text(100, 30, "a title far too long for a figure two hundred points wide, centred", 12,
+           smear::cli::figures::palette::black, 0.5, 0, true);
+    c.save();
+  }
+  cairo_surface_t* img = cairo_image_surface_create_from_png(path.c_str());
+  ASSERT_EQ(cairo_surface_status(img), CAIRO_STATUS_SUCCESS);
+  const int w = cairo_image_surface_get_width(img), h = cairo_image_surface_get_height(img);
+  const int stride = cairo_image_surface_get_stride(img);
+  const unsigned char* px = cairo_image_surface_get_data(img);
+  auto dark = [&](int x, int y) {
+    const unsigned char* p = px + y * stride + 4 * x;  // ARGB32, little endian: B G R A
+    return p[3] > 128 && p[0] < 128 && p[1] < 128 && p[2] < 128;
+  };
+  int edge = 0, inside = 0;
+  for (int y = 0; y < h; ++y) {
+    edge += dark(0, y) + dark(w - 1, y);
+    for (int x = 1; x + 1 < w; ++x) inside += dark(x, y);
+  }
+  cairo_surface_destroy(img);
+  fs::remove(path);
+  EXPECT_EQ(edge, 0);     // nothing cut off at the edges
+  EXPECT_GT(inside, 50);  // but the text is there
+}

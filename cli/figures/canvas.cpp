@@ -292,6 +292,18 @@ void Canvas::text(double x, double y, const std::string& s, double size, Color c
   cairo_set_font_size(cr_, size);
   cairo_text_extents_t ext;
   cairo_text_extents(cr_, s.c_str(), &ext);
+  if (rotate_deg == 0) {
+    // Horizontal text stays on the canvas: shrink it to the canvas width if it is wider
+    // (a long title on a narrow figure), then slide it inside the edges.
+    const double room = width_ - 4.0;
+    if (ext.x_advance > room && ext.x_advance > 0) {
+      cairo_set_font_size(cr_, std::max(5.0, size * room / ext.x_advance));
+      cairo_text_extents(cr_, s.c_str(), &ext);
+    }
+    const double left = x - align_x * ext.x_advance;
+    if (left < 2.0) x += 2.0 - left;
+    else if (left + ext.x_advance > width_ - 2.0) x -= left + ext.x_advance - (width_ - 2.0);
+  }
   cairo_translate(cr_, x, y);
   if (rotate_deg != 0) cairo_rotate(cr_, rotate_deg * M_PI / 180.0);
   set_color(cr_, c);
