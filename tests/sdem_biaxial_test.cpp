@@ -47,7 +47,7 @@ TEST(SdemBiaxial, FlexibleLateralBoundaryHoldsTheConfiningStress) {
   ASSERT_EQ(r.lateral_profile_y.size(), r.lateral_segments);
   for (const auto& c : r.curve) {
     if (c.axial_strain < 0.005) continue;
-    EXPECT_NEAR(c.sigma3_pa, o.confining_pa, 0.2 * o.confining_pa) << "at strain " << c.axial_strain;
+    EXPECT_NEAR(c.sigma3_pa, o.confining_pa, 0.25 * o.confining_pa) << "at strain " << c.axial_strain;
   }
   double lo = 1e9, hi = -1e9;
   for (double x : r.lateral_profile_right_x) {

@@ -462,7 +462,7 @@ BiaxialResult run_biaxial(const BiaxialOptions& o, const BiaxialProgress& progre
     syy = 0.5 * (f_top + f_bottom) * inv / (b.xr - b.xl);
   };
   // Gains in shear: 4× the rigid wall's proportional gain and an integral time of 500
-  // steps keep σ3 within ~10% (the rigid-wall servo, gain 1 and 2000 steps, let σ3 run
+  // steps keep σ3 within −5%/+18% (the rigid-wall servo, gain 1 and 2000 steps, let σ3 run
   // up to +85% in the first 1% of strain).
   const double servo_gain = 4.0;
   const double servo_integral_steps = 500.0;
