@@ -269,3 +269,22 @@ TEST(SdemParticles, AddAndRemoveKeepIdsAndContacts) {
   sim.step(10);
   EXPECT_EQ(sim.state().size(), n0);
 }
+
+TEST(SdemPacking, SolidAreaOnGridSplitsDiscsOverTheCellsTheyOverlap) {
+  ParticleState s;
+  s.push_back(0.5, 0.5, 0.2, 0, 0);  // inside cell (0, 0) of a unit grid
+  s.push_back(2.0, 1.0, 0.4, 0, 0);  // centred on the corner of cells (1..2, 0..1)
+  s.push_back(5.0, 0.5, 0.3, 0, 0);  // outside the 3 × 2 grid: dropped
+  const auto a = solid_area_on_grid(s, 0.0, 0.0, 1.0, 3, 2);
+  ASSERT_EQ(a.size(), 6u);
+  EXPECT_NEAR(a[0], kPi * 0.04, 1e-12);
+  const double quarter = kPi * 0.16 / 4;
+  for (int k : {1, 2, 4, 5}) EXPECT_NEAR(a[std::size_t(k)], quarter, 0.02 * quarter) << k;
+  EXPECT_EQ(a[3], 0.0);
+  // a square lattice of touching discs: every cell of 2×2 discs has porosity 1 − π/4
+  ParticleState lattice;
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 20; ++j) lattice.push_back(0.05 + 0.1 * i, 0.05 + 0.1 * j, 0.05, 0, 0);
+  const auto b = solid_area_on_grid(lattice, 0.0, 0.0, 0.2, 10, 10);
+  for (double v : b) EXPECT_NEAR(1.0 - v / 0.04, 1.0 - kPi / 4, 1e-9);
+}

@@ -185,6 +185,34 @@ double surface_height(const ParticleState& s, double width) {
 }
 }  // namespace
 
+std::vector<double> solid_area_on_grid(const ParticleState& s, double x0, double y0, double h,
+                                       int nx, int ny) {
+  std::vector<double> out(std::size_t(std::max(nx, 0)) * std::size_t(std::max(ny, 0)), 0.0);
+  if (nx <= 0 || ny <= 0 || !(h > 0)) return out;
+  constexpr int kSub = 16;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double r = s.radius[i], step = 2.0 * r / kSub;
+    // sub-sample centres inside the disc, and the cells they fall in
+    int inside = 0;
+    int cells[kSub * kSub];
+    for (int a = 0; a < kSub; ++a) {
+      const double px = s.x[i] - r + (a + 0.5) * step;
+      for (int b = 0; b < kSub; ++b) {
+        const double py = s.y[i] - r + (b + 0.5) * step;
+        const double dx = px - s.x[i], dy = py - s.y[i];
+        if (dx * dx + dy * dy > r * r) continue;
+        const double fx = std::floor((px - x0) / h), fy = std::floor((py - y0) / h);
+        cells[inside++] = (fx < 0 || fy < 0 || fx >= nx || fy >= ny) ? -1 : int(fy) * nx + int(fx);
+      }
+    }
+    if (inside == 0) continue;
+    const double share = kPi * r * r / inside;
+    for (int q = 0; q < inside; ++q)
+      if (cells[q] >= 0) out[std::size_t(cells[q])] += share;
+  }
+  return out;
+}
+
 double porosity_between(const ParticleState& s, double x_lo, double x_hi, double y_lo, double y_hi) {
   double solid = 0;
   for (std::size_t i = 0; i < s.size(); ++i) {

@@ -311,11 +311,11 @@ void fault_zone_stats(const SandboxCase& c, const ParticleState& s,
     int cx = int((s.x[i] - g.x0) / g.h), cy = int((s.y[i] - g.y0) / g.h);
     if (cx < 0 || cy < 0 || cx >= g.nx || cy >= g.ny) continue;
     std::size_t k = std::size_t(cy) * g.nx + cx;
-    g.solid[k] += a;
     g.fsum[k] += f;
     g.n[k] += 1;
     if (!src[i] && !is_sediment) g.sand[k] += 1;
   }
+  g.solid = solid_area_on_grid(s, g.x0, g.y0, g.h, g.nx, g.ny);  // disc area split over cells
   out.clay_fault_zone_p_pa = clay_zn > 0 ? clay_z / clay_zn : 0;
   out.clay_far_p_pa = clay_fn > 0 ? clay_f / clay_fn : 0;
   out.sand_fault_zone_p_pa = sand_zn > 0 ? sand_z / sand_zn : 0;

@@ -68,6 +68,15 @@ struct SettleSummary {
 /// Steps `sim` under its gravity until static (or max_time_s). Walls stay where they are.
 SettleSummary settle(Simulation& sim, const SettleOptions& options);
 
+/// Solid area of the discs in each cell of a grid of square cells of side h, with cell
+/// (cx, cy) = [x0 + cx h, x0 + (cx + 1) h) × [y0 + cy h, ...), row-major (index cy·nx + cx).
+/// Each disc's area is split over the cells it overlaps (sampled on a 16 × 16 sub-grid of its
+/// bounding square, then scaled so the disc's total is exactly π r²); parts outside the
+/// grid are dropped. A disc is not credited whole to the cell of its centre: with cells of
+/// a few grain diameters that would make a cell's porosity swing by ±(π r_max² / h²).
+std::vector<double> solid_area_on_grid(const ParticleState& s, double x0, double y0, double h,
+                                       int nx, int ny);
+
 /// Porosity of the packing between y_lo and y_hi (disc area intersected exactly by strips).
 double porosity_between(const ParticleState& s, double x_lo, double x_hi, double y_lo,
                         double y_hi);
