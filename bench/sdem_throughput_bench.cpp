@@ -5,9 +5,11 @@
 // usage: sdem_throughput_bench [--particles N] [--steps S] [--repeat R]
 //                              [--save CKPT] [--load CKPT] [--lammps-data FILE]
 //                              [--only on|off] [--threads T] [--regulation-interval K]
-// The packing is prepared by random placement at reduced radii, radius expansion in
-// 10 stages and relaxation under gravity (a dense packing at rest); --save keeps it so the
-// LAMMPS comparison (bench/sdem_vs_lammps.sh) runs on exactly the same discs.
+// The packing is deposited "drop and roll" (deposition.hpp) and relaxed under gravity until
+// static (prepare(); ≈ 5 minutes on 2 threads); --save keeps it, with its contact history,
+// so that later runs and the LAMMPS comparison (bench/sdem_vs_lammps.sh) use exactly the
+// same discs. Each timed run loads the checkpoint and changes only threads and regulation;
+// the "rebuilds" column counts neighbour-list rebuilds in the timed steps.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
