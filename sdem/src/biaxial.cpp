@@ -95,6 +95,51 @@ void set_affine(Simulation& sim, const Lateral& lat) {
                        0.5 * (w[kTop].vy + w[kBottom].vy));
 }
 
+/// Points binned into square cells of side h over their bounding box (neighbour queries
+/// within h look at the 3 × 3 cells around a point).
+struct PointGrid {
+  double xmin = 0, ymin = 0, h = 1;
+  long nx = 1, ny = 1;
+  std::vector<std::vector<std::size_t>> cells;
+  std::pair<long, long> cell_of(double px, double py) const {
+    return {static_cast<long>((px - xmin) / h), static_cast<long>((py - ymin) / h)};
+  }
+  /// Calls f(j) for every point j in the 3 × 3 cells around (px, py).
+  template <class F>
+  void for_near(double px, double py, F&& f) const {
+    const auto [ci, cj] = cell_of(px, py);
+    for (long cy = std::max(0L, cj - 1); cy <= std::min(ny - 1, cj + 1); ++cy)
+      for (long cx = std::max(0L, ci - 1); cx <= std::min(nx - 1, ci + 1); ++cx)
+        for (std::size_t j : cells[static_cast<std::size_t>(cy * nx + cx)]) f(j);
+  }
+};
+
+PointGrid point_grid(const std::vector<double>& x, const std::vector<double>& y, double h) {
+  PointGrid g;
+  g.h = h;
+  if (x.empty()) {
+    g.cells.resize(1);
+    return g;
+  }
+  double xmax = x[0], ymax = y[0];
+  g.xmin = x[0];
+  g.ymin = y[0];
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    g.xmin = std::min(g.xmin, x[i]);
+    xmax = std::max(xmax, x[i]);
+    g.ymin = std::min(g.ymin, y[i]);
+    ymax = std::max(ymax, y[i]);
+  }
+  g.nx = static_cast<long>((xmax - g.xmin) / h) + 1;
+  g.ny = static_cast<long>((ymax - g.ymin) / h) + 1;
+  g.cells.resize(static_cast<std::size_t>(g.nx * g.ny));
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const auto [cx, cy] = g.cell_of(x[i], y[i]);
+    g.cells[static_cast<std::size_t>(cy * g.nx + cx)].push_back(i);
+  }
+  return g;
+}
+
 }  // namespace
 
 SimulationOptions BiaxialOptions::default_engine() {
@@ -213,35 +258,19 @@ std::vector<double> shear_strain_direction_correlation(const std::vector<double>
   for (double g : gamma) var += (g - mean) * (g - mean);
   var /= static_cast<double>(n);
   if (var <= 0) return corr;
-  double xmin = x[0], ymin = y[0], xmax = x[0], ymax = y[0];
-  for (std::size_t i = 0; i < n; ++i) {
-    xmin = std::min(xmin, x[i]);
-    xmax = std::max(xmax, x[i]);
-    ymin = std::min(ymin, y[i]);
-    ymax = std::max(ymax, y[i]);
-  }
-  const auto nx = static_cast<long>((xmax - xmin) / r_hi) + 1, ny = static_cast<long>((ymax - ymin) / r_hi) + 1;
-  std::vector<std::vector<std::size_t>> cells(static_cast<std::size_t>(nx * ny));
+  const PointGrid grid = point_grid(x, y, r_hi);
   for (std::size_t i = 0; i < n; ++i)
-    cells[static_cast<std::size_t>(static_cast<long>((y[i] - ymin) / r_hi) * nx +
-                                   static_cast<long>((x[i] - xmin) / r_hi))]
-        .push_back(i);
-  for (std::size_t i = 0; i < n; ++i) {
-    const long ci = static_cast<long>((x[i] - xmin) / r_hi), cj = static_cast<long>((y[i] - ymin) / r_hi);
-    for (long cy = std::max(0L, cj - 1); cy <= std::min(ny - 1, cj + 1); ++cy)
-      for (long cx = std::max(0L, ci - 1); cx <= std::min(nx - 1, ci + 1); ++cx)
-        for (std::size_t j : cells[static_cast<std::size_t>(cy * nx + cx)]) {
-          if (j <= i) continue;
-          const double dx = x[j] - x[i], dy = y[j] - y[i], r2 = dx * dx + dy * dy;
-          if (r2 < r_lo * r_lo || r2 > r_hi * r_hi) continue;
-          double a = std::atan2(dy, dx) / kDeg;  // (−180, 180]
-          if (a < 0) a += 180.0;
-          if (a >= 180.0) a -= 180.0;
-          const auto b = std::min(bins - 1, static_cast<int>(a / 180.0 * bins));
-          corr[static_cast<std::size_t>(b)] += (gamma[i] - mean) * (gamma[j] - mean) / var;
-          cnt[static_cast<std::size_t>(b)] += 1;
-        }
-  }
+    grid.for_near(x[i], y[i], [&](std::size_t j) {
+      if (j <= i) return;
+      const double dx = x[j] - x[i], dy = y[j] - y[i], r2 = dx * dx + dy * dy;
+      if (r2 < r_lo * r_lo || r2 > r_hi * r_hi) return;
+      double a = std::atan2(dy, dx) / kDeg;  // (−180, 180]
+      if (a < 0) a += 180.0;
+      if (a >= 180.0) a -= 180.0;
+      const auto b = std::min(bins - 1, static_cast<int>(a / 180.0 * bins));
+      corr[static_cast<std::size_t>(b)] += (gamma[i] - mean) * (gamma[j] - mean) / var;
+      cnt[static_cast<std::size_t>(b)] += 1;
+    });
   for (int b = 0; b < bins; ++b)
     if (cnt[static_cast<std::size_t>(b)] > 0) corr[static_cast<std::size_t>(b)] /= cnt[static_cast<std::size_t>(b)];
   return corr;
@@ -253,43 +282,25 @@ std::vector<double> incremental_shear_strain(const std::vector<double>& xa, cons
   const std::size_t n = xa.size();
   std::vector<double> gamma(n, -1.0);
   // cell grid on the reference positions (cells of one radius)
-  double xmin = xa.empty() ? 0 : xa[0], xmax = xmin, ymin = ya.empty() ? 0 : ya[0], ymax = ymin;
-  for (std::size_t i = 0; i < n; ++i) {
-    xmin = std::min(xmin, xa[i]);
-    xmax = std::max(xmax, xa[i]);
-    ymin = std::min(ymin, ya[i]);
-    ymax = std::max(ymax, ya[i]);
-  }
-  const auto nx = static_cast<long>((xmax - xmin) / radius) + 1, ny = static_cast<long>((ymax - ymin) / radius) + 1;
-  std::vector<std::vector<std::size_t>> cells(static_cast<std::size_t>(nx * ny));
-  auto cell_of = [&](double x, double y) {
-    return std::pair<long, long>{static_cast<long>((x - xmin) / radius), static_cast<long>((y - ymin) / radius)};
-  };
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto [cx, cy] = cell_of(xa[i], ya[i]);
-    cells[static_cast<std::size_t>(cy * nx + cx)].push_back(i);
-  }
+  const PointGrid grid = point_grid(xa, ya, radius);
   for (std::size_t i = 0; i < n; ++i) {
     // least squares: du = F·dx over neighbours within `radius`
     double sxx = 0, sxy = 0, syy = 0, bxx = 0, bxy = 0, byx = 0, byy = 0;
     int cnt = 0;
-    const auto [ci, cj] = cell_of(xa[i], ya[i]);
-    for (long cy = std::max(0L, cj - 1); cy <= std::min(ny - 1, cj + 1); ++cy)
-      for (long cx = std::max(0L, ci - 1); cx <= std::min(nx - 1, ci + 1); ++cx)
-        for (std::size_t j : cells[static_cast<std::size_t>(cy * nx + cx)]) {
-          const double dx = xa[j] - xa[i], dy = ya[j] - ya[i];
-          if (j == i || dx * dx + dy * dy > radius * radius) continue;
-          const double dux = (xb[j] - xa[j]) - (xb[i] - xa[i]);
-          const double duy = (yb[j] - ya[j]) - (yb[i] - ya[i]);
-          sxx += dx * dx;
-          sxy += dx * dy;
-          syy += dy * dy;
-          bxx += dux * dx;
-          bxy += dux * dy;
-          byx += duy * dx;
-          byy += duy * dy;
-          ++cnt;
-        }
+    grid.for_near(xa[i], ya[i], [&](std::size_t j) {
+      const double dx = xa[j] - xa[i], dy = ya[j] - ya[i];
+      if (j == i || dx * dx + dy * dy > radius * radius) return;
+      const double dux = (xb[j] - xa[j]) - (xb[i] - xa[i]);
+      const double duy = (yb[j] - ya[j]) - (yb[i] - ya[i]);
+      sxx += dx * dx;
+      sxy += dx * dy;
+      syy += dy * dy;
+      bxx += dux * dx;
+      bxy += dux * dy;
+      byx += duy * dx;
+      byy += duy * dy;
+      ++cnt;
+    });
     const double det = sxx * syy - sxy * sxy;
     if (cnt < 4 || det <= 0) continue;
     // F = B S⁻¹
