@@ -616,6 +616,8 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
     sim->set_wall_velocity(kRightWall, vx, vy);
     const auto t0 = Clock::now();
     const std::uint64_t steps0 = d.fault_steps;
+    const double particles0 = double(sim->state().size());  // at the start of this invocation
+    double particle_steps_here = 0;
     Rng rng{d.rng};
     while (true) {
       // snapshots due at this throw
@@ -632,6 +634,7 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
         if (snap_step > d.fault_steps) n = std::min(n, snap_step - d.fault_steps);
       }
       sim->step(n);
+      particle_steps_here += double(n) * double(sim->state().size());
       d.fault_steps += n;
       ++d.control_count;
       const double slip = slip_now();
@@ -682,9 +685,17 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
         }
         d.rng = rng.s;
       }
+      // Time left: the cost of a step grows with the particle count (hanging-wall sediment),
+      // so it is the time per particle-step so far × the remaining steps × the mean count
+      // expected over them, the count extrapolated linearly in steps from its growth so far.
       const double done = double(d.fault_steps - steps0);
       const double el = std::chrono::duration<double>(Clock::now() - t0).count();
-      const double left = done > 0 ? el / done * double(total_fault_steps - d.fault_steps) : 0;
+      const double remaining = double(total_fault_steps - d.fault_steps);
+      const double n_now = double(sim->state().size());
+      const double growth_per_step = done > 0 ? (n_now - particles0) / done : 0.0;
+      const double mean_count_left = n_now + 0.5 * std::max(0.0, growth_per_step) * remaining;
+      const double left =
+          particle_steps_here > 0 ? el / particle_steps_here * remaining * mean_count_left : 0;
       report("faulting", slip, left, false);
       // never checkpoint where a snapshot is due next: it reads the stresses of the last
       // step, which a checkpoint does not carry
