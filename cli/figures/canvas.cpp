@@ -324,11 +324,13 @@ void Canvas::colorbar(double x, double y, double w, double h, double lo, double 
   cairo_set_line_width(cr_, 0.6);
   cairo_rectangle(cr_, x, y, w, h);
   cairo_stroke(cr_);
+  // min and max beside the bar's ends, the label under it (on a narrow bar the three
+  // would overlap on one line)
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.3g", lo);
-  text(x, y + h + 11, buf, 9, palette::black, 0.0);
+  text(x - 4, y + h / 2 + 3.5, buf, 9, palette::black, 1.0);
   std::snprintf(buf, sizeof buf, "%.3g", hi);
-  text(x + w, y + h + 11, buf, 9, palette::black, 1.0);
+  text(x + w + 4, y + h / 2 + 3.5, buf, 9, palette::black, 0.0);
   text(x + w / 2, y + h + 11, label, 9, palette::black, 0.5);
 }
 
