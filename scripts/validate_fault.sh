@@ -45,12 +45,19 @@ summary() {  # $1 = run directory
 } | tee "$out/summary.txt"
 
 if [[ -n "${DOCS_IMG:-}" ]]; then
+  # the pictures docs/validation-fault.md shows: the last snapshot's material (whole box and
+  # fault zone), p in the fault zone at the third snapshot (20 cm), speed at the second (5 cm),
+  # and the thickness profile; named fault-<case>-<throw>-<kind>.png
   mkdir -p "$DOCS_IMG"
   for c in "$preset" "$preset-sand"; do
-    for f in "$out/$c"/snapshot-*-material.png "$out/$c"/snapshot-*-zone-speed.png \
-             "$out/$c"/snapshot-*-zone-stress.png "$out/$c"/profile.png; do
+    last=$(ls "$out/$c"/snapshot-*-material.png | grep -v zone | sort -V | tail -1)
+    picks=("$last" "${last%-material.png}-zone-material.png")
+    picks+=("$out/$c"/snapshot-2-*-zone-stress.png "$out/$c"/snapshot-1-*-zone-speed.png)
+    for f in "${picks[@]}"; do
       [[ -f "$f" ]] || continue
-      cp "$f" "$DOCS_IMG/fault-$c-$(basename "$f")"
+      name=$(basename "$f" | sed -E 's/^snapshot-[0-9]+-throw-([0-9]+)\.[0-9]cm-/\1cm-/')
+      cp "$f" "$DOCS_IMG/fault-$c-$name"
     done
+    cp "$out/$c/profile.png" "$DOCS_IMG/fault-$c-profile.png"
   done
 fi
