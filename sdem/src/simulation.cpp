@@ -140,8 +140,7 @@ std::string SimulationSummary::one_line() const {
 void Simulation::Impl::resize_particle_arrays(std::size_t n) {
   for (auto* v : {&inv_mass, &grav_mass, &fx, &fy, &torque, &x_ref, &y_ref, &area})
     v->resize(n, 0.0);
-  for (auto& set : smooth)
-    for (auto& v : set) v.resize(n, 0.0);
+  for (auto& v : smooth) v.resize(n);
   for (auto& v : lam) v.resize(n, 0.0);
   for (auto& v : fabric) v.resize(n, 0.0);
   weight_sum.resize(n, 0.0);
@@ -603,9 +602,7 @@ void Simulation::Impl::compute_stress(std::vector<double>* out[3], bool fabric_t
       fabric[2][i] = gxy;
       weight_sum[i] = w;
       // first smoothing iterate Ap σp (regulate())
-      smooth[1][0][i] = area[i] * (*out[0])[i];
-      smooth[1][1][i] = area[i] * (*out[1])[i];
-      smooth[1][2][i] = area[i] * (*out[2])[i];
+      smooth[1][i] = {area[i] * (*out[0])[i], area[i] * (*out[1])[i], area[i] * (*out[2])[i], 0.0};
     }
   }
 }
@@ -656,35 +653,30 @@ void Simulation::Impl::regulate() {
       // i and its contact neighbours, `passes` times. The iterates are kept as Aq σq
       // (ping-pong in smooth[]; compute_stress wrote the first); the last pass goes
       // straight on to steps 3–4.
-      std::vector<double>* cur[3] = {&smooth[1][0], &smooth[1][1], &smooth[1][2]};
+      const SmoothIterate* cur = smooth[1].data();
       int ping = 0;
       for (int sp = 0; sp < passes; ++sp) {
         const bool last = sp + 1 == passes;
-        std::vector<double>* nxt[3] = {&smooth[ping][0], &smooth[ping][1], &smooth[ping][2]};
-        const double* c0 = cur[0]->data();
-        const double* c1 = cur[1]->data();
-        const double* c2 = cur[2]->data();
+        SmoothIterate* nxt = smooth[ping].data();
 #pragma omp parallel for schedule(dynamic, kChunk) num_threads(threads) reduction(+ : corrected_now)
         for (long li = 0; li < ln; ++li) {
           const auto i = static_cast<std::size_t>(li);
-          double a = c0[i], b = c1[i], c = c2[i];
+          double a = cur[i].xx, b = cur[i].yy, c = cur[i].xy;
           for (std::uint32_t e = adj_start[i]; e < adj_start[i] + touch_count[i]; ++e) {
-            const std::uint32_t j = tadj_other[e];
-            a += c0[j];
-            b += c1[j];
-            c += c2[j];
+            const SmoothIterate& q = cur[tadj_other[e]];
+            a += q.xx;
+            b += q.yy;
+            c += q.xy;
           }
           const double w = weight_sum[i];
           const double sa = a / w, sb = b / w, sc = c / w;
           if (last) {
             corrected_now += excess_to_lambda(i, sa, sb, sc);
           } else {
-            (*nxt[0])[i] = area[i] * sa;
-            (*nxt[1])[i] = area[i] * sb;
-            (*nxt[2])[i] = area[i] * sc;
+            nxt[i] = {area[i] * sa, area[i] * sb, area[i] * sc, 0.0};
           }
         }
-        for (int q = 0; q < 3; ++q) cur[q] = nxt[q];
+        cur = nxt;
         ping ^= 1;
       }
     }
@@ -922,8 +914,7 @@ SimulationSummary Simulation::summary() const {
                         &m.torque, &m.x_ref, &m.y_ref, &m.area, &m.wall_ft, &m.wall_dp, &m.wall_fn,
                         &m.wall_nx, &m.wall_ny, &m.wall_a, &m.wall_delta, &m.ft, &m.dp, &m.fn_damp})
     add(*v);
-  for (const auto& set : m.smooth)
-    for (const auto& v : set) add(v);
+  for (const auto& v : m.smooth) add(v);
   for (const auto& v : m.lam) add(v);
   for (const auto& v : m.fabric) add(v);
   add(m.weight_sum); add(m.vref_x); add(m.vref_y); add(m.pc); add(m.adj_start); add(m.adj_pair); add(m.adj_other);

@@ -39,7 +39,12 @@ struct Simulation::Impl {
   std::vector<double> fx, fy, torque;
   std::vector<double> x_ref, y_ref;  // positions at the last neighbour-list build
   std::vector<double> area;          // Love–Weber area Ap
-  std::vector<double> smooth[2][3];  // ping-pong smoothed stress (xx, yy, xy)
+  /// One particle's smoothing iterate Ap σp (xx, yy, xy; padded to 32 bytes so that a
+  /// neighbour's iterate is one cache-line read).
+  struct alignas(32) SmoothIterate {
+    double xx = 0, yy = 0, xy = 0, pad = 0;
+  };
+  std::vector<SmoothIterate> smooth[2];  // ping-pong smoothing iterates
   std::vector<double> lam[3];        // Λ per particle (regulation)
   std::vector<double> fabric[3];     // G = Σ a² n⊗n per particle (regulation), xx yy xy
   std::vector<double> weight_sum;    // Ap + Σ Aq over contact neighbours (smoothing)
