@@ -7,31 +7,15 @@
 
 #include "smear/analytic/clay_smear_potential.hpp"
 #include "smear/analytic/prediction.hpp"
+#include "support/models_example.hpp"
 
 using namespace smear::analytic;
 
 namespace {
 
-Layer bed(const char* name, double t, Lithology l, double phi, double vsh) {
-  Layer x;
-  x.name = name;
-  x.thickness_m = t;
-  x.lithology = l;
-  x.friction_angle_deg = phi;
-  x.vshale = vsh;
-  return x;
-}
-Stratigraphy same_both_sides(std::vector<Layer> layers) {
-  Stratigraphy s;
-  s.footwall = layers;
-  s.hanging_wall = std::move(layers);
-  return s;
-}
-Stratigraphy models_example() {
-  return same_both_sides({bed("upper sand", 20, Lithology::sand, 35, 0.1),
-                          bed("clay A", 10, Lithology::clay, 12, 0.8),
-                          bed("lower sand", 30, Lithology::sand, 35, 0.15)});
-}
+using smear::test::bed;
+using smear::test::models_example;
+using smear::test::same_both_sides;
 Fault fault(double throw_m, std::optional<double> dip, int stations = 200, double top = 0.0) {
   Fault f;
   f.throw_m = throw_m;

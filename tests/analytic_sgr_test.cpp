@@ -6,23 +6,16 @@
 
 #include "smear/analytic/column.hpp"
 #include "smear/analytic/prediction.hpp"
+#include "support/models_example.hpp"
 
 using namespace smear::analytic;
 
 namespace {
-Layer bed(const char* name, double t, double vsh, Lithology l = Lithology::sand, double phi = 30) {
-  Layer x;
-  x.name = name;
-  x.thickness_m = t;
-  x.vshale = vsh;
-  x.lithology = l;
-  x.friction_angle_deg = phi;
-  return x;
-}
+using smear::test::bed;
 // Top at 1000 m: A [1000,1010] 0.1, B [1010,1014] 0.9 clay, C [1014,1020] 0.3, D [1020,1040] 0.05.
 std::vector<Layer> four_layers() {
-  return {bed("A", 10, 0.1, Lithology::sand, 30), bed("B", 4, 0.9, Lithology::clay, 10),
-          bed("C", 6, 0.3, Lithology::sand, 36), bed("D", 20, 0.05, Lithology::sand, 40)};
+  return {bed("A", 10, Lithology::sand, 30, 0.1), bed("B", 4, Lithology::clay, 10, 0.9),
+          bed("C", 6, Lithology::sand, 36, 0.3), bed("D", 20, Lithology::sand, 40, 0.05)};
 }
 }  // namespace
 
@@ -77,11 +70,7 @@ TEST(ShaleGougeRatio, PredictStationMatchesHandWindow) {
   // MODELS.md example: FW top 1200 m, throw 50, stations every 1 m from 1200 to 1310.
   // At 1240 m the footwall window is [1190, 1240]: upper sand (extended) 10·0.1 + upper
   // sand 20·0.1 + clay 10·0.8 + lower sand 10·0.15 = 1 + 2 + 8 + 1.5 = 12.5 -> 25 %.
-  Stratigraphy s;
-  s.footwall = {bed("upper sand", 20, 0.1, Lithology::sand, 35),
-                bed("clay A", 10, 0.8, Lithology::clay, 12),
-                bed("lower sand", 30, 0.15, Lithology::sand, 35)};
-  s.hanging_wall = s.footwall;
+  const Stratigraphy s = smear::test::models_example();
   Fault f;
   f.throw_m = 50;
   f.dip_deg = 70;

@@ -18,6 +18,7 @@
 #include <cairo.h>
 
 #include "figures/canvas.hpp"
+#include "support/models_example.hpp"
 #include "figures/contour.hpp"
 #include "figures/profile_plot.hpp"
 #include "figures/triangle_plot.hpp"
@@ -141,18 +142,11 @@ TEST_F(FiguresCli, TriangleBadInputIsExit2) {
 
 // ---- the diagram's analytic pieces ---------------------------------------------------------
 
-Stratigraphy example_strat() {
-  Stratigraphy s;
-  s.footwall = {{"upper sand", 20, Lithology::sand, 35, 0, 0.1},
-                {"clay A", 10, Lithology::clay, 12, 0, 0.8},
-                {"lower sand", 30, Lithology::sand, 35, 0, 0.15}};
-  s.hanging_wall = s.footwall;
-  return s;
-}
+using smear::test::models_example;
 
 TEST(Triangle, PolygonsTileTheDiagram) {
   for (bool growth : {false, true}) {
-    Stratigraphy s = example_strat();
+    Stratigraphy s = models_example();
     if (growth) s.hanging_wall[0].thickness_m = 28;
     const auto polys = juxtaposition_polygons(s, 1200, 80);
     double area = 0;
@@ -162,7 +156,7 @@ TEST(Triangle, PolygonsTileTheDiagram) {
 }
 
 TEST(Triangle, JuxtapositionClassesByHand) {
-  const auto polys = juxtaposition_polygons(example_strat(), 1200, 80);
+  const auto polys = juxtaposition_polygons(models_example(), 1200, 80);
   // Point-in-convex-polygon by the sign of the cross products.
   auto find = [&](double t, double z) -> const JuxtapositionPolygon* {
     for (const auto& p : polys) {
@@ -190,7 +184,7 @@ TEST(Triangle, JuxtapositionClassesByHand) {
 }
 
 TEST(Triangle, PointValuesEqualPredictAtItsStations) {
-  const Stratigraphy s = example_strat();
+  const Stratigraphy s = models_example();
   Fault f;
   f.depth_top_m = 1200;
   f.dip_deg = 70;
@@ -206,7 +200,7 @@ TEST(Triangle, PointValuesEqualPredictAtItsStations) {
 }
 
 TEST(Triangle, GridMarksBreachedSmearsBeyondSsfCritical) {
-  const Stratigraphy s = example_strat();
+  const Stratigraphy s = models_example();
   Fault f;
   f.depth_top_m = 1200;
   f.dip_deg = 70;

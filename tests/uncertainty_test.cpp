@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "support/cli_fixture.hpp"
+#include "support/models_example.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -259,14 +260,7 @@ TEST(Percentile, RejectsEmptyAndNaN) {
 
 // ---- Monte-Carlo driver --------------------------------------------------------------------
 
-Stratigraphy three_layer() {
-  Stratigraphy s;
-  s.footwall = {{"upper sand", 20, Lithology::sand, 35, 0, 0.1},
-                {"clay A", 10, Lithology::clay, 12, 0, 0.8},
-                {"lower sand", 30, Lithology::sand, 35, 0, 0.15}};
-  s.hanging_wall = s.footwall;
-  return s;
-}
+using smear::test::models_example;
 
 Fault fault_50m() {
   Fault f;
@@ -310,7 +304,7 @@ bool same(const PredictionDistribution& a, const PredictionDistribution& b) {
 }
 
 TEST(PredictDistribution, SameSeedSameResultWhateverTheThreadCount) {
-  Stratigraphy s = three_layer();
+  Stratigraphy s = models_example();
   Fault f = fault_50m();
   const auto inputs = example_inputs();
   set_to_means(inputs, s, f);
@@ -328,7 +322,7 @@ TEST(PredictDistribution, SameSeedSameResultWhateverTheThreadCount) {
 }
 
 TEST(PredictDistribution, PercentilesOrderedAndProbabilityInRange) {
-  Stratigraphy s = three_layer();
+  Stratigraphy s = models_example();
   Fault f = fault_50m();
   const auto inputs = example_inputs();
   set_to_means(inputs, s, f);
@@ -356,7 +350,7 @@ TEST(PredictDistribution, PercentilesOrderedAndProbabilityInRange) {
 }
 
 TEST(PredictDistribution, ZeroWidthReproducesTheDeterministicPredictionExactly) {
-  Stratigraphy s = three_layer();
+  Stratigraphy s = models_example();
   Fault f = fault_50m();
   using FT = FieldTarget;
   const std::vector<UncertainInput> inputs{
@@ -365,7 +359,7 @@ TEST(PredictDistribution, ZeroWidthReproducesTheDeterministicPredictionExactly) 
         FT::of_layer(Side::hanging_wall, 1, LayerField::thickness_m)}},
       {"throw", Distribution::normal(50, 0), {FT::fault(FaultField::throw_m)}}};
   set_to_means(inputs, s, f);
-  const Prediction det = predict(three_layer(), fault_50m(), {});
+  const Prediction det = predict(models_example(), fault_50m(), {});
   MonteCarloOptions opt;
   opt.samples = 300;
   const auto d = predict_distribution(s, f, {}, make_field_sampler(inputs), opt);
@@ -388,10 +382,10 @@ TEST(PredictDistribution, ErrorsOfTheSamplerPropagate) {
   opt.samples = 3000;
   opt.threads = 2;
   const ModelSampler bad = [](gsl_rng*, Stratigraphy& s, Fault&) { s.footwall.clear(); };
-  EXPECT_THROW(predict_distribution(three_layer(), fault_50m(), {}, bad, opt),
+  EXPECT_THROW(predict_distribution(models_example(), fault_50m(), {}, bad, opt),
                std::invalid_argument);
   opt.samples = 0;
-  EXPECT_THROW(predict_distribution(three_layer(), fault_50m(), {}, bad, opt),
+  EXPECT_THROW(predict_distribution(models_example(), fault_50m(), {}, bad, opt),
                std::invalid_argument);
 }
 
@@ -404,7 +398,7 @@ TEST(PredictDistribution, ProgressReachesTheTotal) {
     total = n;
   };
   const ModelSampler none = [](gsl_rng*, Stratigraphy&, Fault&) {};
-  predict_distribution(three_layer(), fault_50m(), {}, none, opt);
+  predict_distribution(models_example(), fault_50m(), {}, none, opt);
   EXPECT_EQ(last, 2500u);
   EXPECT_EQ(total, 2500u);
 }
@@ -450,11 +444,11 @@ TEST(StationSgr, RejectsAMismatchedOutputSize) {
   StationSgr fast;
   std::vector<double> out(3);
   Fault f = fault_50m();
-  EXPECT_THROW(fast.compute(three_layer(), f, out), std::invalid_argument);
+  EXPECT_THROW(fast.compute(models_example(), f, out), std::invalid_argument);
 }
 
 TEST(FieldTarget, SetGetAndDescribe) {
-  Stratigraphy s = three_layer();
+  Stratigraphy s = models_example();
   Fault f = fault_50m();
   const auto t = FieldTarget::of_layer(Side::hanging_wall, 2, LayerField::vshale);
   set_field(s, f, t, 0.33);
