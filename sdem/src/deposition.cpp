@@ -1,5 +1,6 @@
 // Drop-and-roll deposition (deposition.hpp).
 #include "smear/sdem/deposition.hpp"
+#include "splitmix.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,16 +13,6 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kHalfPi = 0.5 * kPi;
 
-struct Rng {
-  std::uint64_t s;
-  std::uint64_t next() {
-    std::uint64_t z = (s += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-    return z ^ (z >> 31);
-  }
-  double uniform() { return double(next() >> 11) * (1.0 / 9007199254740992.0); }
-};
 
 class Deposit {
  public:
@@ -51,7 +42,7 @@ class Deposit {
   }
 
   /// Places a disc of radius r dropped at x. Returns its centre.
-  void place(double x, double r, Rng& rng) {
+  void place(double x, double r, SplitMix64& rng) {
     int support = -1;
     double y = drop(x, r, std::numeric_limits<double>::max(), support);
     for (int iter = 0; iter < 200 && support >= 0; ++iter) {
@@ -157,7 +148,7 @@ ParticleState deposit_packing(const PackingOptions& o) {
     n = std::size_t(o.box_width_m * o.fill_height_m * 0.82 / mean_area);
   }
   if (n == 0) throw std::invalid_argument("deposit_packing: zero particles");
-  Rng rng{o.seed * 0x2545F4914F6CDD1DULL + 0x1234567ULL};
+  SplitMix64 rng{o.seed * 0x2545F4914F6CDD1DULL + 0x1234567ULL};
   Deposit dep(o.box_width_m, b);
   for (std::size_t i = 0; i < n; ++i) {
     const double u = rng.uniform();

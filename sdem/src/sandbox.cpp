@@ -1,5 +1,6 @@
 // The paper's sandbox fault experiment on the SDEM engine (sandbox.hpp; SDEM.md §2).
 #include "smear/sdem/sandbox.hpp"
+#include "splitmix.hpp"
 
 #include "smear/sdem/deposition.hpp"
 
@@ -31,20 +32,9 @@ constexpr std::size_t kLeftWall = 0, kFootwallBase = 1, kFootwallFace = 2, kHang
 
 using Clock = std::chrono::steady_clock;
 
-/// splitmix64: a small seeded generator whose whole state is one integer (checkpointed).
-struct Rng {
-  std::uint64_t s = 0;
-  std::uint64_t next() {
-    std::uint64_t z = (s += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-    return z ^ (z >> 31);
-  }
-  double uniform() { return double(next() >> 11) * (1.0 / 9007199254740992.0); }
-};
 
 /// Radius drawn from the case's size distribution (inverse CDF).
-double draw_radius(const SandboxCase& c, Rng& rng) {
+double draw_radius(const SandboxCase& c, SplitMix64& rng) {
   const double a = c.radius_min_m, b = c.radius_max_m, u = rng.uniform();
   if (c.size_distribution == SizeDistribution::uniform || a == b) return a + u * (b - a);
   return 1.0 / (1.0 / a - u * (1.0 / a - 1.0 / b));  // number density ∝ r⁻²
@@ -618,7 +608,7 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
     const std::uint64_t steps0 = d.fault_steps;
     const double particles0 = double(sim->state().size());  // at the start of this invocation
     double particle_steps_here = 0;
-    Rng rng{d.rng};
+    SplitMix64 rng{d.rng};
     while (true) {
       // snapshots due at this throw
       while (d.next_snapshot < c.snapshot_throws_m.size() &&

@@ -1,6 +1,7 @@
 // The Simulation: owner of the particle arrays and contacts; runs one step as
 // neighbour list → contact forces → particle stress → regulation → integration.
 #include "smear/sdem/simulation.hpp"
+#include "splitmix.hpp"
 
 #include <omp.h>
 
@@ -55,12 +56,6 @@ inline void closest_on_segment(const Wall& w, double px, double py, double& cx, 
   cy = w.y0 + t * ey;
 }
 
-std::uint64_t splitmix(std::uint64_t& state) {
-  std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
 
 }  // namespace
 
@@ -1099,7 +1094,10 @@ void Simulation::set_love_weber_porosity(double n0) {
 }
 
 double Simulation::random_uniform() {
-  return static_cast<double>(splitmix(impl_->rng) >> 11) * 0x1.0p-53;
+  SplitMix64 g{impl_->rng};
+  const double u = g.uniform();
+  impl_->rng = g.s;
+  return u;
 }
 
 }  // namespace smear::sdem
