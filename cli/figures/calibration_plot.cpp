@@ -64,6 +64,22 @@ struct Eq5Line {
   std::vector<double> x, y, lo, hi;
 };
 
+/// The line k·v(x) and its band k_lo·v(x), k_hi·v(x) over x = x_hi·i/100 for
+/// i = i_first..100, v(x) = V/Lf of Eq. 5 at x [mm].
+template <class VOverLf>
+Eq5Line eq5_band(double k, double k_lo, double k_hi, double x_hi, int i_first, VOverLf&& v_of_x) {
+  Eq5Line line;
+  for (int i = i_first; i <= 100; ++i) {
+    const double x = x_hi * i / 100.0;
+    const double v = v_of_x(x);
+    line.x.push_back(x);
+    line.y.push_back(k * v);
+    line.lo.push_back(k_lo * v);
+    line.hi.push_back(k_hi * v);
+  }
+  return line;
+}
+
 /// Panels A and B: measured points, the Eq. 5 line and its interval band.
 void draw_series_panel(Panel& p, const std::vector<double>& x, const std::vector<double>& y,
                        const Eq5Line& line, double x_hi, const std::string& x_label,
@@ -163,16 +179,10 @@ CalibrationPlotCounts draw_calibration_plot(const std::string& path, const Calib
     const double lf = x.empty() ? 1.0 : lf_sum / x.size();
     const double line_tc = x.empty() ? base_tc : tc_sum / x.size();
     const double x_hi = std::max(base_phis, x.empty() ? 30.0 : *std::max_element(x.begin(), x.end())) + 2.0;
-    std::vector<double> lx, ly, llo, lhi;
-    for (int i = 0; i <= 100; ++i) {
-      const double phi = x_hi * i / 100.0;
-      lx.push_back(phi);
-      const double v = eq5_line(1.0, phi, base_phis, line_tc, lf) * kMm;
-      ly.push_back(k * v);
-      llo.push_back(k_lo * v);
-      lhi.push_back(k_hi * v);
-    }
-    draw_series_panel(p, x, y, {lx, ly, llo, lhi}, x_hi, "clay friction angle φc [deg]",
+    const Eq5Line line = eq5_band(k, k_lo, k_hi, x_hi, 0, [&](double phi) {
+      return eq5_line(1.0, phi, base_phis, line_tc, lf) * kMm;
+    });
+    draw_series_panel(p, x, y, line, x_hi, "clay friction angle φc [deg]",
                       "A  Tc = " + number(line_tc) + " m, φs = " + number(base_phis) + "°",
                       "no cases at this Tc");
     p.legend(legend);
@@ -209,17 +219,10 @@ CalibrationPlotCounts draw_calibration_plot(const std::string& path, const Calib
       a = my - b * mx;
     }
     const double x_hi = 1.15 * (x.empty() ? base_tc * 1.5 : *std::max_element(x.begin(), x.end()));
-    std::vector<double> lx, ly, llo, lhi;
-    for (int i = 1; i <= 100; ++i) {
-      const double tc = x_hi * i / 100.0;
-      const double lf = std::max(a + b * tc, 1e-9);
-      lx.push_back(tc);
-      const double v = eq5_line(1.0, base_phic, base_phis, tc, lf) * kMm;
-      ly.push_back(k * v);
-      llo.push_back(k_lo * v);
-      lhi.push_back(k_hi * v);
-    }
-    draw_series_panel(p, x, y, {lx, ly, llo, lhi}, x_hi, "clay thickness Tc [m]",
+    const Eq5Line line = eq5_band(k, k_lo, k_hi, x_hi, 1, [&](double tc) {
+      return eq5_line(1.0, base_phic, base_phis, tc, std::max(a + b * tc, 1e-9)) * kMm;
+    });
+    draw_series_panel(p, x, y, line, x_hi, "clay thickness Tc [m]",
                       "B  φc = " + number(base_phic) + "°, φs = " + number(base_phis) + "°",
                       "no cases at this φc");
   }

@@ -21,8 +21,21 @@ struct Box {
 
 void set(cairo_t* cr, Color c) { cairo_set_source_rgba(cr, c.r, c.g, c.b, c.a); }
 
-/// Draws the grid `rgba(i, j)` as an image over the panel (pixel centres on the grid nodes).
 using Polygon = std::vector<std::pair<double, double>>;  // (throw, depth) vertices
+
+/// Restricts drawing to the union of `polys` (data coordinates), on top of the current clip.
+void clip_to(cairo_t* cr, const Panel& panel, const std::vector<Polygon>& polys) {
+  for (const auto& poly : polys) {
+    if (poly.size() < 3) continue;
+    cairo_move_to(cr, panel.px(poly[0].first), panel.py(poly[0].second));
+    for (std::size_t k = 1; k < poly.size(); ++k) {
+      cairo_line_to(cr, panel.px(poly[k].first), panel.py(poly[k].second));
+    }
+    cairo_close_path(cr);
+  }
+  cairo_set_fill_rule(cr, CAIRO_FILL_RULE_WINDING);
+  cairo_clip(cr);
+}
 
 /// Draws the grid `color_of(i, j)` as an image over the panel (pixel centres on the grid
 /// nodes). With `clip` (a union of polygons in data coordinates), the image is cut to them
@@ -81,18 +94,7 @@ void draw_raster(Canvas& canvas, const Panel& panel, const Box& box,
   cairo_save(cr);
   cairo_rectangle(cr, box.x, box.y, box.w, box.h);
   cairo_clip(cr);
-  if (clip) {
-    for (const auto& poly : *clip) {
-      if (poly.size() < 3) continue;
-      cairo_move_to(cr, panel.px(poly[0].first), panel.py(poly[0].second));
-      for (std::size_t k = 1; k < poly.size(); ++k) {
-        cairo_line_to(cr, panel.px(poly[k].first), panel.py(poly[k].second));
-      }
-      cairo_close_path(cr);
-    }
-    cairo_set_fill_rule(cr, CAIRO_FILL_RULE_WINDING);
-    cairo_clip(cr);
-  }
+  if (clip) clip_to(cr, panel, *clip);
   const double dt = g.throws_m[1] - g.throws_m[0], dz = g.depths_m[1] - g.depths_m[0];
   const double x0 = panel.px(g.throws_m.front() - dt / 2), x1 = panel.px(g.throws_m.back() + dt / 2);
   const double y0 = panel.py(g.depths_m.front() - dz / 2), y1 = panel.py(g.depths_m.back() + dz / 2);
@@ -109,18 +111,6 @@ void draw_raster(Canvas& canvas, const Panel& panel, const Box& box,
 
 /// Contour lines of one level, and a label at the segment furthest right in the middle of
 /// the depth range (where labels of neighbouring levels do not pile up).
-void clip_to(cairo_t* cr, const Panel& panel, const std::vector<Polygon>& polys) {
-  for (const auto& poly : polys) {
-    if (poly.size() < 3) continue;
-    cairo_move_to(cr, panel.px(poly[0].first), panel.py(poly[0].second));
-    for (std::size_t k = 1; k < poly.size(); ++k) {
-      cairo_line_to(cr, panel.px(poly[k].first), panel.py(poly[k].second));
-    }
-    cairo_close_path(cr);
-  }
-  cairo_set_fill_rule(cr, CAIRO_FILL_RULE_WINDING);
-  cairo_clip(cr);
-}
 
 void draw_contour(Canvas& canvas, const Panel& panel, const Box& box,
                   const analytic::TriangleGrid& g, const std::vector<double>& values, double level,
