@@ -20,11 +20,6 @@ using ojson = nlohmann::ordered_json;
 
 namespace {
 
-std::string fmt(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
 
 std::vector<fs::path> preset_dirs(const DataDirs& dirs) {
   std::vector<fs::path> out;
@@ -461,7 +456,7 @@ std::vector<calibrate::SmearCase> load_cases_csv(const std::string& path) {
       }
       if (used != text.size() || used == 0) throw InputError(at + "\"" + text + "\" is not a number");
       if (!std::isfinite(v)) throw InputError(at + "\"" + text + "\" is not a finite number");
-      if (!range.contains(v)) throw InputError(at + fmt(v) + " is outside " + range.describe());
+      if (!range.contains(v)) throw InputError(at + format_value(v) + " is outside " + range.describe());
       return v;
     };
     calibrate::SmearCase c;

@@ -10,15 +10,20 @@
 #include <sstream>
 
 namespace smear::cli {
+
+std::string format_value(double v, int significant_digits) {
+  std::ostringstream os;
+  os.precision(significant_digits);
+  os << v;
+  return os.str();
+}
+
 namespace {
 
 std::string format_number(double v) {
   if (v >= 1e307) return "inf";
   if (v <= -1e307) return "-inf";
-  std::ostringstream os;
-  os.precision(12);
-  os << v;
-  return os.str();
+  return format_value(v, 12);
 }
 
 std::string type_name(const nlohmann::json& j) {

@@ -24,6 +24,9 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// `v` with `significant_digits` significant digits (%g style), as messages show numbers.
+std::string format_value(double v, int significant_digits = 6);
+
 /// A closed/open numeric interval used to validate numbers, printed as "[0, 90)".
 struct Range {
   double lo = -1e308;

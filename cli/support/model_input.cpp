@@ -12,12 +12,6 @@ namespace {
 using analytic::Layer;
 using analytic::Lithology;
 
-std::string fmt(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
 
 double read_required(const JsonNode& parent, const std::string& key, const Range& range,
                      const NumberReader& read) {
@@ -56,13 +50,13 @@ Layer load_layer(const JsonNode& node, std::size_t index, double clay_cutoff,
     layer.lithology =
         analytic::is_clay_by_vshale(*vshale, clay_cutoff) ? Lithology::clay : Lithology::sand;
     notes.push_back(where + ": lithology " + to_string(layer.lithology) + " from vshale " +
-                    fmt(*vshale) + " (clay when vshale >= " + fmt(clay_cutoff) + ")");
+                    format_value(*vshale) + " (clay when vshale >= " + format_value(clay_cutoff) + ")");
   }
   if (vshale) {
     layer.vshale = *vshale;
   } else {
     layer.vshale = analytic::default_vshale(layer.lithology == Lithology::clay);
-    notes.push_back(where + ": vshale not given, taken as " + fmt(layer.vshale) + " for " +
+    notes.push_back(where + ": vshale not given, taken as " + format_value(layer.vshale) + " for " +
                     to_string(layer.lithology));
   }
   if (auto phi =
@@ -70,8 +64,8 @@ Layer load_layer(const JsonNode& node, std::size_t index, double clay_cutoff,
     layer.friction_angle_deg = *phi;
   } else {
     layer.friction_angle_deg = analytic::friction_angle_from_vshale_deg(layer.vshale);
-    notes.push_back(where + ": friction_angle_deg not given, " + fmt(layer.friction_angle_deg) +
-                    " deg from vshale " + fmt(layer.vshale) + " (docs/models.md)");
+    notes.push_back(where + ": friction_angle_deg not given, " + format_value(layer.friction_angle_deg) +
+                    " deg from vshale " + format_value(layer.vshale) + " (docs/models.md)");
   }
   layer.cohesion_pa =
       read_optional(node, "cohesion_pa", input_range::cohesion_pa(), read).value_or(0.0);
@@ -164,8 +158,8 @@ analytic::Fault load_fault(const JsonNode& root, const NumberReader& read) {
   if (!(f.hydrocarbon_density_kg_m3 < f.water_density_kg_m3)) {
     auto node = root.find("hydrocarbon_density_kg_m3");
     (node ? *node : root)
-        .fail("hydrocarbon density " + fmt(f.hydrocarbon_density_kg_m3) +
-              " must be below the water density " + fmt(f.water_density_kg_m3) +
+        .fail("hydrocarbon density " + format_value(f.hydrocarbon_density_kg_m3) +
+              " must be below the water density " + format_value(f.water_density_kg_m3) +
               " kg/m3 (a column needs buoyancy)");
   }
   return f;
@@ -190,7 +184,7 @@ analytic::Calibration load_calibration(const JsonNode& root, const std::string& 
     if (e.size() != 2)
       node->fail("expected [lo, hi], got " + std::to_string(e.size()) + " entries");
     const double lo = e[0].as_number(Range::any()), hi = e[1].as_number(Range::any());
-    if (!(lo <= hi)) node->fail("lo " + fmt(lo) + " is above hi " + fmt(hi));
+    if (!(lo <= hi)) node->fail("lo " + format_value(lo) + " is above hi " + format_value(hi));
     return std::array<double, 2>{lo, hi};
   };
   c.k_ci95 = read_interval("k_ci95");

@@ -17,12 +17,6 @@ using analytic::FieldTarget;
 using analytic::LayerField;
 using analytic::Side;
 
-std::string fmt(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
 
 std::string percent(double p) {
   std::ostringstream os;
@@ -43,7 +37,7 @@ double parameter(const JsonNode& node, const std::string& key) {
 void require_inside(const JsonNode& node, const std::string& what, double value,
                     const Range& range) {
   if (!range.contains(value)) {
-    node.fail(what + " " + fmt(value) + " is outside the field's allowed range " +
+    node.fail(what + " " + format_value(value) + " is outside the field's allowed range " +
               range.describe());
   }
 }
@@ -141,7 +135,7 @@ Distribution read_distribution(const JsonNode& node, const Range& range,
     notes->push_back(node.file() + ": " + node.path() + ": " + name + " cut to the allowed range " +
                      range.describe() + " (" + percent(outside) +
                      " of its probability lay outside); samples follow the renormalised "
-                     "distribution, mean " + fmt(d.mean()));
+                     "distribution, mean " + format_value(d.mean()));
   }
   return d;
 }
@@ -314,8 +308,8 @@ void check_density_supports(const UncertainModel& m) {
     }
   }
   if (!(hc_hi < water_lo)) {
-    throw InputError(labels + ": the hydrocarbon density may reach " + fmt(hc_hi) +
-                     " kg/m3 and the water density fall to " + fmt(water_lo) +
+    throw InputError(labels + ": the hydrocarbon density may reach " + format_value(hc_hi) +
+                     " kg/m3 and the water density fall to " + format_value(water_lo) +
                      " kg/m3: their distributions must not overlap (a column needs buoyancy)");
   }
 }
