@@ -9,7 +9,6 @@
 #include <stdexcept>
 #include <type_traits>
 
-#include <omp.h>
 
 #include "simulation_impl.hpp"
 
@@ -171,7 +170,7 @@ Simulation Simulation::load_checkpoint(const std::string& path) {
       m.nl.row_start.size() != (m.nl.row_start.empty() ? 0 : n + 1) ||
       m.ft.size() != m.nl.partner.size() || m.wall_forces.size() != m.walls.size())
     throw std::runtime_error(path + ": checkpoint is inconsistent");
-  m.threads = m.opt.threads > 0 ? m.opt.threads : omp_get_max_threads();
+  m.resolve_threads();
   // Scratch arrays: sized, recomputed at the next step.
   m.resize_particle_arrays(n);
   m.recompute_params();

@@ -1,7 +1,6 @@
 // The Simulation: owner of the particle arrays and contacts; runs one step as
 // neighbour list → contact forces → particle stress → regulation → integration.
 #include "smear/sdem/simulation.hpp"
-#include "splitmix.hpp"
 
 #include <omp.h>
 
@@ -227,7 +226,7 @@ void Simulation::Impl::init() {
     if (index_of_id[s.id[i]] != kNone) throw std::invalid_argument("duplicate particle id");
     index_of_id[s.id[i]] = static_cast<std::uint32_t>(i);
   }
-  threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
+  resolve_threads();
   resize_particle_arrays(n);
   recompute_params();
   recompute_masses();
@@ -239,7 +238,7 @@ void Simulation::Impl::init() {
   wall_shift_x.assign(walls.size(), 0.0);
   wall_shift_y.assign(walls.size(), 0.0);
   wall_forces.assign(walls.size(), {});
-  rng = opt.seed ^ 0x5DEECE66Dull;
+  rng.s = opt.seed ^ 0x5DEECE66Dull;
   need_rebuild = true;
 }
 
@@ -464,10 +463,8 @@ void Simulation::Impl::build_adjacency() {
                        (nl.col_start[i + 1] - nl.col_start[i]);
   adj_pair.resize(adj_start[n]);
   adj_other.resize(adj_start[n]);
-  tadj_pair.assign(adj_start[n], 0);
-  tadj_other.assign(adj_start[n], 0);
-  touch_rows.assign(n, 0);
-  touch_count.assign(n, 0);
+  tadj_pair.resize(adj_start[n]);
+  tadj_other.resize(adj_start[n]);
   const long ln = static_cast<long>(n);
 #pragma omp parallel for schedule(dynamic, kChunk) num_threads(threads)
   for (long li = 0; li < ln; ++li) {
@@ -494,31 +491,30 @@ void Simulation::Impl::collect_wall_particles() {
       }
 }
 
-void Simulation::Impl::compact_contacts() {
-  const std::size_t n = s.size();
-  const long ln = static_cast<long>(n);
-#pragma omp parallel for schedule(dynamic, kChunk) num_threads(threads)
-  for (long li = 0; li < ln; ++li) {
-    const auto i = static_cast<std::size_t>(li);
-    const std::uint32_t e0 = adj_start[i];
-    const std::uint32_t e_mid = e0 + (nl.row_start[i + 1] - nl.row_start[i]);
-    std::uint32_t out = e0;
-    for (std::uint32_t e = e0; e < e_mid; ++e) {
-      const std::uint32_t k = adj_pair[e];
-      tadj_pair[out] = k;
-      tadj_other[out] = adj_other[e];
-      out += touching[k];
-    }
-    touch_rows[i] = out - e0;
-    for (std::uint32_t e = e_mid; e < adj_start[i + 1]; ++e) {
-      const std::uint32_t k = adj_pair[e];
-      tadj_pair[out] = k;
-      tadj_other[out] = adj_other[e];
-      out += touching[k];
-    }
-    touch_count[i] = out - e0;
-    if (opt.damping == DampingMode::local_mean) neighbour_mean_velocity(i);
+void Simulation::Impl::resolve_threads() {
+  threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
+}
+
+void Simulation::Impl::compact_touching(std::size_t i) {
+  const std::uint32_t e0 = adj_start[i];
+  const std::uint32_t e_mid = e0 + (nl.row_start[i + 1] - nl.row_start[i]);
+  std::uint32_t out = e0;
+  for (std::uint32_t e = e0; e < adj_start[i + 1]; ++e) {
+    if (e == e_mid) touch_rows[i] = out - e0;
+    const std::uint32_t k = adj_pair[e];
+    tadj_pair[out] = k;
+    tadj_other[out] = adj_other[e];
+    out += touching[k];
   }
+  if (e_mid == adj_start[i + 1]) touch_rows[i] = out - e0;
+  touch_count[i] = out - e0;
+  if (opt.damping == DampingMode::local_mean) neighbour_mean_velocity(i);
+}
+
+void Simulation::Impl::compact_contacts() {
+  const long ln = static_cast<long>(s.size());
+#pragma omp parallel for schedule(dynamic, kChunk) num_threads(threads)
+  for (long li = 0; li < ln; ++li) compact_touching(static_cast<std::size_t>(li));
 }
 
 void Simulation::Impl::neighbour_mean_velocity(std::size_t i) {
@@ -555,32 +551,12 @@ void Simulation::Impl::compute_stress(std::vector<double>* out[3], bool fabric_t
       }
     };
     const double ri = s.radius[i];
-    if (compact) {
-      // the same sweep compacts the touching entries (compact_contacts)
-      const std::uint32_t e0 = adj_start[i];
-      const std::uint32_t e_mid = e0 + (nl.row_start[i + 1] - nl.row_start[i]);
-      std::uint32_t o = e0;
-      for (std::uint32_t e = e0; e < adj_start[i + 1]; ++e) {
-        if (e == e_mid) touch_rows[i] = o - e0;
-        const std::uint32_t k = adj_pair[e];
-        if (!touching[k]) continue;
-        tadj_pair[o] = k;
-        tadj_other[o] = adj_other[e];
-        ++o;
-        const PairStep& c = pc[k];
-        add(ri - 0.5 * c.delta, c.fn, ft[k], c.nx, c.ny);
-        if (fabric_too) w += area[adj_other[e]];
-      }
-      if (e_mid == adj_start[i + 1]) touch_rows[i] = o - e0;
-      touch_count[i] = o - e0;
-      if (opt.damping == DampingMode::local_mean) neighbour_mean_velocity(i);
-    } else {
-      for (std::uint32_t e = adj_start[i]; e < adj_start[i] + touch_count[i]; ++e) {
-        const std::uint32_t k = tadj_pair[e];
-        const PairStep& c = pc[k];
-        add(ri - 0.5 * c.delta, c.fn, ft[k], c.nx, c.ny);
-        if (fabric_too) w += area[tadj_other[e]];
-      }
+    if (compact) compact_touching(i);  // in this sweep, while i's entries are in cache
+    for (std::uint32_t e = adj_start[i]; e < adj_start[i] + touch_count[i]; ++e) {
+      const std::uint32_t k = tadj_pair[e];
+      const PairStep& c = pc[k];
+      add(ri - 0.5 * c.delta, c.fn, ft[k], c.nx, c.ny);
+      if (fabric_too) w += area[tadj_other[e]];
     }
     for (int q = 0; q < kWallSlots; ++q) {
       const std::size_t slot = i * kWallSlots + q;
@@ -758,15 +734,13 @@ void Simulation::Impl::integrate() {
   const long ln = static_cast<long>(n);
   // Reference velocity of local damping: local_mean's was taken in the contact sweep
   // (neighbour_mean_velocity); the affine field here; none/absolute use 0.
-  std::vector<double>& vrx = vref_x;
-  std::vector<double>& vry = vref_y;
   if (opt.damping == DampingMode::local_affine) {
     const double* L = affine;
 #pragma omp parallel for schedule(dynamic, kChunk) num_threads(threads)
     for (long li = 0; li < ln; ++li) {
       const auto i = static_cast<std::size_t>(li);
-      vrx[i] = L[0] * (s.x[i] - L[4]) + L[1] * (s.y[i] - L[5]) + L[6];
-      vry[i] = L[2] * (s.x[i] - L[4]) + L[3] * (s.y[i] - L[5]) + L[7];
+      vref_x[i] = L[0] * (s.x[i] - L[4]) + L[1] * (s.y[i] - L[5]) + L[6];
+      vref_y[i] = L[2] * (s.x[i] - L[4]) + L[3] * (s.y[i] - L[5]) + L[7];
     }
   }
   const bool zero_ref = opt.damping != DampingMode::local_affine && opt.damping != DampingMode::local_mean;
@@ -808,8 +782,8 @@ void Simulation::Impl::integrate() {
     fx[i] = fxi + grav_mass[i] * opt.gravity_x;
     fy[i] = fyi + grav_mass[i] * opt.gravity_y;
     torque[i] = ti;
-    advance_particle(s, i, fx[i], fy[i], torque[i], inv_mass[i], zero_ref ? 0.0 : vrx[i],
-                     zero_ref ? 0.0 : vry[i], alpha, dt, opt.rotations);
+    advance_particle(s, i, fx[i], fy[i], torque[i], inv_mass[i], zero_ref ? 0.0 : vref_x[i],
+                     zero_ref ? 0.0 : vref_y[i], alpha, dt, opt.rotations);
     const double ddx = s.x[i] - x_ref[i], ddy = s.y[i] - y_ref[i];
     if (ddx * ddx + ddy * ddy > half_skin2) moved_far = 1;
   }
@@ -1084,7 +1058,7 @@ void Simulation::set_regulation(bool on) { impl_->opt.regulation = on; }
 void Simulation::set_threads(int threads) {
   if (threads < 0 || threads > 256) bad("threads", threads, "must be in [0, 256]");
   impl_->opt.threads = threads;
-  impl_->threads = threads > 0 ? threads : omp_get_max_threads();
+  impl_->resolve_threads();
 }
 
 void Simulation::set_love_weber_porosity(double n0) {
@@ -1094,10 +1068,7 @@ void Simulation::set_love_weber_porosity(double n0) {
 }
 
 double Simulation::random_uniform() {
-  SplitMix64 g{impl_->rng};
-  const double u = g.uniform();
-  impl_->rng = g.s;
-  return u;
+  return impl_->rng.uniform();
 }
 
 }  // namespace smear::sdem

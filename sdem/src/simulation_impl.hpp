@@ -7,6 +7,7 @@
 
 #include "smear/sdem/neighbour_list.hpp"
 #include "smear/sdem/simulation.hpp"
+#include "splitmix.hpp"
 
 namespace smear::sdem {
 
@@ -89,7 +90,7 @@ struct Simulation::Impl {
   bool stress_stale = true;
   std::uint64_t rebuilds = 0;
   double affine[8] = {0, 0, 0, 0, 0, 0, 0, 0};  // lxx lxy lyx lyy x0 y0 v0x v0y
-  std::uint64_t rng = 0;
+  SplitMix64 rng;  // random_uniform(); checkpointed as its one integer
   double wall_time = 0;
   double regulated_fraction = 0;
   int threads = 1;
@@ -103,6 +104,11 @@ struct Simulation::Impl {
   void compute_wall_contacts();
   void build_adjacency();
   void collect_wall_particles();
+  /// Thread count from opt.threads (0 = omp_get_max_threads()).
+  void resolve_threads();
+  /// Compacts particle i's touching adjacency entries (tadj_*, touch_rows, touch_count)
+  /// and, for local_mean damping, takes its neighbour-mean velocity.
+  void compact_touching(std::size_t i);
   void compact_contacts();
   void neighbour_mean_velocity(std::size_t i);
   /// Love–Weber stress into out; with `fabric_too` also G and the smoothing weights; with
