@@ -267,7 +267,6 @@ void fault_zone_stats(const SandboxCase& c, const ParticleState& s,
   g.nx = int(std::ceil((c.box_width_m + slip * std::cos(dip) + g.h) / g.h));
   g.ny = int(std::ceil((settled_height - g.y0) / g.h));
   const std::size_t ncell = std::size_t(g.nx) * std::size_t(g.ny);
-  g.solid.assign(ncell, 0);
   g.fsum.assign(ncell, 0);
   g.n.assign(ncell, 0);
   g.sand.assign(ncell, 0);
