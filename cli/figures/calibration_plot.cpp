@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <map>
 #include <numbers>
 #include <sstream>
@@ -132,19 +131,15 @@ CalibrationPlotCounts draw_calibration_plot(const std::string& path, const Calib
                                                        : cases[i].phi_clay_deg);
     phiss.push_back(cases[i].phi_sand_deg);
   }
-  // Without planned thicknesses the measured ones scatter around their design levels.
-  if (in.planned_clay_thickness_m.size() < cases.size()) tcs = design_levels(tcs);
+  // Without planned thicknesses the measured ones scatter around their design levels; a
+  // given base Tc then selects the level nearest to it.
+  const bool measured_tc = in.planned_clay_thickness_m.size() < cases.size();
+  if (measured_tc) tcs = design_levels(tcs);
   double base_tc = in.base_clay_thickness_m.value_or(modal(tcs));
-  if (in.base_clay_thickness_m && in.planned_clay_thickness_m.size() < cases.size()) {
-    // a given base Tc selects the design level nearest to it
-    double best = base_tc, dist = std::numeric_limits<double>::infinity();
-    for (double t : tcs)
-      if (std::abs(t - *in.base_clay_thickness_m) < dist) {
-        dist = std::abs(t - *in.base_clay_thickness_m);
-        best = t;
-      }
-    base_tc = best;
-  }
+  if (in.base_clay_thickness_m && measured_tc && !tcs.empty())
+    base_tc = *std::min_element(tcs.begin(), tcs.end(), [&](double a, double b) {
+      return std::abs(a - *in.base_clay_thickness_m) < std::abs(b - *in.base_clay_thickness_m);
+    });
   const double base_phic = in.base_phi_clay_deg.value_or(modal(phics));
   const double base_phis = in.base_phi_sand_deg.value_or(modal(phiss));
 
