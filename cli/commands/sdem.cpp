@@ -1,7 +1,9 @@
 // `smear sdem settle | biaxial | plot-biaxial`: the SDEM engine from the command line.
 // The group itself (sdem_group) is shared with other files that add `sdem` sub-commands.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <limits>
@@ -150,8 +152,11 @@ void run_biaxial_cmd(const BiaxialArgs& a) {
       const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - tr).count();
       if (el - last_report < 5.0) return;
       last_report = el;
-      std::cerr << "  sigma3 = " << conf[k] << " Pa: axial strain " << eps << " of " << final_eps
-                << ", about " << el / eps * (final_eps - eps) << " s left for this test\n";
+      const double left = eps > 0 ? std::max(0.0, el / eps * (final_eps - eps)) : 0.0;
+      char line[160];
+      std::snprintf(line, sizeof line, "  sigma3 = %.0f Pa: axial strain %.1f %% of %.1f %%, about %.0f s left for this test\n",
+                    conf[k], 100.0 * eps, 100.0 * final_eps, left);
+      std::cerr << line;
     };
     runs.push_back(sdem::run_biaxial(o, progress));
     std::cerr << "sdem biaxial: " << runs.back().summary << "\n";
