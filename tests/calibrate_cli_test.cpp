@@ -376,3 +376,82 @@ TEST_F(CalibrateCli, RealRunnerRunsSmearSdemRunForACase) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("no case has a usable result"), std::string::npos) << r.err;
 }
+
+TEST_F(CalibrateCli, GrainFloorFitOverTwoTablesWritesKAndFloorThatPredictIgnores) {
+  // Two resolutions, T̄cs = 1.2·V/Lf + 1.5·d̄ exactly (d̄ = 9 mm and 6 mm).
+  auto table = [&](const std::string& name, double d) {
+    std::ostringstream os;
+    os.precision(12);
+    os << "id,phi_clay_deg,phi_sand_deg,clay_thickness_m,fault_trace_length_m,"
+          "smear_thickness_mean_m,grain_diameter_m\n";
+    int i = 0;
+    for (double phi : {5.0, 15.0, 25.0})
+      for (double tc : {0.05, 0.1}) {
+        smear::calibrate::SmearCase c{phi, 35.0, tc, (0.42 + tc) / std::sin(65 * std::numbers::pi / 180), 0, ""};
+        os << name << i++ << "," << phi << ",35," << tc << "," << c.fault_trace_length_m << ","
+           << 1.2 * smear::calibrate::eq5_regressor_m(c) + 1.5 * d << "," << d << "\n";
+      }
+    return write(name + ".csv", os.str());
+  };
+  const std::string a = table("coarse", 0.009), b = table("fine", 0.006);
+  auto r = run("calibrate fit --table '" + a + "' --table '" + b + "' --grain-floor --out '" +
+               path("cal.json") + "' --plot '" + path("fig.png") + "' --bootstrap 100");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("f = 1.5"), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(slurp(path("cal.json")));
+  EXPECT_NEAR(j["k"].get<double>(), 1.2, 1e-6);
+  EXPECT_NEAR(j["grain_floor_diameters"].get<double>(), 1.5, 1e-6);
+  EXPECT_EQ(j["n_cases"], 12);
+  EXPECT_EQ(j["provenance"]["source"], "tables");
+  EXPECT_EQ(j["provenance"]["inputs"].size(), 2u);
+  EXPECT_NEAR(j["cases"][0]["grain_floor_m"].get<double>(), 1.5 * 0.009, 1e-12);
+  EXPECT_NE(j["method"].get<std::string>().find("grain floor"), std::string::npos);
+  EXPECT_GT(fs::file_size(path("fig.png")), 1000u);
+  // smear predict reads k and leaves the floor (a property of the simulations) out.
+  const std::string ex = std::string(SMEAR_SOURCE_DIR) + "/data/examples/";
+  const auto p = run("predict --strat '" + ex + "stratigraphy.json' --fault '" + ex +
+                     "fault.json' --calibration '" + path("cal.json") + "'");
+  ASSERT_EQ(p.code, 0) << p.err;
+  const auto pj = nlohmann::json::parse(p.out);
+  EXPECT_NEAR(pj["beds"][0]["smear_thickness_mean_m"].get<double>(), 1.2 * 0.452958, 1e-5);
+  // Without grain diameters the floor cannot be fitted: exit 2, naming the column.
+  const std::string plain = write("plain.csv", std::string(kHeader) + exact_rows(1));
+  r = run("calibrate fit --table '" + plain + "' --grain-floor --out '" + path("x.json") + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("grain_diameter_m"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(path("x.json")));
+  // A negative diameter is named with its row and column.
+  const std::string bad = write("bad.csv", "phi_clay_deg,phi_sand_deg,clay_thickness_m,fault_trace_length_m,"
+                                           "smear_thickness_mean_m,grain_diameter_m\n5,35,0.1,0.5,0.01,-0.002\n");
+  r = run("calibrate fit --table '" + bad + "' --grain-floor --out '" + path("x.json") + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("column grain_diameter_m"), std::string::npos) << r.err;
+}
+
+TEST_F(CalibrateCli, GrainFloorOfABatchTakesEachRunsMeanParticleDiameter) {
+  const std::string sweep = write("sweep.json", R"({"preset": "paper", "phi_clay_deg": [5, 15, 25, 30],
+      "clay_thickness_m": []})");
+  const std::string batch = path("batch");
+  ASSERT_EQ(run("calibrate plan '" + sweep + "' --out '" + batch + "'").code, 0);
+  const auto m = nlohmann::json::parse(slurp(batch + "/manifest.json"));
+  ASSERT_EQ(m["cases"].size(), 4u);
+  for (int i = 0; i < 4; ++i) {
+    const double phi = m["cases"][i]["phi_clay_deg"];
+    // two resolutions: uniform radii 2–4 mm (d̄ = 6 mm) and 3–5 mm (d̄ = 8 mm)
+    const double rmin = i % 2 ? 0.003 : 0.002, rmax = rmin + 0.002, d = rmin + rmax;
+    smear::calibrate::SmearCase sc{phi, 35, 0.1, 0.3, 0, ""};
+    nlohmann::json res = {
+        {"phi_clay_deg", phi}, {"phi_sand_deg", 35}, {"clay_thickness_m", 0.1},
+        {"fault_trace_length_m", 0.3}, {"throw_m", 0.42},
+        {"smear_thickness_mean_m", 0.9 * smear::calibrate::eq5_regressor_m(sc) + 2.0 * d},
+        {"input", {{"particles", {{"radius_min_m", rmin}, {"radius_max_m", rmax},
+                                  {"size_distribution", "uniform"}}}}}};
+    write("batch/runs/" + m["cases"][i]["id"].get<std::string>() + "/result.json", res.dump());
+  }
+  auto r = run("calibrate fit '" + batch + "' --grain-floor --out '" + path("cal.json") + "' --bootstrap 20");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(slurp(path("cal.json")));
+  EXPECT_NEAR(j["k"].get<double>(), 0.9, 1e-6);
+  EXPECT_NEAR(j["grain_floor_diameters"].get<double>(), 2.0, 1e-6);
+  EXPECT_NEAR(j["cases"][1]["grain_diameter_m"].get<double>(), 0.008, 1e-12);
+}

@@ -292,3 +292,102 @@ TEST(CalibrateFrictionMap, InterpolatesAndRefusesToExtrapolate) {
   bad = {{5}, {1, 2}, ""};
   EXPECT_FALSE(bad.validate().empty());
 }
+
+// ---- the grain floor: T̄cs = k·V/Lf + f·d̄ ----------------------------------------------
+
+namespace {
+/// Cases of two resolutions (d̄ = 9 mm and 6 mm) over φc 5..30° and Tc 0.05..0.15 m with
+/// T̄cs = k·V/Lf + f·d̄ exactly.
+std::vector<cal::SmearCase> floored_cases(double k, double f) {
+  std::vector<cal::SmearCase> out;
+  for (double d : {0.009, 0.006})
+    for (int i = 0; i < 8; ++i) {
+      cal::SmearCase c;
+      c.phi_clay_deg = 5.0 + 25.0 * (i % 6) / 5.0;
+      c.phi_sand_deg = 35.0;
+      c.clay_thickness_m = 0.05 + 0.10 * (i % 4) / 3.0;
+      c.fault_trace_length_m = (0.42 + c.clay_thickness_m) / std::sin(65.0 * std::numbers::pi / 180);
+      c.grain_diameter_m = d;
+      c.smear_thickness_mean_m = k * cal::eq5_regressor_m(c) + f * d;
+      c.id = "g" + std::to_string(out.size());
+      out.push_back(c);
+    }
+  return out;
+}
+}  // namespace
+
+TEST(CalibrateGrainFloor, RecoversKAndFloorFromExactData) {
+  const auto cases = floored_cases(2.0, 1.5);
+  cal::FitOptions o;
+  o.grain_floor = true;
+  o.bootstrap_samples = 200;
+  const cal::FitSummary s = cal::fit_k(cases, o);
+  ASSERT_TRUE(s.ok()) << s.full_report();
+  EXPECT_TRUE(s.grain_floor);
+  EXPECT_NEAR(s.k, 2.0, 1e-6);
+  EXPECT_NEAR(s.floor_diameters, 1.5, 1e-6);
+  EXPECT_NEAR(s.k_closed_form, 2.0, 1e-9);
+  EXPECT_NEAR(s.floor_closed_form, 1.5, 1e-9);
+  EXPECT_NEAR(s.r2, 1.0, 1e-9);
+  // the first case: φc = 5°, Tc = 0.05 m, d̄ = 9 mm, predicted = 2·V/Lf + 13.5 mm
+  EXPECT_NEAR(s.residuals[0].predicted_m, 2.0 * cal::eq5_regressor_m(cases[0]) + 0.0135, 1e-9);
+  EXPECT_NEAR(s.floor_ci95[0], 1.5, 1e-5);
+  EXPECT_NEAR(s.floor_ci95[1], 1.5, 1e-5);
+  EXPECT_NE(s.brief_report().find("f = 1.5"), std::string::npos) << s.brief_report();
+  // Through the origin the floor is folded into k, which comes out too large.
+  const cal::FitSummary origin = cal::fit_k(cases);
+  ASSERT_TRUE(origin.ok());
+  EXPECT_GT(origin.k, 2.5);
+  EXPECT_LT(origin.r2, s.r2);
+}
+
+TEST(CalibrateGrainFloor, NoisyDataStayCloseAndMatchTheNormalEquations) {
+  auto cases = floored_cases(2.0, 1.5);
+  gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng_set(rng, 5);
+  for (auto& c : cases) c.smear_thickness_mean_m *= 1.0 + 0.03 * gsl_ran_gaussian(rng, 1.0);
+  gsl_rng_free(rng);
+  cal::FitOptions o;
+  o.grain_floor = true;
+  o.bootstrap_samples = 300;
+  const cal::FitSummary s = cal::fit_k(cases, o);
+  ASSERT_TRUE(s.ok()) << s.full_report();
+  EXPECT_NEAR(s.k, s.k_closed_form, 1e-6 * s.k);  // bounds inactive: NLopt = normal equations
+  EXPECT_NEAR(s.floor_diameters, s.floor_closed_form, 1e-6);
+  EXPECT_NEAR(s.k, 2.0, 0.3);
+  EXPECT_NEAR(s.floor_diameters, 1.5, 0.3);
+  EXPECT_LT(s.floor_ci95[0], s.floor_diameters);
+  EXPECT_GT(s.floor_ci95[1], s.floor_diameters);
+}
+
+TEST(CalibrateGrainFloor, MissingDiameterConfoundedOrTooFewAreReported) {
+  cal::FitOptions o;
+  o.grain_floor = true;
+  o.bootstrap_samples = 0;
+  auto cases = floored_cases(2.0, 1.5);
+  cases[3].grain_diameter_m = 0.0;
+  cal::FitSummary s = cal::fit_k(cases, o);
+  EXPECT_EQ(s.status, cal::FitStatus::invalid_input);
+  EXPECT_NE(s.message.find("case 3"), std::string::npos) << s.message;
+  EXPECT_NE(s.message.find("grain_diameter_m"), std::string::npos) << s.message;
+  // Without the floor the same cases fit (the diameter is not needed).
+  EXPECT_TRUE(cal::fit_k(cases).ok());
+  // V/Lf proportional to d̄ over the cases (Tc² and d̄ both ∝ i at fixed φc and Lf): k and
+  // the floor cannot be told apart.
+  std::vector<cal::SmearCase> confounded;
+  for (int i = 1; i <= 4; ++i) {
+    cal::SmearCase c{5, 35, 0.1 * std::sqrt(static_cast<double>(i)), 0.5, 0.0, "c" + std::to_string(i)};
+    c.grain_diameter_m = 0.01 * i;
+    c.smear_thickness_mean_m = 2.0 * cal::eq5_regressor_m(c) + 0.015 * i;
+    confounded.push_back(c);
+  }
+  s = cal::fit_k(confounded, o);
+  EXPECT_EQ(s.status, cal::FitStatus::degenerate) << s.full_report();
+  const std::vector<cal::SmearCase> two(cases.begin() + 4, cases.begin() + 6);
+  s = cal::fit_k(two, o);
+  EXPECT_EQ(s.status, cal::FitStatus::too_few_cases);
+  EXPECT_NE(s.message.find("at least 3"), std::string::npos) << s.message;
+  // A negative diameter is a bad case, with or without the floor.
+  cases[3].grain_diameter_m = -1.0;
+  EXPECT_EQ(cal::fit_k(cases).status, cal::FitStatus::invalid_input);
+}

@@ -2,6 +2,8 @@
 // input names the file, the JSON path and the allowed range.
 #include "support/sdem_case.hpp"
 
+#include "smear/sdem/packing.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -111,3 +113,17 @@ TEST(SdemCase, BadInputNamesPathAndRange) {
 }
 
 }  // namespace
+
+TEST(SdemCase, MeanGrainDiameterOfThePresetsByHand) {
+  using smear::sdem::SizeDistribution;
+  // uniform: the midpoint; number density ∝ r⁻² on [a, b]: ln(b/a) / (1/a − 1/b)
+  EXPECT_DOUBLE_EQ(smear::sdem::mean_radius_m(SizeDistribution::uniform, 0.5e-3, 1.0e-3), 0.75e-3);
+  // tiny preset, radii 1.8–18 mm: ln 10 / (0.9/1.8 mm) = 4.60517 mm, d̄ = 9.21 mm
+  EXPECT_NEAR(smear::sdem::mean_radius_m(SizeDistribution::inverse_square, 1.8e-3, 18e-3),
+              4.605170e-3, 1e-8);
+  // small preset, radii 1.265–12.65 mm: d̄ = 6.47 mm
+  EXPECT_NEAR(2 * smear::sdem::mean_radius_m(SizeDistribution::inverse_square, 1.265e-3, 12.65e-3),
+              6.472823e-3, 1e-8);
+  // one radius
+  EXPECT_DOUBLE_EQ(smear::sdem::mean_radius_m(SizeDistribution::inverse_square, 2e-3, 2e-3), 2e-3);
+}

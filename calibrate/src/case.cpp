@@ -36,6 +36,8 @@ std::string validate_case(const SmearCase& c) {
   if (!std::isfinite(c.smear_thickness_mean_m) || c.smear_thickness_mean_m < 0.0)
     return describe("smear_thickness_mean_m", c.smear_thickness_mean_m,
                     "must be a finite number >= 0");
+  if (!std::isfinite(c.grain_diameter_m) || c.grain_diameter_m < 0.0)
+    return describe("grain_diameter_m", c.grain_diameter_m, "must be a finite number >= 0");
   return {};
 }
 

@@ -56,6 +56,8 @@ bool FitOptions::validate(std::string* error) const {
   if (!(confidence > 0.0 && confidence < 1.0))
     return fail("confidence", confidence, "is outside (0, 1)");
   if (min_cases < 2) return fail("min_cases", min_cases, "must be >= 2");
+  if (!(std::isfinite(floor_upper_bound) && floor_upper_bound > 0.0))
+    return fail("floor_upper_bound", floor_upper_bound, "must be a finite number > 0");
   return true;
 }
 
@@ -65,7 +67,11 @@ std::string FitSummary::brief_report() const {
   const char* name = model.rfind("Eq. 1", 0) == 0 ? "c" : "k";
   if (ok()) {
     os << name << " = " << k << " [" << k_ci95[0] << ", " << k_ci95[1] << "] ("
-       << confidence * 100.0 << "%), R² = " << r2 << ", rmse = " << rmse << " m, n = " << n_cases
+       << confidence * 100.0 << "%)";
+    if (grain_floor)
+      os << ", f = " << floor_diameters << " [" << floor_ci95[0] << ", " << floor_ci95[1]
+         << "] mean grain diameters";
+    os << ", R² = " << r2 << ", rmse = " << rmse << " m, n = " << n_cases
        << ": success";
   } else {
     os << model << ": " << to_string(status) << ": " << message;
@@ -80,7 +86,11 @@ std::string FitSummary::full_report() const {
   os << "  " << brief_report() << "\n";
   if (!message.empty() && ok()) os << "  note: " << message << "\n";
   os << "  algorithm: NLopt " << algorithm << ", result " << optimizer_result << "\n";
-  os << "  closed form (Σxy/Σx²): " << k_closed_form << "\n";
+  if (grain_floor)
+    os << "  closed form (normal equations): k " << k_closed_form << ", f " << floor_closed_form
+       << "\n";
+  else
+    os << "  closed form (Σxy/Σx²): " << k_closed_form << "\n";
   os << "  cost (Σr²/Σy²): initial " << initial_cost << ", final " << final_cost << "\n";
   os << "  evaluations: " << evaluations << " (fit), " << bootstrap_evaluations << " ("
      << bootstrap_samples << " bootstrap refits)\n";
@@ -99,7 +109,7 @@ std::string FitSummary::full_report() const {
 
 FitSummary fit_k(const std::vector<SmearCase>& cases, const FitOptions& options) {
   FitSummary s;
-  s.model = "Eq. 5 (k)";
+  s.model = options.grain_floor ? "Eq. 5 + grain floor (k, f)" : "Eq. 5 (k)";
   s.algorithm = options.algorithm;
   s.n_cases = cases.size();
   std::string error;
@@ -118,10 +128,18 @@ FitSummary fit_k(const std::vector<SmearCase>& cases, const FitOptions& options)
                   (cases[i].id.empty() ? "" : " (" + cases[i].id + ")") + ": " + problem;
       return s;
     }
-    obs.push_back({eq5_regressor_m(cases[i]), cases[i].smear_thickness_mean_m, cases[i].id});
+    if (options.grain_floor && !(cases[i].grain_diameter_m > 0.0)) {
+      s.status = FitStatus::invalid_input;
+      s.message = "case " + std::to_string(i) + (cases[i].id.empty() ? "" : " (" + cases[i].id + ")") +
+                  ": grain_diameter_m is " + std::to_string(cases[i].grain_diameter_m) +
+                  "; the fit with a grain floor needs the mean particle diameter (> 0) of every case";
+      return s;
+    }
+    obs.push_back({eq5_regressor_m(cases[i]), cases[i].smear_thickness_mean_m, cases[i].id,
+                   options.grain_floor ? cases[i].grain_diameter_m : 0.0});
   }
-  FitSummary fitted = detail::fit_proportional(obs, options);
-  fitted.model = s.model;
+  FitSummary fitted = detail::fit_proportional(obs, options, options.grain_floor);
+  fitted.model = options.grain_floor ? "Eq. 5 + grain floor (k, f)" : s.model;
   return fitted;
 }
 

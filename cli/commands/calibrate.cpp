@@ -198,15 +198,18 @@ void run_batch(const RunOptions& o) {
 
 // ---------------------------------------------------------------- fit
 struct FitCliOptions {
-  std::string batch, table, out, plot, algorithm = "LD_LBFGS", measured_friction, lf = "measured";
+  std::string batch, out, plot, algorithm = "LD_LBFGS", measured_friction, lf = "measured";
+  std::vector<std::string> tables;
+  bool grain_floor = false;
   int bootstrap = 2000;
   long long seed = 1;
   std::vector<std::string> notes;
 };
 
 void run_fit(const FitCliOptions& o) {
-  if (o.batch.empty() == o.table.empty())
-    throw InputError("give either a batch directory or --table CASES.csv (exactly one)");
+  if (o.batch.empty() == o.tables.empty())
+    throw InputError("give either a batch directory or --table CASES.csv (one or more tables), "
+                     "not both");
   if (!o.plot.empty() && !figures::Canvas::supported(o.plot))
     throw InputError("--plot " + o.plot + ": unsupported format (use .png, .svg or .pdf)");
   for (const auto& [opt, p] : {std::pair<std::string, std::string>{"--out", o.out}, {"--plot", o.plot}}) {
@@ -220,12 +223,13 @@ void run_fit(const FitCliOptions& o) {
   options.algorithm = o.algorithm;
   options.bootstrap_samples = o.bootstrap;
   options.seed = static_cast<std::uint64_t>(o.seed);
+  options.grain_floor = o.grain_floor;
   std::string err;
   if (!options.validate(&err)) throw InputError("fit options: " + err);
 
   if (o.lf != "measured" && o.lf != "model")
     throw InputError("--lf " + o.lf + ": must be \"measured\" or \"model\"");
-  if (o.lf == "model" && !o.table.empty())
+  if (o.lf == "model" && !o.tables.empty())
     throw InputError("--lf model needs the throw and the fault dip of each case: it works on a "
                      "batch, not on --table (put the Lf you want in fault_trace_length_m)");
   std::vector<cal::SmearCase> cases;
@@ -235,10 +239,15 @@ void run_fit(const FitCliOptions& o) {
   std::optional<double> base_phic, base_tc, base_phis;
   std::optional<cal::SmearProfile> plot_profile;
   std::vector<double> planned_phic, planned_tc;
-  if (!o.table.empty()) {
-    cases = load_cases_csv(o.table);
-    provenance["inputs"] = {fs::absolute(o.table).lexically_normal().string()};
-    provenance["source"] = "table";
+  if (!o.tables.empty()) {
+    ojson inputs = ojson::array();
+    for (const auto& t : o.tables) {
+      const auto more = load_cases_csv(t);
+      cases.insert(cases.end(), more.begin(), more.end());
+      inputs.push_back(fs::absolute(t).lexically_normal().string());
+    }
+    provenance["inputs"] = inputs;
+    provenance["source"] = o.tables.size() > 1 ? "tables" : "table";
   } else {
     const cal::BatchLayout layout{fs::path(o.batch)};
     const BatchManifest m = load_manifest(layout);
@@ -333,7 +342,8 @@ void run_fit(const FitCliOptions& o) {
   const cal::FitSummary fit = cal::fit_k(cases, options);
   std::cerr << fit.full_report();
   if (!fit.ok()) {
-    const std::string where = o.table.empty() ? o.batch : o.table;
+    std::string where = o.batch;
+    for (const auto& t : o.tables) where += (where.empty() ? "" : ", ") + t;
     if (fit.status == cal::FitStatus::optimizer_failure)
       throw std::runtime_error("fit failed: " + fit.message);
     throw InputError(where + ": cannot fit k: " + std::string(cal::to_string(fit.status)) + ": " +
@@ -399,9 +409,13 @@ void add_calibrate_command(CLI::App& root) {
   auto* f = cmd->add_subcommand("fit", "Fit k (Eq. 5) by least squares with NLopt, with a "
                                        "bootstrap interval; write calibration.json");
   f->add_option("batch", fit->batch, "batch directory with results");
-  f->add_option("--table", fit->table,
+  f->add_option("--table", fit->tables,
                 "CSV with phi_clay_deg, phi_sand_deg, clay_thickness_m, fault_trace_length_m, "
-                "smear_thickness_mean_m");
+                "smear_thickness_mean_m (and grain_diameter_m for --grain-floor); repeat to fit "
+                "several tables together");
+  f->add_flag("--grain-floor", fit->grain_floor,
+              "fit T_cs = k*V/Lf + f*d (d: each run's mean particle diameter) instead of Eq. 5 "
+              "through the origin; k is then free of the simulations' grain-size floor");
   f->add_option("--out", fit->out, "calibration.json to write (CONTRACTS.md §B)")->required();
   f->add_option("--plot", fit->plot, "Fig. 4-style figure (.png, .svg, .pdf)");
   f->add_option("--bootstrap", fit->bootstrap, "bootstrap resamples for k_ci95")

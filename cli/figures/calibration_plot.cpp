@@ -63,18 +63,20 @@ struct Eq5Line {
   std::vector<double> x, y, lo, hi;
 };
 
-/// The line k·v(x) and its band k_lo·v(x), k_hi·v(x) over x = x_hi·i/100 for
-/// i = i_first..100, v(x) = V/Lf of Eq. 5 at x [mm].
+/// The line k·v(x) + floor and its band k_lo·v(x) + floor, k_hi·v(x) + floor over
+/// x = x_hi·i/100 for i = i_first..100, v(x) = V/Lf of Eq. 5 at x [mm], floor the grain
+/// floor f·d̄ of a fit with one (0 otherwise) [mm].
 template <class VOverLf>
-Eq5Line eq5_band(double k, double k_lo, double k_hi, double x_hi, int i_first, VOverLf&& v_of_x) {
+Eq5Line eq5_band(double k, double k_lo, double k_hi, double floor_mm, double x_hi, int i_first,
+                 VOverLf&& v_of_x) {
   Eq5Line line;
   for (int i = i_first; i <= 100; ++i) {
     const double x = x_hi * i / 100.0;
     const double v = v_of_x(x);
     line.x.push_back(x);
-    line.y.push_back(k * v);
-    line.lo.push_back(k_lo * v);
-    line.hi.push_back(k_hi * v);
+    line.y.push_back(k * v + floor_mm);
+    line.lo.push_back(k_lo * v + floor_mm);
+    line.hi.push_back(k_hi * v + floor_mm);
   }
   return line;
 }
@@ -123,6 +125,7 @@ CalibrationPlotCounts draw_calibration_plot(const std::string& path, const Calib
   const auto& cases = in.cases;
   const double k = in.fit.k;
   const double k_lo = in.fit.k_ci95[0], k_hi = in.fit.k_ci95[1];
+  const double floor_m = in.fit.grain_floor ? in.fit.floor_diameters : 0.0;  // × d̄ [m]
   std::vector<double> tcs, phics, phiss;
   for (std::size_t i = 0; i < cases.size(); ++i) {
     tcs.push_back(i < in.planned_clay_thickness_m.size() ? in.planned_clay_thickness_m[i]
@@ -148,18 +151,21 @@ CalibrationPlotCounts draw_calibration_plot(const std::string& path, const Calib
   const double pw = 230, ph = 210, left = 62, gap = 78, top = 52;
   Canvas canvas(path, left + panels * pw + (panels - 1) * gap + 24, top + ph + 62);
   std::string title = in.title.empty() ? "Calibration of k (Eq. 5)" : in.title;
-  title += ":  k = " + number(k, 4) + "  [" + number(k_lo, 4) + ", " + number(k_hi, 4) +
-           "] (95%),  R² = " + number(in.fit.r2, 3) + ",  n = " + std::to_string(cases.size());
+  title += ":  k = " + number(k, 4) + "  [" + number(k_lo, 4) + ", " + number(k_hi, 4) + "] (95%)";
+  if (in.fit.grain_floor)
+    title += ",  floor f = " + number(in.fit.floor_diameters, 3) + " grain diameters";
+  title += ",  R² = " + number(in.fit.r2, 3) + ",  n = " + std::to_string(cases.size());
   canvas.text(canvas.width() / 2, 20, title, 12, palette::black, 0.5, 0, true);
   const std::vector<std::pair<std::string, Color>> legend{
-      {"SDEM / measured", palette::black}, {"Eq. 5, fitted k", palette::clay},
+      {"SDEM / measured", palette::black},
+      {in.fit.grain_floor ? "Eq. 5 + grain floor, fitted" : "Eq. 5, fitted k", palette::clay},
       {"95% interval of k", palette::grey}};
 
   // (A) against the clay friction angle, at the base Tc and φs.
   {
     Panel p(canvas, left, top, pw, ph);
     std::vector<double> x, y;
-    double lf_sum = 0, tc_sum = 0;
+    double lf_sum = 0, tc_sum = 0, d_sum = 0;
     for (std::size_t i = 0; i < cases.size(); ++i) {
       const auto& c = cases[i];
       if (close(tcs[i], base_tc) && close(c.phi_sand_deg, base_phis)) {
@@ -167,6 +173,7 @@ CalibrationPlotCounts draw_calibration_plot(const std::string& path, const Calib
         y.push_back(c.smear_thickness_mean_m * kMm);
         lf_sum += c.fault_trace_length_m;
         tc_sum += c.clay_thickness_m;
+        d_sum += c.grain_diameter_m;
       }
     }
     counts.panel_a = x.size();
@@ -174,7 +181,9 @@ CalibrationPlotCounts draw_calibration_plot(const std::string& path, const Calib
     const double lf = x.empty() ? 1.0 : lf_sum / x.size();
     const double line_tc = x.empty() ? base_tc : tc_sum / x.size();
     const double x_hi = std::max(base_phis, x.empty() ? 30.0 : *std::max_element(x.begin(), x.end())) + 2.0;
-    const Eq5Line line = eq5_band(k, k_lo, k_hi, x_hi, 0, [&](double phi) {
+    // with a grain floor: at the mean d̄ of the cases shown
+    const double floor_a = x.empty() ? 0.0 : floor_m * d_sum / x.size() * kMm;
+    const Eq5Line line = eq5_band(k, k_lo, k_hi, floor_a, x_hi, 0, [&](double phi) {
       return eq5_line(1.0, phi, base_phis, line_tc, lf) * kMm;
     });
     draw_series_panel(p, x, y, line, x_hi, "clay friction angle φc [deg]",
@@ -187,12 +196,14 @@ CalibrationPlotCounts draw_calibration_plot(const std::string& path, const Calib
   {
     Panel p(canvas, left + (pw + gap), top, pw, ph);
     std::vector<double> x, y, lfs;
+    double d_sum = 0;
     for (std::size_t i = 0; i < cases.size(); ++i) {
       const auto& c = cases[i];
       if (close(phics[i], base_phic) && close(c.phi_sand_deg, base_phis)) {
         x.push_back(c.clay_thickness_m);
         y.push_back(c.smear_thickness_mean_m * kMm);
         lfs.push_back(c.fault_trace_length_m);
+        d_sum += c.grain_diameter_m;
       }
     }
     counts.panel_b = x.size();
@@ -214,7 +225,8 @@ CalibrationPlotCounts draw_calibration_plot(const std::string& path, const Calib
       a = my - b * mx;
     }
     const double x_hi = 1.15 * (x.empty() ? base_tc * 1.5 : *std::max_element(x.begin(), x.end()));
-    const Eq5Line line = eq5_band(k, k_lo, k_hi, x_hi, 1, [&](double tc) {
+    const double floor_b = x.empty() ? 0.0 : floor_m * d_sum / x.size() * kMm;
+    const Eq5Line line = eq5_band(k, k_lo, k_hi, floor_b, x_hi, 1, [&](double tc) {
       return eq5_line(1.0, base_phic, base_phis, tc, std::max(a + b * tc, 1e-9)) * kMm;
     });
     draw_series_panel(p, x, y, line, x_hi, "clay thickness Tc [m]",
@@ -234,7 +246,8 @@ CalibrationPlotCounts draw_calibration_plot(const std::string& path, const Calib
     if (!(hi > 0)) hi = 1;
     hi *= 1.12;
     p.set_limits(0, hi, 0, hi);
-    p.set_labels("Eq. 5 prediction k·V/Lf [mm]", "measured [mm]");
+    p.set_labels(in.fit.grain_floor ? "fitted k·V/Lf + floor [mm]" : "Eq. 5 prediction k·V/Lf [mm]",
+                 "measured [mm]");
     p.set_title("C  all " + std::to_string(x.size()) + " cases, rmse " +
                 number(in.fit.rmse * kMm, 3) + " mm");
     p.draw_axes();

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "support/json_input.hpp"
+#include "smear/sdem/packing.hpp"
 #include "support/sdem_case.hpp"
 
 namespace smear::cli {
@@ -341,6 +342,23 @@ LoadedResult load_result_file(const std::string& path, const std::string& id) {
   if (auto in = root.find("input"); in && in->is_object())
     if (auto f = in->find("fault"); f && f->is_object() && f->has("dip_deg"))
       r.dip_deg = f->number("dip_deg", Range::open_closed(0, 90));
+  // d̄ of the run, from its particle size distribution (for the grain-floor fit)
+  if (auto in = root.find("input"); in && in->is_object())
+    if (auto pa = in->find("particles"); pa && pa->is_object() && pa->has("radius_min_m") &&
+                                          pa->has("radius_max_m")) {
+      const double rmin = pa->number("radius_min_m", Range::positive());
+      const double rmax = pa->number("radius_max_m", Range::positive());
+      if (rmax < rmin)
+        pa->at("radius_max_m").fail(format_value(rmax) + " is below radius_min_m " + format_value(rmin));
+      const std::string dist = pa->string_or("size_distribution", "inverse_square");
+      sdem::SizeDistribution d = sdem::SizeDistribution::inverse_square;
+      try {
+        d = sdem::size_distribution_from_string(dist);
+      } catch (const std::invalid_argument&) {
+        pa->at("size_distribution").fail("\"" + dist + "\" is not uniform or inverse_square");
+      }
+      c.grain_diameter_m = 2.0 * sdem::mean_radius_m(d, rmin, rmax);
+    }
   r.continuous = root.boolean_or("continuous", false);
   if (auto prof = root.find("profile"); prof && prof->is_array()) {
     calibrate::SmearProfile p;
@@ -465,6 +483,7 @@ std::vector<calibrate::SmearCase> load_cases_csv(const std::string& path) {
     c.clay_thickness_m = number("clay_thickness_m", Range::positive());
     c.fault_trace_length_m = number("fault_trace_length_m", Range::positive());
     c.smear_thickness_mean_m = number("smear_thickness_mean_m", Range::non_negative());
+    if (column.count("grain_diameter_m")) c.grain_diameter_m = number("grain_diameter_m", Range::non_negative());
     c.id = id_col != no_id ? cells[id_col] : "row" + std::to_string(row);
     cases.push_back(std::move(c));
   }
@@ -503,6 +522,10 @@ ojson calibration_to_json(const calibrate::FitSummary& k_fit,
   if (std::isfinite(k_fit.r2)) j["r2"] = k_fit.r2;
   j["rmse"] = k_fit.rmse;
   j["n_cases"] = k_fit.n_cases;
+  if (k_fit.grain_floor) {
+    j["grain_floor_diameters"] = k_fit.floor_diameters;
+    j["grain_floor_diameters_ci95"] = {k_fit.floor_ci95[0], k_fit.floor_ci95[1]};
+  }
   ojson list = ojson::array();
   for (std::size_t i = 0; i < cases.size() && i < k_fit.residuals.size(); ++i) {
     const auto& c = cases[i];
@@ -516,6 +539,10 @@ ojson calibration_to_json(const calibrate::FitSummary& k_fit,
                     {"smear_thickness_mean_m", r.measured_m},
                     {"predicted_m", r.predicted_m},
                     {"residual_m", r.residual_m}});
+    if (k_fit.grain_floor) {
+      list.back()["grain_diameter_m"] = c.grain_diameter_m;
+      list.back()["grain_floor_m"] = k_fit.floor_diameters * c.grain_diameter_m;
+    }
     if (measured_lf && i < measured_lf->size())
       list.back()["fault_trace_length_measured_m"] = (*measured_lf)[i];
     if (assigned && i < assigned->size()) {
@@ -529,10 +556,17 @@ ojson calibration_to_json(const calibrate::FitSummary& k_fit,
     j["csp_c_ci95"] = {csp_fit->k_ci95[0], csp_fit->k_ci95[1]};
   }
   std::ostringstream method;
-  method << "least squares through the origin of T_cs = k*[cot(theta_c) - cot(theta_s)]*Tc^2/Lf "
-            "(Egholm et al. 2008, Eq. 5; theta = 45 + phi/2, Eq. 3) with NLopt "
-         << options.algorithm << "; k_ci95: percentile bootstrap over cases, "
-         << k_fit.bootstrap_samples << " resamples, GSL mt19937 seed " << options.seed;
+  if (k_fit.grain_floor)
+    method << "least squares of T_cs = k*[cot(theta_c) - cot(theta_s)]*Tc^2/Lf + f*d "
+              "(Egholm et al. 2008, Eq. 5, theta = 45 + phi/2 by Eq. 3, plus a grain floor: f "
+              "mean particle diameters d of each run; docs/calibration.md) with NLopt "
+           << options.algorithm << ", k >= 0, f >= 0; predictions use k alone (d is negligible "
+              "at field scale); k_ci95, grain_floor_diameters_ci95: percentile bootstrap over cases, ";
+  else
+    method << "least squares through the origin of T_cs = k*[cot(theta_c) - cot(theta_s)]*Tc^2/Lf "
+              "(Egholm et al. 2008, Eq. 5; theta = 45 + phi/2, Eq. 3) with NLopt "
+           << options.algorithm << "; k_ci95: percentile bootstrap over cases, ";
+  method << k_fit.bootstrap_samples << " resamples, GSL mt19937 seed " << options.seed;
   if (csp_fit && csp_fit->ok())
     method << "; csp_c: least squares of profile thickness = c*Tc^2*(1/d_fw + 1/d_hw) (Eq. 1 from "
               "both cutoffs, d capped at Tc/2), bootstrap over stations";
@@ -541,6 +575,7 @@ ojson calibration_to_json(const calibrate::FitSummary& k_fit,
                {"algorithm", k_fit.algorithm},
                {"optimizer_result", k_fit.optimizer_result},
                {"k_closed_form", k_fit.k_closed_form},
+               {"model", k_fit.model},
                {"k_bootstrap_sd", k_fit.k_bootstrap_sd},
                {"bootstrap_samples", k_fit.bootstrap_samples},
                {"seed", options.seed},

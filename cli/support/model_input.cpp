@@ -168,7 +168,7 @@ analytic::Fault load_fault(const JsonNode& root, const NumberReader& read) {
 analytic::Calibration load_calibration(const JsonNode& root, const std::string& source) {
   root.require_object();
   root.allow_only({"schema", "k", "k_ci95", "r2", "rmse", "n_cases", "cases", "csp_c", "csp_c_ci95",
-                   "method", "provenance"});
+                   "grain_floor_diameters", "grain_floor_diameters_ci95", "method", "provenance"});
   const std::string schema = root.string("schema");
   if (schema != "smear-calibration/1") {
     root.at("schema").fail("\"" + schema + "\" is not \"smear-calibration/1\"");
@@ -189,6 +189,10 @@ analytic::Calibration load_calibration(const JsonNode& root, const std::string& 
   };
   c.k_ci95 = read_interval("k_ci95");
   read_interval("csp_c_ci95");
+  // The grain floor of an SDEM calibration (f mean particle diameters) is a property of the
+  // simulations, not of a field fault: checked, not used.
+  root.number_or("grain_floor_diameters", 0.0, Range::non_negative());
+  read_interval("grain_floor_diameters_ci95");
   c.csp_c = root.number_or("csp_c", 1.0, Range::open_closed(0.0, 1.0e6));
   if (root.find("r2")) c.r2 = root.number("r2", Range::closed(-1.0e308, 1.0));
   root.number_or("rmse", 0.0, Range::non_negative());

@@ -29,6 +29,11 @@ SizeDistribution size_distribution_from_string(const std::string& name) {
   throw std::invalid_argument("unknown size distribution '" + name + "' (uniform, inverse_square)");
 }
 
+double mean_radius_m(SizeDistribution d, double r_min, double r_max) {
+  if (d == SizeDistribution::uniform || r_max <= r_min) return 0.5 * (r_min + r_max);
+  return std::log(r_max / r_min) / (1.0 / r_min - 1.0 / r_max);
+}
+
 void PackingOptions::validate() const {
   if (!(box_width_m > 0 && std::isfinite(box_width_m))) bad("box_width_m", box_width_m, "must be > 0");
   if (!(fill_height_m > 0 && std::isfinite(fill_height_m)))

@@ -15,6 +15,9 @@ struct SmearCase {
   double fault_trace_length_m = 0.0;    ///< Lf [m], > 0
   double smear_thickness_mean_m = 0.0;  ///< measured T̄cs [m], >= 0
   std::string id;                       ///< label used in reports (may be empty)
+  /// Mean particle diameter d̄ of the run [m], >= 0 (0: not known). Used only by the fit
+  /// with a grain floor (FitOptions::grain_floor, fit.hpp); field data leave it 0.
+  double grain_diameter_m = 0.0;
 };
 
 /// The Eq. 5 regressor V/Lf = [cot θc − cot θs]·Tc²/Lf [m] of one case (θ from Eq. 3,

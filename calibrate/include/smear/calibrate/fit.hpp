@@ -3,7 +3,13 @@
 //
 // The fit minimises Σ (T̄cs,i − k·xi)², xi = V_i/Lf_i (eq5_regressor_m), with NLopt, and
 // gives k's confidence interval by a percentile bootstrap over the cases (seeded GSL RNG,
-// so a fit is reproducible). Bad input and numerical failure are reported in
+// so a fit is reproducible).
+//
+// With FitOptions::grain_floor the model is T̄cs = k·V/Lf + f·d̄ (this project's extension
+// of Eq. 5, docs/calibration.md): a simulated fault zone is at least a grain or two wide,
+// so SDEM runs show a smear floor proportional to their mean particle diameter d̄, which
+// a line through the origin would fold into k. f (dimensionless, in diameters) is fitted
+// with k; at field scale d̄ is negligible against a smear, so predictions use k alone. Bad input and numerical failure are reported in
 // FitSummary::status and ::message; nothing here throws for bad data.
 #pragma once
 
@@ -51,7 +57,13 @@ struct FitOptions {
   /// Two-sided level of the percentile interval, in (0, 1). 0.95 gives k_ci95.
   double confidence = 0.95;
   /// Fewest usable cases for a fit, >= 2 (one case fixes k but not its uncertainty or R²).
+  /// The grain-floor fit needs one more than this.
   int min_cases = 2;
+  /// Fit T̄cs = k·V/Lf + f·d̄ (every case needs grain_diameter_m > 0) instead of Eq. 5
+  /// through the origin. Only fit_k reads it.
+  bool grain_floor = false;
+  /// Upper bound of f [mean particle diameters]; the lower bound is 0.
+  double floor_upper_bound = 1.0e3;
 
   /// True when every field is in range; otherwise false and `*error` (if given) names the
   /// field, its value and the rule, e.g. "bootstrap_samples: -1 must be >= 0".
@@ -64,7 +76,7 @@ struct CaseResidual {
   std::string id;            ///< the case's id (profile id for the CSP fit)
   double regressor_m = 0.0;  ///< x: V/Lf for Eq. 5, Tc²(1/d_fw + 1/d_hw) for Eq. 1 [m]
   double measured_m = 0.0;   ///< y [m]
-  double predicted_m = 0.0;  ///< constant · x [m]
+  double predicted_m = 0.0;  ///< constant · x (+ f·d̄ with a grain floor) [m]
   double residual_m = 0.0;   ///< measured − predicted [m]
 };
 
@@ -86,6 +98,13 @@ struct FitSummary {
   double confidence = 0.95;
   double k_bootstrap_sd = 0.0;  ///< standard deviation of the bootstrap estimates
   double k_closed_form = 0.0;   ///< Σxy/Σx², the exact least-squares answer, as a check
+                                ///< (with a grain floor: k of the 2×2 normal equations)
+  /// Grain-floor fit only (grain_floor true): f [mean particle diameters], its percentile
+  /// bootstrap interval and the normal-equation value, as for k.
+  bool grain_floor = false;
+  double floor_diameters = 0.0;
+  std::array<double, 2> floor_ci95{0.0, 0.0};
+  double floor_closed_form = 0.0;
   /// Coefficient of determination 1 − SSres/SStot with SStot about the mean of y (so a
   /// through-origin model can score below 0); NaN when every y is equal.
   double r2 = 0.0;
@@ -102,14 +121,16 @@ struct FitSummary {
   FitTimings timings;
 
   bool ok() const { return status == FitStatus::success; }
-  /// One line: "k = 1.23 [1.10, 1.35] (95%), R² = 0.97, rmse = 1.2e-3 m, n = 20: success".
+  /// One line: "k = 1.23 [1.10, 1.35] (95%), R² = 0.97, rmse = 1.2e-3 m, n = 20: success"
+  /// (with a grain floor, ", f = 1.6 [1.4, 1.8] d̄" after the interval of k).
   std::string brief_report() const;
   /// Several lines: the brief report, options used, costs, evaluations, timings, residuals.
   std::string full_report() const;
 };
 
 /// Fits k of Eq. 5 to measured cases by least squares (NLopt), with a bootstrap interval.
-/// Inputs: cases with φc, φs [deg], Tc, Lf, T̄cs [m]. Output: k (dimensionless) and its
+/// Inputs: cases with φc, φs [deg], Tc, Lf, T̄cs [m] (and d̄ [m] for the grain floor).
+/// Output: k (dimensionless; with options.grain_floor also f, in diameters) and its
 /// statistics. Degenerate inputs (fewer than min_cases cases, every V = 0, NaN or negative
 /// thickness, Lf <= 0) give a status and message, never an exception.
 FitSummary fit_k(const std::vector<SmearCase>& cases, const FitOptions& options = {});

@@ -18,6 +18,12 @@ enum class SizeDistribution {
 const char* to_string(SizeDistribution d);
 SizeDistribution size_distribution_from_string(const std::string& name);
 
+/// Mean radius [m] of the size distribution on [r_min, r_max] (0 < r_min <= r_max):
+/// (r_min + r_max)/2 for uniform; ln(r_max/r_min) / (1/r_min − 1/r_max) for number
+/// density ∝ r⁻². The mean particle diameter d̄ of a run is twice this (the grain floor of
+/// the calibration, calibrate/fit.hpp).
+double mean_radius_m(SizeDistribution d, double r_min, double r_max);
+
 struct PackingOptions {
   double box_width_m = 0.1;
   /// Height the settled packing should roughly fill [m]; the particle count is derived
