@@ -110,6 +110,7 @@ std::string FitSummary::full_report() const {
 FitSummary fit_k(const std::vector<SmearCase>& cases, const FitOptions& options) {
   FitSummary s;
   s.model = options.grain_floor ? "Eq. 5 + grain floor (k, f)" : "Eq. 5 (k)";
+  s.grain_floor = options.grain_floor;
   s.algorithm = options.algorithm;
   s.n_cases = cases.size();
   std::string error;
@@ -130,9 +131,13 @@ FitSummary fit_k(const std::vector<SmearCase>& cases, const FitOptions& options)
     }
     if (options.grain_floor && !(cases[i].grain_diameter_m > 0.0)) {
       s.status = FitStatus::invalid_input;
-      s.message = "case " + std::to_string(i) + (cases[i].id.empty() ? "" : " (" + cases[i].id + ")") +
-                  ": grain_diameter_m is " + std::to_string(cases[i].grain_diameter_m) +
-                  "; the fit with a grain floor needs the mean particle diameter (> 0) of every case";
+      std::ostringstream os;
+      os << "case " << i << (cases[i].id.empty() ? "" : " (" + cases[i].id + ")")
+         << ": grain_diameter_m is " << cases[i].grain_diameter_m
+         << "; the fit with a grain floor needs the mean particle diameter (> 0) of every case "
+            "(a table's grain_diameter_m column, or input.particles radius_min_m/radius_max_m "
+            "in an SDEM result.json)";
+      s.message = os.str();
       return s;
     }
     obs.push_back({eq5_regressor_m(cases[i]), cases[i].smear_thickness_mean_m, cases[i].id,
