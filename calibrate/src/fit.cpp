@@ -144,7 +144,7 @@ FitSummary fit_k(const std::vector<SmearCase>& cases, const FitOptions& options)
                    options.grain_floor ? cases[i].grain_diameter_m : 0.0});
   }
   FitSummary fitted = detail::fit_proportional(obs, options, options.grain_floor);
-  fitted.model = options.grain_floor ? "Eq. 5 + grain floor (k, f)" : s.model;
+  fitted.model = s.model;
   return fitted;
 }
 
