@@ -236,6 +236,36 @@ TEST(SdemCheckpoint, LoadedStateHasTheSavedStressesAndAnyThreadCountContinuesIt)
   EXPECT_THROW(b.set_threads(-1), std::invalid_argument);
 }
 
+TEST(SdemCheckpoint, SavedBetweenAnAdditionAndTheNextStepItResumesBitIdentically) {
+  // A sandbox run adds sediment and removes escaped discs between steps; the neighbour
+  // list is rebuilt at the next step. A checkpoint saved in between must load (it was
+  // refused as "inconsistent": the list still has the old particle count) and go on as
+  // the uninterrupted run does.
+  for (const bool remove : {false, true}) {
+    Simulation a = settled_box(1, 0.02);
+    a.add_particle(0.01, 0.03, 0.0012, 0, 0);
+    a.add_particle(0.012, 0.034, 0.001, 0, 0);
+    if (remove) {
+      const auto& st = a.state();
+      double y_max = 0;
+      for (std::size_t i = 0; i < st.size(); ++i) y_max = std::max(y_max, st.y[i]);
+      ASSERT_GT(a.remove_outside(-1, 1, -1, 0.9 * y_max), 0u);
+    }
+    const std::string path = (std::filesystem::temp_directory_path() /
+                              ("sdem_ckpt_stale_" + std::to_string(::getpid()))).string();
+    a.save_checkpoint(path);
+    Simulation b = load_checkpoint(path);
+    std::filesystem::remove(path);
+    ASSERT_EQ(a.state().size(), b.state().size());
+    a.step(300);
+    b.step(300);
+    for (std::size_t i = 0; i < a.state().size(); ++i) {
+      ASSERT_EQ(a.state().x[i], b.state().x[i]) << i << (remove ? " (after a removal)" : "");
+      ASSERT_EQ(a.state().vy[i], b.state().vy[i]) << i;
+    }
+  }
+}
+
 TEST(SdemCheckpoint, CorruptFileIsRejectedWithItsName) {
   const std::string path =
       (std::filesystem::temp_directory_path() / ("sdem_bad_ckpt_" + std::to_string(::getpid()))).string();

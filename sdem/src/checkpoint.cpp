@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <iterator>
 #include <stdexcept>
 #include <type_traits>
@@ -166,9 +167,19 @@ Simulation Simulation::load_checkpoint(const std::string& path) {
   } catch (const std::invalid_argument& e) {
     throw std::runtime_error(path + ": checkpoint holds invalid settings: " + e.what());
   }
+  // Between a particle addition or removal and the next step the neighbour list still
+  // describes the old particles (need_rebuild; list_slot maps each particle to its old row,
+  // and the next step's rebuild carries the contact history over): such a list may have
+  // any particle count, but it must hold together.
+  const std::size_t list_n = m.nl.row_start.empty() ? 0 : m.nl.row_start.size() - 1;
+  bool list_ok = m.nl.row_start.empty() ? m.nl.partner.empty()
+                                        : (m.need_rebuild || list_n == n) &&
+                                              m.nl.row_start.back() == m.nl.partner.size();
+  for (const std::uint32_t slot : m.list_slot)
+    if (slot != std::numeric_limits<std::uint32_t>::max() && slot >= list_n) list_ok = false;
   if (m.inv_mass.size() != n || m.wall_id.size() != n * kWallSlots || m.list_slot.size() != n ||
-      m.nl.row_start.size() != (m.nl.row_start.empty() ? 0 : n + 1) ||
-      m.ft.size() != m.nl.partner.size() || m.wall_forces.size() != m.walls.size())
+      !list_ok || m.ft.size() != m.nl.partner.size() || m.dp.size() != m.nl.partner.size() ||
+      m.bonded.size() != m.nl.partner.size() || m.wall_forces.size() != m.walls.size())
     throw std::runtime_error(path + ": checkpoint is inconsistent");
   m.resolve_threads();
   // Scratch arrays: sized, recomputed at the next step.
