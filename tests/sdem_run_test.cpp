@@ -107,7 +107,9 @@ TEST(SdemRun, TinyRunWritesResultSnapshotsAndResumesAfterKill) {
             0)
       << slurp(b.string() + ".log");
   const auto rb = nlohmann::json::parse(slurp(b / "result.json"));
-  if (killed) EXPECT_GE(rb["resumes"].get<int>(), 1) << "killed after " << delay_ms << " ms";
+  if (killed) {
+    EXPECT_GE(rb["resumes"].get<int>(), 1) << "killed after " << delay_ms << " ms";
+  }
   EXPECT_EQ(result_numbers(a), result_numbers(b)) << "killed after " << delay_ms << " ms";
 }
 
