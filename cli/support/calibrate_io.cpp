@@ -339,26 +339,19 @@ LoadedResult load_result_file(const std::string& path, const std::string& id) {
   c.fault_trace_length_m = root.number("fault_trace_length_m", Range::positive());
   c.smear_thickness_mean_m = root.number("smear_thickness_mean_m", Range::non_negative());
   r.throw_m = root.number_or("throw_m", 0.0, Range::non_negative());
-  if (auto in = root.find("input"); in && in->is_object())
+  if (auto in = root.find("input"); in && in->is_object()) {
     if (auto f = in->find("fault"); f && f->is_object() && f->has("dip_deg"))
       r.dip_deg = f->number("dip_deg", Range::open_closed(0, 90));
-  // d̄ of the run, from its particle size distribution (for the grain-floor fit)
-  if (auto in = root.find("input"); in && in->is_object())
+    // d̄ of the run, from its particle size distribution (for the grain-floor fit)
     if (auto pa = in->find("particles"); pa && pa->is_object() && pa->has("radius_min_m") &&
                                           pa->has("radius_max_m")) {
       const double rmin = pa->number("radius_min_m", Range::positive());
-      const double rmax = pa->number("radius_max_m", Range::positive());
-      if (rmax < rmin)
-        pa->at("radius_max_m").fail(format_value(rmax) + " is below radius_min_m " + format_value(rmin));
-      const std::string dist = pa->string_or("size_distribution", "inverse_square");
-      sdem::SizeDistribution d = sdem::SizeDistribution::inverse_square;
-      try {
-        d = sdem::size_distribution_from_string(dist);
-      } catch (const std::invalid_argument&) {
-        pa->at("size_distribution").fail("\"" + dist + "\" is not uniform or inverse_square");
-      }
+      const double rmax = pa->number("radius_max_m", Range::closed(rmin, 1e308));
+      const auto d = sdem::size_distribution_from_string(
+          pa->choice_or("size_distribution", "inverse_square", {"inverse_square", "uniform"}));
       c.grain_diameter_m = 2.0 * sdem::mean_radius_m(d, rmin, rmax);
     }
+  }
   r.continuous = root.boolean_or("continuous", false);
   if (auto prof = root.find("profile"); prof && prof->is_array()) {
     calibrate::SmearProfile p;

@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <limits>
 #include <iterator>
 #include <stdexcept>
 #include <type_traits>
@@ -176,7 +175,7 @@ Simulation Simulation::load_checkpoint(const std::string& path) {
                                         : (m.need_rebuild || list_n == n) &&
                                               m.nl.row_start.back() == m.nl.partner.size();
   for (const std::uint32_t slot : m.list_slot)
-    if (slot != std::numeric_limits<std::uint32_t>::max() && slot >= list_n) list_ok = false;
+    if (slot != kNone && slot >= list_n) list_ok = false;
   if (m.inv_mass.size() != n || m.wall_id.size() != n * kWallSlots || m.list_slot.size() != n ||
       !list_ok || m.ft.size() != m.nl.partner.size() || m.dp.size() != m.nl.partner.size() ||
       m.bonded.size() != m.nl.partner.size() || m.wall_forces.size() != m.walls.size())

@@ -23,7 +23,6 @@ namespace smear::sdem {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 // Particle loops hand out chunks of this many particles to whichever thread is free
 // (schedule(dynamic)): every iteration writes only its own particle's outputs and the only
 // reductions are integer counts and a max, so the result does not depend on who ran which

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "smear/sdem/neighbour_list.hpp"
@@ -17,6 +18,8 @@ struct PairParams {
 };
 
 inline constexpr int kWallSlots = 3;
+/// "No particle / no list row" (list_slot of a particle added since the last rebuild).
+inline constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 
 /// One pair's contact in this step (recomputed every step, not history): normal force
 /// including the viscous part [N/m], unit normal from the first to the second particle,
