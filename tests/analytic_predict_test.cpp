@@ -53,6 +53,20 @@ TEST(Predict, ModelsExampleNumbers) {
   EXPECT_NEAR(p.stations.back().distance_m, 110.0 / std::sin(70.0 * M_PI / 180.0), 1e-9);
 }
 
+TEST(Predict, CspCapAtTcOverTwoIsSaid) {
+  // MODELS.md: "cap d at Tc/2 and say so". Example: stations every 110/199 m from 1200 to
+  // 1310 m; clay cutoffs 1220-1230 (footwall) and 1270-1280 m (hanging wall); the cap
+  // Tc/2 = 5 m along the fault is 5·sin 70° = 4.698 m in depth, so the stations in
+  // (1215.302, 1234.698) and (1265.302, 1284.698) use it: 35 + 35 = 70 of 200 (counted by hand
+  // over the station depths 1200 + 110·s/199).
+  Fault f = fault(50, 70.0, 200, 1200);
+  const auto p = predict(models_example(), f, {});
+  bool said = false;
+  for (const auto& n : p.notes)
+    said = said || n.find("capped at Tc/2 at 70 of 200 stations") != std::string::npos;
+  EXPECT_TRUE(said);
+}
+
 TEST(Predict, PaperConfigurationDipsAtThetaSand) {
   // φc = 5°, φs = 35°, Tc = 0.10 m, throw 0.42 m, no dip given -> δ = θs = 62.5°.
   // V/Lf = 3.957641e-3/0.586239 = 6.7509e-3 m (arithmetic in analytic_equations_test.cpp).
@@ -147,6 +161,25 @@ TEST(Predict, GrowthFaultWithSeparateSequences) {
   EXPECT_NEAR(b.smear_thickness_mean_m, 0.511485, 1e-6);
   EXPECT_NEAR(b.ssf, 2.461538, 1e-6);
   EXPECT_NEAR(b.theta_sand_deg, 62.5, 1e-12);
+}
+
+TEST(Predict, ReverseOffsetBedHasNoNegativeLengths) {
+  // FW: sand 40 | clay 5; HW: sand 5 | clay 5; top offset 10: FW clay top 40, HW clay top
+  // 15, bed throw 15 - 40 = -25 (reverse separation): no smear, Lf and SSF 0, not negative.
+  Stratigraphy s;
+  s.footwall = {bed("us", 40, Lithology::sand, 35, 0.1), bed("clay", 5, Lithology::clay, 10, 0.8),
+                bed("base", 30, Lithology::sand, 35, 0.1)};
+  s.hanging_wall = {bed("us", 5, Lithology::sand, 35, 0.1), bed("clay", 5, Lithology::clay, 10, 0.8),
+                    bed("base", 30, Lithology::sand, 35, 0.1)};
+  const auto p = predict(s, fault(10, 60.0), {});
+  ASSERT_EQ(p.beds.size(), 1u);
+  const auto& b = p.beds[0];
+  EXPECT_NEAR(b.throw_m, -25.0, 1e-12);
+  EXPECT_EQ(b.fault_trace_length_m, 0.0);
+  EXPECT_EQ(b.ssf, 0.0);
+  EXPECT_EQ(b.smear_thickness_mean_m, 0.0);
+  EXPECT_FALSE(b.continuous);
+  EXPECT_NE(b.note.find("reverse offset"), std::string::npos);
 }
 
 TEST(Predict, UnmatchedClayBedIsReportedNotSmeared) {

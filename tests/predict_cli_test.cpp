@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -189,7 +190,12 @@ TEST_F(PredictCli, EveryClassOfBadInputExits2WithFilePathAndRange) {
        nullptr,
        R"({"throw_m":1,"dip_deg":0})",
        nullptr,
-       {"@: dip_deg: 0 is outside [1, 90]"}},
+       {"@: dip_deg: 0 is outside (0, 90]"}},
+      {"dip so small that Lf overflows",
+       nullptr,
+       R"({"throw_m":1,"dip_deg":1e-300})",
+       nullptr,
+       {"@: dip_deg: 1e-300 is too small", "(0, 90]"}},
       {"stations",
        nullptr,
        R"({"throw_m":1,"stations":1})",
@@ -258,7 +264,12 @@ TEST_F(PredictCli, EveryClassOfBadInputExits2WithFilePathAndRange) {
        nullptr,
        R"({"throw_m":1e400})",
        nullptr,
-       {"@: not valid JSON: number overflow parsing '1e400'"}},
+       {"@: throw_m: not valid JSON: number overflow parsing '1e400'"}},
+      {"number overflow in an array",
+       R"({"layers":[{"thickness_m":5,"lithology":"sand"},{"thickness_m":-2e999,"lithology":"clay"}]})",
+       nullptr,
+       nullptr,
+       {"@: layers[1].thickness_m: not valid JSON: number overflow"}},
       {"calibration schema",
        nullptr,
        nullptr,
@@ -317,4 +328,33 @@ TEST_F(PredictCli, UnreadableFilesAndBadOutputDirectory) {
   r = run("predict --fault '" + write("f.json", kFault) + "'");  // --strat is required
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--strat"), std::string::npos) << r.err;
+}
+
+TEST_F(PredictCli, DipBelowOneDegreeIsAFault) {
+  // MODELS.md: 0 < dip <= 90. Lf = (throw + Tc)/sin(dip) = 60 / sin(0.5 deg) = 6875.58 m.
+  const auto r = run("predict --strat '" + write("s.json", kStrat) + "' --fault '" +
+                     write("f.json", R"({"throw_m":50,"dip_deg":0.5})") + "' --uncalibrated");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto b = nlohmann::json::parse(r.out)["beds"][0];
+  EXPECT_NEAR(b["fault_trace_length_m"].get<double>(), 60.0 / std::sin(0.5 * M_PI / 180.0), 1e-6);
+  EXPECT_NEAR(b["smear_thickness_mean_m"].get<double>(), 28.9217 / 6875.5808, 1e-6);
+}
+
+TEST_F(PredictCli, OutputThroughASymlinkAndIntoSpecialFiles) {
+  // A symbolic link keeps pointing at its file, which gets the result; a special file is
+  // written into, not replaced: a full device is a write error (exit 1), not a success.
+  const std::string s = write("s.json", kStrat), f = write("f.json", kFault);
+  const auto target = dir_ / "target.json", link = dir_ / "link.json";
+  { std::ofstream(target) << "old"; }
+  fs::create_symlink(target, link);
+  auto r = run("predict --strat '" + s + "' --fault '" + f + "' --uncalibrated --out '" + link.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(link)));
+  EXPECT_TRUE(nlohmann::json::accept(slurp(target)));
+  if (fs::is_character_file("/dev/full")) {
+    r = run("predict --strat '" + s + "' --fault '" + f + "' --uncalibrated --out /dev/full");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("/dev/full: write failed"), std::string::npos) << r.err;
+    EXPECT_TRUE(fs::is_character_file("/dev/full"));
+  }
 }

@@ -212,6 +212,8 @@ Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibrat
                              : "the hanging-wall layer '" + lf.name +
                                    "' is not clay: the bed is not a smear source across the "
                                    "fault, no smear";
+      b.note += " (theta_sand_deg, phi_sand_deg, fault_trace_length_m, bed_throw_m and ssf "
+                "are not defined and reported as 0)";
       b.clay_thickness_m = lf.thickness_m;
       b.phi_clay_deg = lf.friction_angle_deg;
       b.theta_clay_deg = failure_plane_angle_deg(lf.friction_angle_deg);
@@ -243,9 +245,12 @@ Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibrat
     b.theta_sand_deg = failure_plane_angle_deg(phi_sand);
     b.unstable_volume_m2 = unstable_clay_volume_m2(b.theta_clay_deg, b.theta_sand_deg, t_fw, t_hw);
     if (b.throw_m < 0.0) {
+      // Lf and SSF of a negative separation mean nothing: reported as 0, not negative.
+      b.fault_trace_length_m = 0.0;
+      b.ssf = 0.0;
       b.note =
-          "the hanging-wall cutoff lies above the footwall cutoff (reverse offset): "
-          "not modelled, no smear";
+          "the hanging-wall cutoff lies above the footwall cutoff (reverse offset, bed_throw_m "
+          "< 0): not modelled, no smear (fault_trace_length_m and ssf reported as 0)";
     } else if (b.throw_m == 0.0) {
       b.note = "the bed is not offset (throw 0): no slip has moved clay into the fault, no smear";
     } else if (b.unstable_volume_m2 <= 0.0 && b.phi_clay_deg < b.phi_sand_deg) {
@@ -333,6 +338,32 @@ Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibrat
     st.afpd_bar = across_fault_pressure_difference_bar(st.sgr_pct, std::max(fault.max_burial_m, z));
     st.column_height_m = st.afpd_bar * metres_per_bar;
     low_sgr = low_sgr || st.sgr_pct < kBretanMinSgrPct;
+  }
+  // MODELS.md: "Near d -> 0 cap d at Tc/2 and say so": the stations where a cutoff's term
+  // of Eq. 1 used the cap (inside a clay cutoff or within Tc/2 of it along the fault).
+  {
+    std::vector<char> capped(static_cast<std::size_t>(n), 0);
+    std::size_t count = 0;
+    for (std::size_t k = 0; k < cutoffs.top_m.size(); ++k) {
+      const double lo = cutoffs.top_m[k] - cutoffs.cap_depth_m[k];
+      const double hi = cutoffs.base_m[k] + cutoffs.cap_depth_m[k];
+      if (!(dz > 0) || hi < z_top || lo > z_bot) continue;
+      const auto first = static_cast<int>(std::max(0.0, std::floor((lo - z_top) / dz)));
+      const auto last = static_cast<int>(std::min(n - 1.0, std::ceil((hi - z_top) / dz)));
+      for (int s = first; s <= last; ++s) {
+        const double z = out.stations[static_cast<std::size_t>(s)].depth_m;
+        const double d = std::max(cutoffs.top_m[k] - z, z - cutoffs.base_m[k]);
+        if (d < cutoffs.cap_depth_m[k] && !capped[static_cast<std::size_t>(s)]) {
+          capped[static_cast<std::size_t>(s)] = 1;
+          ++count;
+        }
+      }
+    }
+    if (count > 0) {
+      out.notes.push_back("csp: the distance d of Eq. 1 is capped at Tc/2 at " +
+                          std::to_string(count) + " of " + std::to_string(n) +
+                          " stations (inside a clay cutoff or within Tc/2 of it along the fault)");
+    }
   }
   if (low_sgr) {
     out.notes.push_back(

@@ -296,7 +296,7 @@ void draw_triangle_plot(const std::string& path, const TrianglePlotInput& in) {
   Panel pb(canvas, bb.x, bb.y, bb.w, bb.h);
   pb.set_limits(0, M, base, top);
   pb.set_labels("throw (m)", "");
-  pb.set_title("(b) Predicted mean smear thickness (m)");
+  pb.set_title("(b) Predicted smear thickness along the fault (m)");
   double t_max = 0;
   for (double v : grid.smear_thickness_m) t_max = std::max(t_max, v);
   // Colour scale to the 98th percentile so the thin smears are not washed out by the peaks

@@ -75,8 +75,10 @@ class DuplicateKeyFinder : public nlohmann::json_sax<nlohmann::json> {
     return true;
   }
   bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override {
+    error_path = stack_.empty() ? "(root)" : path_of_stack();
     return false;
   }
+  std::string error_path;  ///< JSON path of the value the parse stopped at (an error)
 
  private:
   // No path strings per frame (that was quadratic in the depth): the path is built from the
@@ -149,11 +151,17 @@ JsonNode JsonNode::parse(std::string_view text, const std::string& file) {
     throw InputError(file + ": not valid JSON: " +
                      (pos == std::string::npos ? what : what.substr(pos)));
   } catch (const nlohmann::json::exception& e) {
-    // e.g. out_of_range.406 "number overflow parsing '1e400'" (found by the fuzzer).
+    // e.g. out_of_range.406 "number overflow parsing '1e400'" (found by the fuzzer): the
+    // SAX pass names the JSON path of the value.
     const std::string_view what = e.what();
     const auto pos = what.find("] ");
-    throw InputError(file + ": not valid JSON: " +
-                     std::string(pos == std::string_view::npos ? what : what.substr(pos + 2)));
+    DuplicateKeyFinder finder;
+    nlohmann::json::sax_parse(text.begin(), text.end(), &finder,
+                              nlohmann::json::input_format_t::json, true, false);
+    const std::string where = finder.error_path.empty() ? "" : finder.error_path + ": ";
+    throw InputError(file + ": " + where + "not valid JSON: " +
+                     std::string(pos == std::string_view::npos ? what : what.substr(pos + 2)) +
+                     " (numbers must be finite doubles, |x| < 1.8e308)");
   }
   DuplicateKeyFinder duplicates;
   nlohmann::json::sax_parse(text.begin(), text.end(), &duplicates,
@@ -325,21 +333,49 @@ void write_file_atomic(const std::string& path, std::string_view content) {
 }
 
 AtomicOutput::AtomicOutput(std::string final_path) : final_(std::move(final_path)) {
-  std::filesystem::path p(final_);
-  tmp_ = (p.parent_path() / ("." + p.filename().string() + ".tmp-" + std::to_string(::getpid())))
-             .string();
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path target(final_);
+  if (fs::is_symlink(fs::symlink_status(target, ec))) {
+    const fs::path resolved = fs::weakly_canonical(target, ec);
+    if (!ec) target = resolved;
+  }
+  const fs::file_status st = fs::status(target, ec);
+  direct_ = !ec && fs::exists(st) && !fs::is_regular_file(st) && !fs::is_directory(st);
+  target_ = target.string();
+  std::string name = ".";
+  name += target.filename().string();
+  name += ".tmp-";
+  name += std::to_string(::getpid());
+  fs::path dir = target.parent_path();
+  if (direct_) {
+    dir = fs::temp_directory_path(ec);
+    if (ec) dir = "/tmp";
+  }
+  tmp_ = (dir / name).string();
 }
 
 AtomicOutput::~AtomicOutput() {
-  if (!committed_) {
+  if (!committed_ || direct_) {
     std::error_code ec;
     std::filesystem::remove(tmp_, ec);
   }
 }
 
 void AtomicOutput::commit() {
+  if (direct_) {
+    std::ifstream in(tmp_, std::ios::binary);
+    std::ofstream out(target_, std::ios::binary);
+    if (!in || !out) throw std::runtime_error(final_ + ": cannot open for writing");
+    char buf[1 << 16];
+    while (in.read(buf, sizeof buf) || in.gcount() > 0) out.write(buf, in.gcount());
+    out.flush();
+    if (!out) throw std::runtime_error(final_ + ": write failed");
+    committed_ = true;
+    return;
+  }
   std::error_code ec;
-  std::filesystem::rename(tmp_, final_, ec);
+  std::filesystem::rename(tmp_, target_, ec);
   if (ec) throw std::runtime_error(final_ + ": cannot move output into place: " + ec.message());
   committed_ = true;
 }

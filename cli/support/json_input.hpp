@@ -123,6 +123,10 @@ void write_file_atomic(const std::string& path, std::string_view content);
 
 /// RAII temporary path beside `final_path` for writers that need a file name (Cairo, VTK):
 /// write to tmp(), then commit() renames it into place; otherwise it is removed.
+/// A symbolic link is followed (the file it points to is replaced, the link kept). A path
+/// that exists and is neither a regular file nor a directory (/dev/null, /dev/stdout, a
+/// FIFO) cannot be replaced: the temporary then lives in the system's temporary directory
+/// and commit() copies it into that file (a write error, e.g. /dev/full, throws).
 class AtomicOutput {
  public:
   explicit AtomicOutput(std::string final_path);
@@ -133,8 +137,10 @@ class AtomicOutput {
   void commit();
 
  private:
-  std::string final_;
+  std::string final_;   // as given (messages)
+  std::string target_;  // final_ with symbolic links resolved
   std::string tmp_;
+  bool direct_ = false;  // target_ is a special file: copy into it instead of renaming
   bool committed_ = false;
 };
 

@@ -1,6 +1,8 @@
 #include "support/model_input.hpp"
 
+#include <cmath>
 #include <filesystem>
+#include <numbers>
 #include <set>
 #include <sstream>
 
@@ -143,6 +145,12 @@ analytic::Fault load_fault(const JsonNode& root, const NumberReader& read) {
   analytic::Fault f;
   f.throw_m = read_required(root, "throw_m", input_range::throw_m(), read);
   f.dip_deg = read_optional(root, "dip_deg", input_range::dip_deg(), read);
+  // (0, 90] as MODELS.md has it, but Lf = (throw + Tc)/sin(dip) must stay a finite number.
+  if (f.dip_deg && !(std::sin(*f.dip_deg * std::numbers::pi / 180.0) >= 1e-290)) {
+    root.at("dip_deg").fail(format_value(*f.dip_deg) +
+                            " is too small: the fault trace length (throw + Tc)/sin(dip) overflows "
+                            "(allowed: (0, 90] with sin(dip) >= 1e-290, i.e. dip >= 5.73e-289 deg)");
+  }
   f.depth_top_m = read_optional(root, "depth_top_m", input_range::depth_m(), read).value_or(0.0);
   f.max_burial_m = read_optional(root, "max_burial_m", input_range::depth_m(), read).value_or(0.0);
   f.ssf_critical =

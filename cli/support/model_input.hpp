@@ -29,8 +29,9 @@ inline Range friction_angle_deg() { return Range::half_open(0.0, 90.0); }
 inline Range cohesion_pa() { return Range::closed(0.0, 1.0e10); }
 inline Range vshale() { return Range::closed(0.0, 1.0); }
 inline Range throw_m() { return Range::closed(0.0, 1.0e5); }
-/// A dip below 1 degree is no normal fault (and 1/sin(dip) overflows as dip -> 0).
-inline Range dip_deg() { return Range::closed(1.0, 90.0); }
+/// MODELS.md: 0 < dip <= 90 (a dip so small that 1/sin(dip) overflows is refused by the
+/// fault loader).
+inline Range dip_deg() { return Range::open_closed(0.0, 90.0); }
 inline Range depth_m() { return Range::closed(0.0, 1.0e5); }
 inline Range ssf_critical() { return Range::open_closed(0.0, 1.0e3); }
 inline Range density_kg_m3() { return Range::open_closed(0.0, 1.0e4); }

@@ -9,6 +9,7 @@ namespace {
 
 /// JSON has no NaN or infinity: such values are written as null.
 nlohmann::ordered_json number(double v) {
+  if (v == 0.0) v = 0.0;  // -0.0 (e.g. an input "throw_m": -0.0) is written as 0.0
   return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
 }
 
