@@ -26,6 +26,29 @@ int main(int argc, char** argv) {
             [](const CommandEntry& a, const CommandEntry& b) { return a.order < b.order; });
   for (const auto& entry : registry) entry.add(app);
 
+  // An unknown command word gets its own message (CLI11 says only "A subcommand is
+  // required"): `smear figures`, `smear sdem foo`.
+  {
+    CLI::App* level = &app;
+    std::string path = "smear";
+    for (int i = 1; i < argc && level->get_require_subcommand_min() > 0; ++i) {
+      const std::string word = argv[i];
+      if (word.empty() || word[0] == '-') break;
+      CLI::App* next = nullptr;
+      std::string names;
+      for (CLI::App* sub : level->get_subcommands({})) {
+        names += (names.empty() ? "" : ", ") + sub->get_name();
+        if (sub->get_name() == word) next = sub;
+      }
+      if (next == nullptr) {
+        std::cerr << "smear: error: " << path << ": unknown command '" << word
+                  << "' (commands: " << names << "; see " << path << " --help)\n";
+        return 2;
+      }
+      level = next;
+      path += " " + word;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

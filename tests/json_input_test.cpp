@@ -24,6 +24,26 @@ TEST(JsonInput, OutOfRangeNamesFilePathAndRange) {
             "s.json: layers[2].friction_angle_deg: 95 is outside [0, 90)");
 }
 
+TEST(JsonInput, DeeplyNestedDocumentIsRefusedNotACrash) {
+  // 100,000 levels (the auditor's case: copying such a document overflowed the stack in
+  // `sdem run` and `calibrate plan`): refused at level 100 with its path; 100 levels pass.
+  std::string deep;
+  for (int i = 0; i < 100000; ++i) deep += "{\"box\":";
+  deep += "1";
+  deep += std::string(100000, '}');
+  const std::string msg = error_of([&] { JsonNode::parse(deep, "deep.json"); });
+  EXPECT_NE(msg.find("deep.json: box.box."), std::string::npos) << msg.substr(0, 200);
+  EXPECT_NE(msg.find("nested deeper than 100 levels"), std::string::npos);
+  std::string arrays = std::string(100000, '[') + std::string(100000, ']');
+  EXPECT_NE(error_of([&] { JsonNode::parse("{\"layers\":" + arrays + "}", "a.json"); })
+                .find("a.json: layers[0][0]"),
+            std::string::npos);
+  std::string ok;
+  for (int i = 0; i < 99; ++i) ok += "{\"a\":";
+  ok += "1" + std::string(99, '}');
+  EXPECT_EQ(error_of([&] { JsonNode::parse(ok, "ok.json"); }), "");
+}
+
 TEST(JsonInput, UnknownKeyIsNamed) {
   auto root = JsonNode::parse(R"({"throw_m":1,"thorw":2})", "f.json");
   std::string msg = error_of([&] { root.allow_only({"throw_m", "dip_deg"}); });

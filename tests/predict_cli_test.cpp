@@ -358,3 +358,13 @@ TEST_F(PredictCli, OutputThroughASymlinkAndIntoSpecialFiles) {
     EXPECT_TRUE(fs::is_character_file("/dev/full"));
   }
 }
+
+TEST_F(PredictCli, UnknownCommandWordIsNamed) {
+  auto r = run("figures");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("unknown command 'figures'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("predict"), std::string::npos) << r.err;
+  r = run("sdem foo");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("smear sdem: unknown command 'foo'"), std::string::npos) << r.err;
+}

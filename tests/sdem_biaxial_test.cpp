@@ -3,6 +3,8 @@
 // envelope fit and band-orientation primitives on hand-made data, and CLI error paths.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -165,6 +167,18 @@ TEST(SdemBiaxialCli, BadInputExitsWithCode2) {
   EXPECT_EQ(std::system((exe + " sdem biaxial --phi 20 --out /nonexistent-dir/x.json 2>/dev/null").c_str()) >> 8, 2);
   EXPECT_EQ(std::system((exe + " sdem biaxial --phi 20 --lateral-segment-diameters 1 --out /tmp/x.json 2>/dev/null").c_str()) >> 8, 2);
   EXPECT_EQ(std::system((exe + " sdem settle /nonexistent.json --out /tmp/xx 2>/dev/null").c_str()) >> 8, 2);
+  // found by helper qa: NaN options meant the defaults, a negative seed wrapped, and bad
+  // output paths failed (exit 1) only after the whole test
+  const std::string dir = std::string(SMEAR_BINARY_DIR) + "/sdem_biaxial_cli_bad";
+  std::filesystem::create_directories(dir);
+  for (const std::string& args : std::vector<std::string>
+       {"--strain nan --out " + dir + "/r.json", "--inertial-number nan --out " + dir + "/r.json",
+        "--phi 1e400 --out " + dir + "/r.json", "--seed -1 --out " + dir + "/r.json",
+        "--out " + dir, std::string("--out ''"), "--out " + dir + "/same.png --band-figure " + dir + "/same.png"}) {
+    EXPECT_EQ(std::system((exe + " sdem biaxial --threads 1 " + args + " 2>/dev/null").c_str()) >> 8, 2) << args;
+  }
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+  EXPECT_EQ(std::system((exe + " sdem plot-biaxial " + exe + " --out " + dir + "/no/p.png 2>/dev/null").c_str()) >> 8, 2);
 }
 
 TEST(SdemSettleCli, WritesStateVtpAndSummary) {
@@ -193,4 +207,14 @@ TEST(SdemSettleCli, WritesStateVtpAndSummary) {
     std::fclose(f);
   }
   EXPECT_EQ(std::system((exe + " sdem settle " + cfg + " --out " + dir + " 2>/dev/null").c_str()) >> 8, 2);
+  // a fill height that implies ~2.6e9 discs is refused up front (it ran out of memory)
+  {
+    std::FILE* f = std::fopen(cfg.c_str(), "w");
+    std::fputs(R"({"box": {"width_m": 100, "height_m": 100},
+      "particles": {"radius_min_m": 0.001, "radius_max_m": 0.001, "size_distribution": "uniform"}})", f);
+    std::fclose(f);
+  }
+  const std::string big = dir + "-big";
+  EXPECT_EQ(std::system((exe + " sdem settle " + cfg + " --out " + big + " 2>/dev/null").c_str()) >> 8, 2);
+  EXPECT_FALSE(std::filesystem::exists(big));
 }

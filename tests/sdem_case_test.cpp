@@ -112,6 +112,21 @@ TEST(SdemCase, BadInputNamesPathAndRange) {
   EXPECT_NE(error_of("[1, 2]").find("expected an object"), std::string::npos);
 }
 
+TEST(SdemCase, TimeStepAboveTheStabilityLimitIsRefused) {
+  // Lightest disc: r = 2 mm, rho = 3000 kg/m3: m = 3000·π·(0.002)² = 0.0376991 kg per m;
+  // kn = 1e7 Pa: sqrt(m/kn) = 6.13996e-5 s. 1e-4 s explodes the packing (the auditor's
+  // 2e-3 s ran to exit 0 with porosity 0.42); 5e-5 s is accepted.
+  const std::string fault = "\"throw_m\": 0.2}";
+  auto with_step = [&](const char* dt) {
+    return replaced(kMinimal, fault,
+                    fault + ", \"engine\": {\"normal_stiffness_pa\": 1e7, \"time_step_s\": " + dt + "}");
+  };
+  const std::string msg = error_of(with_step("1e-4"));
+  EXPECT_EQ(msg.rfind("c.json: engine.time_step_s: 0.0001 s is above the stability limit 6.13996e-05 s", 0), 0u)
+      << msg;
+  EXPECT_EQ(error_of(with_step("5e-5")), "");
+}
+
 }  // namespace
 
 TEST(SdemCase, MeanGrainDiameterOfThePresetsByHand) {

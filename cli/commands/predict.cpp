@@ -20,18 +20,6 @@ struct PredictOptions {
   PredictExtras extras;  // issue 6: --samples/--seed/--threads/--plot (support/predict_extras.hpp)
 };
 
-void require_writable_dir(const std::string& option, const std::string& path) {
-  namespace fs = std::filesystem;
-  fs::path parent = fs::path(path).parent_path();
-  if (parent.empty()) parent = ".";
-  std::error_code ec;
-  if (!fs::is_directory(parent, ec)) {
-    throw InputError(option + " " + path + ": directory " + parent.string() + " does not exist");
-  }
-  if (fs::is_directory(path, ec)) throw InputError(option + " " + path + ": is a directory");
-  require_creatable_output(option, path);  // read-only directory: bad usage (exit 2), not exit 1
-}
-
 /// An output must not overwrite an input of the same run (found by helper qa: `--out S.json`
 /// silently replaced the stratigraphy).
 void require_not_an_input(const std::string& option, const std::string& out,
@@ -49,8 +37,8 @@ void run_predict(const PredictOptions& o) {
   require_not_an_input("--out", o.out, o);
   require_not_an_input("--csv", o.csv, o);
   require_not_an_input("--plot", o.extras.plot, o);
-  if (!o.out.empty()) require_writable_dir("--out", o.out);
-  if (!o.csv.empty()) require_writable_dir("--csv", o.csv);
+  if (!o.out.empty()) require_writable_output("--out", o.out);
+  if (!o.csv.empty()) require_writable_output("--csv", o.csv);
   if (!o.out.empty() && !o.csv.empty() && same_file(o.out, o.csv)) {
     throw InputError("--out and --csv name the same file: " + o.out);
   }

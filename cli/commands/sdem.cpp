@@ -38,9 +38,16 @@ struct SettleArgs {
 
 void run_settle(const SettleArgs& a) {
   const SettleConfig c = load_settle_config(a.config);
+  if (a.out.empty()) throw InputError("--out: the output directory is empty");
   std::error_code ec;
   std::filesystem::create_directories(a.out, ec);
-  if (ec) throw InputError(a.out + ": cannot create the output directory: " + ec.message());
+  if (ec || !std::filesystem::is_directory(a.out))
+    throw InputError("--out " + a.out + ": cannot create the output directory" +
+                     (ec ? ": " + ec.message() : std::string(" (a file is in the way)")));
+  // every output checked before the settling run (found by helper qa: OUT/state.vtp being a
+  // directory failed after the run, with state.ckpt left behind)
+  for (const char* name : {"state.ckpt", "state.vtp", "walls.vtp", "settle.json"})
+    require_writable_output("--out", (std::filesystem::path(a.out) / name).string());
   sdem::ParticleState s = sdem::generate_packing(c.packing);
   std::cerr << "sdem settle: " << s.size() << " particles in a " << c.packing.box_width_m
             << " m wide box\n";
@@ -63,7 +70,7 @@ void run_settle(const SettleArgs& a) {
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::cerr << "  t = " << sim.time() << " s of at most " << c.settling.max_time_s
               << " s, KE = " << sum.kinetic_energy_j << " J/m, " << wall_s << " s wall, at most "
-              << wall_s / done * (c.settling.max_time_s - done) << " s left\n";
+              << std::max(0.0, wall_s / done * (c.settling.max_time_s - done)) << " s left\n";
     if (sum.settled) break;
   }
   sum.time_s = sim.time();
@@ -130,17 +137,14 @@ void run_biaxial_cmd(const BiaxialArgs& a) {
     throw InputError(std::string("smear sdem biaxial: ") + e.what());
   }
   // check the output locations before the long run
+  require_writable_output("--out", a.out);
   if (!a.band_figure.empty()) {
     if (!figures::Canvas::supported(a.band_figure))
-      throw InputError(a.band_figure + ": use a .png, .svg or .pdf name");
-    const auto parent = std::filesystem::path(a.band_figure).parent_path();
-    if (!parent.empty() && !std::filesystem::is_directory(parent))
-      throw InputError(a.band_figure + ": the output directory does not exist");
-  }
-  {
-    const auto parent = std::filesystem::path(a.out).parent_path();
-    if (!parent.empty() && !std::filesystem::is_directory(parent))
-      throw InputError(a.out + ": the output directory does not exist");
+      throw InputError("--band-figure " + a.band_figure + ": use a .png, .svg or .pdf name");
+    require_writable_output("--band-figure", a.band_figure);
+    std::error_code eq;
+    if (a.band_figure == a.out || std::filesystem::equivalent(a.band_figure, a.out, eq))
+      throw InputError("--band-figure " + a.band_figure + " is the same file as --out " + a.out);
   }
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<sdem::BiaxialResult> runs;
@@ -184,8 +188,14 @@ struct PlotArgs {
 
 void run_plot(const PlotArgs& a) {
   if (!figures::Canvas::supported(a.out)) throw InputError(a.out + ": use a .png, .svg or .pdf name");
+  require_writable_output("--out", a.out);
   std::vector<BiaxialCurves> all;
-  for (const auto& f : a.inputs) all.push_back(load_biaxial_curves(f));
+  for (const auto& f : a.inputs) {
+    std::error_code eq;
+    if (f == a.out || std::filesystem::equivalent(f, a.out, eq))
+      throw InputError("--out " + a.out + " is also an input of this run");
+    all.push_back(load_biaxial_curves(f));
+  }
   figures::Canvas canvas(a.out, 820, 380);
   figures::Panel left(canvas, 60, 40, 330, 290), right(canvas, 470, 40, 330, 290);
   double e_max = 0.01, v_lo = 0, v_hi = 0.01;
@@ -234,6 +244,20 @@ void run_plot(const PlotArgs& a) {
   canvas.save();
 }
 
+/// CLI11's Range lets NaN through (every comparison with it is false): options that are
+/// numbers must also be finite (found by helper qa: `--strain nan` silently meant the default).
+const CLI::Validator kFinite(
+    [](std::string& s) {
+      try {
+        std::size_t used = 0;
+        const double v = std::stod(s, &used);
+        if (used == s.size() && std::isfinite(v)) return std::string();
+      } catch (const std::exception&) {
+      }
+      return "value " + s + " is not a finite number";
+    },
+    "FINITE");
+
 void add_sdem_commands(CLI::App& root) {
   CLI::App* g = sdem_group(root);
 
@@ -247,22 +271,29 @@ void add_sdem_commands(CLI::App& root) {
 
   auto b = std::make_shared<BiaxialArgs>();
   auto* bx = g->add_subcommand("biaxial", "Biaxial compression test: the measured friction angle and cohesion");
-  bx->add_option("--phi", b->phi, "assigned friction angle [deg]")->check(CLI::Range(0.0, 60.0));
-  bx->add_option("--cohesion", b->cohesion, "assigned cohesion [Pa]")->check(CLI::Range(0.0, 1e9));
+  bx->add_option("--phi", b->phi, "assigned friction angle [deg]")->check(CLI::Range(0.0, 60.0))
+      ->check(kFinite);
+  bx->add_option("--cohesion", b->cohesion, "assigned cohesion [Pa]")->check(CLI::Range(0.0, 1e9))
+      ->check(kFinite);
   bx->add_option("--confining", b->confining, "confining stress sigma3 [Pa]; repeat for an envelope fit (default 10000)")
-      ->check(CLI::Range(1.0, 1e9));
+      ->check(CLI::Range(1.0, 1e9))
+      ->check(kFinite);
   bx->add_option("--particles", b->particles, "number of discs (default 1200)")->check(CLI::Range(100, 1000000));
   bx->add_option("--threads", b->threads, "OpenMP threads (0 = all; results do not depend on it)")->check(CLI::Range(0, 256));
-  bx->add_option("--seed", b->seed, "specimen seed");
-  bx->add_option("--inertial-number", b->inertial_number, "sets the strain rate (default 1e-3)")->check(CLI::Range(1e-6, 0.1));
-  bx->add_option("--strain", b->strain, "final axial strain (default 0.12)")->check(CLI::Range(0.01, 0.4));
+  bx->add_option("--seed", b->seed, "specimen seed")
+      ->check(CLI::Range(0.0, 9007199254740991.0));
+  bx->add_option("--inertial-number", b->inertial_number, "sets the strain rate (default 1e-3)")->check(CLI::Range(1e-6, 0.1))
+      ->check(kFinite);
+  bx->add_option("--strain", b->strain, "final axial strain (default 0.12)")->check(CLI::Range(0.01, 0.4))
+      ->check(kFinite);
   bx->add_flag("--no-regulation", b->no_regulation, "switch the Mohr-Coulomb regulation off (for comparison)");
   bx->add_option("--smoothing-passes", b->smoothing, "stress smoothing passes")->check(CLI::Range(0, 16));
   bx->add_option("--correction-passes", b->correction, "Jacobi correction passes per step")->check(CLI::Range(1, 16));
   bx->add_option("--regulation-interval", b->interval, "regulate every k-th step")->check(CLI::Range(1, 100));
   bx->add_option("--lateral-segment-diameters", b->segment_diameters,
                  "length of the lateral boundary's servo segments in mean diameters (default 4; "
-                 "0 = one rigid wall per side)");
+                 "0 = one rigid wall per side)")
+      ->check(kFinite);
   bx->add_option("--band-figure", b->band_figure,
                  "figure (.png/.svg/.pdf) of the incremental shear-strain field the band angle is measured on");
   bx->add_option("--out", b->out, "result file R.json")->required();

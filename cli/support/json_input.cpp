@@ -3,7 +3,9 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -62,6 +64,10 @@ class DuplicateKeyFinder : public nlohmann::json_sax<nlohmann::json> {
   bool binary(binary_t&) override { return value(); }
   bool start_object(std::size_t) override { return open(true); }
   bool start_array(std::size_t) override { return open(false); }
+  /// No input of smear nests deeper than a few levels; much deeper documents are refused
+  /// (copying or walking them recursively could overflow the call stack: found by helper qa).
+  static constexpr std::size_t kMaxDepth = 100;
+  std::string too_deep_path;  ///< JSON path where kMaxDepth was exceeded, empty when not
   bool end_object() override { return close(); }
   bool end_array() override { return close(); }
   bool key(string_t& k) override {
@@ -107,6 +113,10 @@ class DuplicateKeyFinder : public nlohmann::json_sax<nlohmann::json> {
     return true;
   }
   bool open(bool object) {
+    if (stack_.size() >= kMaxDepth) {
+      too_deep_path = path_of_stack();
+      return false;
+    }
     Frame f;
     f.object = object;
     stack_.push_back(std::move(f));
@@ -166,6 +176,13 @@ JsonNode JsonNode::parse(std::string_view text, const std::string& file) {
   DuplicateKeyFinder duplicates;
   nlohmann::json::sax_parse(text.begin(), text.end(), &duplicates,
                             nlohmann::json::input_format_t::json, true, false);
+  if (!duplicates.too_deep_path.empty()) {
+    std::string where = duplicates.too_deep_path;
+    if (where.size() > 100) where = where.substr(0, 60) + "..." + where.substr(where.size() - 30);
+    throw InputError(file + ": " + where + ": nested deeper than " +
+                     std::to_string(DuplicateKeyFinder::kMaxDepth) +
+                     " levels (smear's inputs nest a few levels)");
+  }
   if (!duplicates.duplicate_path.empty()) {
     throw InputError(file + ": " + duplicates.duplicate_path +
                      ": duplicate key (each key may appear once in an object)");
@@ -330,6 +347,25 @@ void write_file_atomic(const std::string& path, std::string_view content) {
     if (!f) throw std::runtime_error(path + ": write failed");
   }
   out.commit();
+}
+
+void require_writable_output(const std::string& option, const std::string& path) {
+  namespace fs = std::filesystem;
+  if (path.empty()) throw InputError(option + ": the output path is empty");
+  fs::path parent = fs::path(path).parent_path();
+  if (parent.empty()) parent = ".";
+  std::error_code ec;
+  if (!fs::is_directory(parent, ec)) {
+    throw InputError(option + " " + path + ": directory " + parent.string() + " does not exist");
+  }
+  if (fs::is_directory(path, ec)) throw InputError(option + " " + path + ": is a directory");
+  AtomicOutput probe(path);  // its destructor removes the probe file
+  std::FILE* f = std::fopen(probe.tmp().c_str(), "wb");
+  if (f == nullptr) {
+    throw InputError(option + " " + path + ": cannot create a file in its directory (" +
+                     std::strerror(errno) + ")");
+  }
+  std::fclose(f);
 }
 
 AtomicOutput::AtomicOutput(std::string final_path) : final_(std::move(final_path)) {

@@ -121,6 +121,11 @@ class JsonNode {
 /// nothing half-written is ever left at `path`. Throws std::runtime_error on failure.
 void write_file_atomic(const std::string& path, std::string_view content);
 
+/// Checks, before any work, that `path` can be written as an output file of `option`
+/// (InputError, exit 2, otherwise): not empty, its directory exists, it is not itself a
+/// directory, and a file can be created in that directory.
+void require_writable_output(const std::string& option, const std::string& path);
+
 /// RAII temporary path beside `final_path` for writers that need a file name (Cairo, VTK):
 /// write to tmp(), then commit() renames it into place; otherwise it is removed.
 /// A symbolic link is followed (the file it points to is replaced, the link kept). A path

@@ -151,6 +151,20 @@ LoadedSdemCase load_sdem_case(const JsonNode& root) {
   c.checkpoint_interval_s =
       root.number_or("checkpoint_interval_s", 60.0, Range::open_closed(0, 1e6));
   if (auto e = root.find("engine")) read_engine(*e, c);
+  if (c.engine.time_step_s > 0) {
+    // Explicit integration is stable only below ≈ √(m/kn) for the lightest disc (the
+    // derived step is time_step_safety times this): a larger step explodes the packing.
+    const double m_min = c.density_kg_m3 * c.engine.density_scaling * 3.14159265358979323846 *
+                         c.radius_min_m * c.radius_min_m;
+    const double limit = std::sqrt(m_min / c.normal_stiffness_pa);
+    if (c.engine.time_step_s > limit) {
+      root.at("engine").at("time_step_s").fail(
+          format_value(c.engine.time_step_s) + " s is above the stability limit " +
+          format_value(limit) + " s = sqrt(m_min/kn) of the lightest disc (radius " +
+          format_value(c.radius_min_m) + " m): allowed (0, " + format_value(limit) +
+          "], or 0 to derive it");
+    }
+  }
   if (auto m = root.find("measurement")) {
     m->require_object();
     m->allow_only({"stations", "far_min", "far_max"});

@@ -48,6 +48,22 @@ SettleConfig load_settle_config(const std::string& path) {
   c.packing.distribution = sdem::size_distribution_from_string(
       p.choice_or("size_distribution", "inverse_square", {"uniform", "inverse_square"}));
   c.packing.target_count = static_cast<std::size_t>(p.integer_or("target_count", 0, 0, 5'000'000));
+  if (c.packing.target_count == 0) {
+    // The count the fill height implies (PackingOptions: ~0.82 solid fraction), held to the
+    // same 5,000,000 as target_count: a 100 m box of 1 mm discs would be 2.6e9 discs.
+    const double a = c.packing.radius_min_m, b = c.packing.radius_max_m;
+    const double mean_r2 = c.packing.distribution == sdem::SizeDistribution::uniform
+                               ? (a * a + a * b + b * b) / 3.0
+                               : a * b;  // number density ∝ r⁻²: ∫r²·r⁻² / ∫r⁻²
+    const double implied = 0.82 * c.packing.box_width_m * c.packing.fill_height_m /
+                           (3.14159265358979323846 * mean_r2);
+    if (implied > 5e6) {
+      box.fail("width_m × height_m filled with these radii at 0.82 solid fraction is about " +
+               format_value(implied, 3) +
+               " discs, more than 5,000,000: give particles.target_count, a smaller box or "
+               "larger radii");
+    }
+  }
   c.material.density_kg_m3 = p.number_or("density_kg_m3", 3000.0, Range::closed(1, 1e5));
   c.packing.seed = static_cast<std::uint64_t>(p.integer_or("seed", 1, 0, 9'007'199'254'740'991LL));
   c.material.name = "settling";
