@@ -179,6 +179,17 @@ TEST(SdemBiaxialCli, BadInputExitsWithCode2) {
   }
   EXPECT_TRUE(std::filesystem::is_empty(dir));
   EXPECT_EQ(std::system((exe + " sdem plot-biaxial " + exe + " --out " + dir + "/no/p.png 2>/dev/null").c_str()) >> 8, 2);
+  // an R.json with an absurd strain drew an empty figure (exit 0)
+  const std::string rj = dir + "-absurd.json";
+  {
+    std::FILE* f = std::fopen(rj.c_str(), "w");
+    std::fputs(R"({"friction_angle_assigned_deg": 25, "runs": [{"confining_pa": 1e4, "stress_strain": [
+      {"axial_strain": 0, "volumetric_strain": 0, "sigma1_pa": 1e4, "sigma3_pa": 1e4},
+      {"axial_strain": 1e308, "volumetric_strain": 0, "sigma1_pa": 2e4, "sigma3_pa": 1e4}]}]})", f);
+    std::fclose(f);
+  }
+  EXPECT_EQ(std::system((exe + " sdem plot-biaxial " + rj + " --out " + dir + "-absurd.png 2>/dev/null").c_str()) >> 8, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir + "-absurd.png"));
 }
 
 TEST(SdemSettleCli, WritesStateVtpAndSummary) {

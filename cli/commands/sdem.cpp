@@ -75,6 +75,7 @@ void run_settle(const SettleArgs& a) {
   }
   sum.time_s = sim.time();
   sum.steps = sim.step_count();
+  sum.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cerr << "sdem settle: " << sum.one_line() << "\n";
   const std::string dir = a.out;
   sim.save_checkpoint(dir + "/state.ckpt");
@@ -152,11 +153,19 @@ void run_biaxial_cmd(const BiaxialArgs& a) {
     o.confining_pa = conf[k];
     const auto tr = std::chrono::steady_clock::now();
     double last_report = 0;
+    // The rate is that of the compression alone (the callback starts with it; the
+    // consolidation before it made the first estimates about twice too long).
+    double shear_start = -1, shear_start_eps = 0;
     auto progress = [&](double eps, double final_eps) {
       const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - tr).count();
+      if (shear_start < 0) {
+        shear_start = el;
+        shear_start_eps = eps;
+      }
       if (el - last_report < 5.0) return;
       last_report = el;
-      const double left = eps > 0 ? std::max(0.0, el / eps * (final_eps - eps)) : 0.0;
+      const double rate = (eps - shear_start_eps) / std::max(el - shear_start, 1e-9);
+      const double left = rate > 0 ? std::max(0.0, (final_eps - eps) / rate) : 0.0;
       char line[160];
       std::snprintf(line, sizeof line, "  sigma3 = %.0f Pa: axial strain %.1f %% of %.1f %%, about %.0f s left for this test\n",
                     conf[k], 100.0 * eps, 100.0 * final_eps, left);

@@ -180,13 +180,19 @@ BiaxialCurves load_biaxial_curves(const std::string& path) {
   root.require_object();
   BiaxialCurves c;
   c.friction_angle_assigned_deg = root.number("friction_angle_assigned_deg", Range::closed(0, 90));
-  for (const JsonNode& run : root.array("runs", 1)) {
-    c.confining_pa.push_back(run.number("confining_pa", Range::positive()));
+  // Ranges of what `smear sdem biaxial` writes (strains ≤ 0.4 by its options; |εv| < 1):
+  // absurd values made an empty figure (found by helper qa). At most 12 curves: the legend
+  // must fit the panel.
+  const auto runs = root.array("runs", 1);
+  if (runs.size() > 12) root.at("runs").fail("has " + std::to_string(runs.size()) + " runs; the figure draws at most 12");
+  for (const JsonNode& run : runs) {
+    c.confining_pa.push_back(run.number("confining_pa", Range::open_closed(0, 1e9)));
     std::vector<double> e, r, v;
     for (const JsonNode& pt : run.array("stress_strain", 2)) {
-      const double s1 = pt.number("sigma1_pa"), s3 = pt.number("sigma3_pa");
-      e.push_back(pt.number("axial_strain"));
-      v.push_back(pt.number("volumetric_strain"));
+      const double s1 = pt.number("sigma1_pa", Range::closed(-1e12, 1e12));
+      const double s3 = pt.number("sigma3_pa", Range::closed(-1e12, 1e12));
+      e.push_back(pt.number("axial_strain", Range::closed(-1, 1)));
+      v.push_back(pt.number("volumetric_strain", Range::closed(-1, 1)));
       r.push_back(s1 + s3 != 0 ? (s1 - s3) / (s1 + s3) : 0.0);
     }
     c.strain.push_back(std::move(e));
