@@ -99,7 +99,8 @@ TEST_F(QaPredict, DuplicateKeysAndDeepNestingAreErrorsNotCrashes) {
   const auto deep = write("deep.json", "{\"layers\":" + std::string(100000, '[') +
                                            std::string(100000, ']') + "}");
   EXPECT_EQ(run("predict --uncalibrated --strat '" + deep + "' --fault '" + f + "'", &err), 2);
-  EXPECT_NE(err.find("deep.json: layers[0]: expected an object"), std::string::npos);
+  EXPECT_NE(err.find("deep.json: layers[0][0]"), std::string::npos) << err.substr(0, 200);
+  EXPECT_NE(err.find("nested deeper than 100 levels"), std::string::npos);
 }
 
 TEST_F(QaPredict, OutputsMustNotOverwriteInputsOrOutliveAFailedRun) {

@@ -1,20 +1,28 @@
 // `smear sdem run` through the binary: the tiny preset end to end, kill -9 at a random
 // point and --resume (the result must equal an uninterrupted run's, number for number),
-// and bad case files (exit 2, JSON path and range named, nothing written).
+// and bad case files (exit 2, JSON path and range named, nothing written); corrupt or
+// mismatched checkpoints on --resume (exit 2 naming the file), leftovers of killed and
+// earlier runs, --out problems found before the run, and progress reports in every phase.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 #include <string>
 #include <thread>
+#include <vector>
+
+#include "smear/sdem/sandbox.hpp"
+#include "support/sdem_case.hpp"
 
 namespace fs = std::filesystem;
 
@@ -139,6 +147,250 @@ TEST(SdemRun, BadCaseFileExitsTwoNamingPathAndRange) {
   d4["snapshot_throws_m"] = {0, 0.2};
   check(d4, "snapshot_throws_m[1]: 0.2 is outside [0, 0.05]");
   EXPECT_EQ(run("sdem run /nonexistent/case.json --out " + (dir / "o").string(), dir / "log"), 2);
+}
+
+/// The tiny case with checkpoints every 0.25 s (several checkpoints, in both phases).
+fs::path tiny_with_frequent_checkpoints(const fs::path& dir) {
+  auto doc = nlohmann::json::parse(slurp(kTiny));
+  doc["checkpoint_interval_s"] = 0.25;
+  fs::create_directories(dir);
+  const fs::path file = dir / "tiny-frequent.json";
+  std::ofstream(file) << doc.dump();
+  return file;
+}
+
+/// The value of `key` in a driver.txt ("" if absent).
+std::string driver_value(const fs::path& driver, const std::string& key) {
+  std::istringstream in(slurp(driver));
+  for (std::string line; std::getline(in, line);)
+    if (line.compare(0, key.size() + 1, key + " ") == 0) return line.substr(key.size() + 1);
+  return "";
+}
+
+/// driver.txt with the line of `key` replaced by "key value" (removed for an empty value,
+/// added before "end" when there is none).
+void set_driver_value(const fs::path& driver, const std::string& key, const std::string& value) {
+  std::istringstream in(slurp(driver));
+  std::string out;
+  bool found = false;
+  for (std::string line; std::getline(in, line);) {
+    if (line.compare(0, key.size() + 1, key + " ") == 0) {
+      found = true;
+      if (!value.empty()) out += key + " " + value + "\n";
+    } else {
+      if (line == "end" && !found && !value.empty()) out += key + " " + value + "\n";
+      out += line + "\n";
+    }
+  }
+  std::ofstream(driver, std::ios::trunc) << out;
+}
+
+void touch(const fs::path& p, const std::string& text = "x") { std::ofstream(p) << text; }
+
+TEST(SdemRun, CorruptOrMismatchedCheckpointOnResumeExitsTwoNamingTheFile) {
+  const fs::path root = scratch("corrupt");
+  const fs::path tiny = tiny_with_frequent_checkpoints(root);
+  const fs::path pristine = root / "pristine";
+  // a run to its end (its last checkpoint stays), keeping a copy of an early engine file
+  pid_t pid = spawn({"sdem", "run", tiny.string(), "--out", pristine.string(), "--threads", "1",
+                     "--no-pictures"});
+  ASSERT_GT(pid, 0);
+  const fs::path driver = pristine / "checkpoint" / "driver.txt";
+  const fs::path early = root / "early.ckpt";
+  std::string early_name;
+  int status = 0;
+  while (waitpid(pid, &status, WNOHANG) == 0) {
+    if (early_name.empty() && fs::exists(driver)) {
+      const std::string name = driver_value(driver, "engine_file");
+      std::error_code ec;
+      if (!name.empty() && fs::copy_file(pristine / "checkpoint" / name, early,
+                                         fs::copy_options::overwrite_existing, ec) && !ec)
+        early_name = name;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  ASSERT_EQ(driver_value(driver, "phase"), "1") << slurp(driver);
+  const std::string engine_name = driver_value(driver, "engine_file");
+  ASSERT_FALSE(early_name.empty());
+  ASSERT_NE(early_name, engine_name) << "no second checkpoint";
+
+  int tried = 0;
+  // `edit` spoils a copy of the finished run's checkpoint; the resume must exit 2 naming
+  // `file` and telling to run without --resume, before any simulation
+  auto expect_refused = [&](const std::string& what, const std::function<void(const fs::path&)>& edit,
+                            const std::string& file) {
+    const fs::path dir = root / ("case-" + std::to_string(tried++));
+    fs::copy(pristine, dir, fs::copy_options::recursive);
+    edit(dir / "checkpoint");
+    const fs::path log = dir.string() + ".log";
+    EXPECT_EQ(run("sdem run " + tiny.string() + " --out " + dir.string() +
+                      " --threads 1 --no-pictures --resume", log),
+              2)
+        << what << ": " << slurp(log);
+    const std::string text = slurp(log);
+    EXPECT_NE(text.find(file), std::string::npos) << what << ": " << text;
+    EXPECT_NE(text.find("without --resume"), std::string::npos) << what << ": " << text;
+    EXPECT_EQ(text.find("internal error"), std::string::npos) << what << ": " << text;
+    EXPECT_EQ(text.find("steps/s"), std::string::npos) << what << ": ran: " << text;
+  };
+  auto driver_edit = [&](const std::string& key, const std::string& value) {
+    return [key, value](const fs::path& ckpt) { set_driver_value(ckpt / "driver.txt", key, value); };
+  };
+  for (const char* phase : {"7", "2", "-1", "x"})
+    expect_refused(std::string("phase ") + phase, driver_edit("phase", phase), "driver.txt");
+  expect_refused("settled height nan", driver_edit("settled_height_m", "nan"), "settled_height_m");
+  expect_refused("settled height < 0", driver_edit("settled_height_m", "-0x1p+0"), "settled_height_m");
+  expect_refused("settled height huge", driver_edit("settled_height_m", "0x1p+60"), "settled_height_m");
+  expect_refused("engine file outside", driver_edit("engine_file", "../../../x"), "engine_file");
+  expect_refused("engine file renamed", driver_edit("engine_file", "engine-999.ckpt"), "engine_file");
+  expect_refused("fault steps beyond the end", driver_edit("fault_steps", "99999999"), "driver.txt");
+  expect_refused("snapshot index", driver_edit("next_snapshot", "3"), "next_snapshot");
+  expect_refused("missing field", driver_edit("rng", ""), "rng: required field is missing");
+  expect_refused("unknown field", driver_edit("colour", "red"), "unknown key");
+  expect_refused("not a number", driver_edit("wall_time_s", "soon"), "wall_time_s");
+  expect_refused("truncated driver", [](const fs::path& ckpt) {
+    const std::string text = slurp(ckpt / "driver.txt");
+    std::ofstream(ckpt / "driver.txt", std::ios::trunc) << text.substr(0, text.size() / 2);
+  }, "driver.txt");
+  expect_refused("driver of another engine", [&](const fs::path& ckpt) {
+    fs::copy_file(early, ckpt / engine_name, fs::copy_options::overwrite_existing);
+  }, engine_name);
+  expect_refused("truncated engine", [&](const fs::path& ckpt) {
+    fs::resize_file(ckpt / engine_name, fs::file_size(ckpt / engine_name) / 2);
+  }, engine_name);
+  expect_refused("flipped byte", [&](const fs::path& ckpt) {
+    std::fstream f(ckpt / engine_name, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekg(100);
+    const char b = char(f.get());
+    f.seekp(100);
+    f.put(char(b ^ 0x5a));
+  }, engine_name);
+  expect_refused("empty engine", [&](const fs::path& ckpt) {
+    std::ofstream(ckpt / engine_name, std::ios::trunc);
+  }, engine_name);
+  expect_refused("JSON engine", [&](const fs::path& ckpt) {
+    std::ofstream(ckpt / engine_name, std::ios::trunc) << "{\"not\": \"a checkpoint\"}\n";
+  }, engine_name);
+  expect_refused("engine missing", [&](const fs::path& ckpt) { fs::remove(ckpt / engine_name); },
+                 engine_name);
+  expect_refused("case.json missing", [&](const fs::path& ckpt) { fs::remove(ckpt / "case.json"); },
+                 "case.json");
+
+  // the untouched checkpoint resumes (to the same result), and leftovers of the writers go
+  const fs::path good = root / "good";
+  fs::copy(pristine, good, fs::copy_options::recursive);
+  const std::vector<fs::path> leftovers{good / ".result.json.tmp-4242",
+                                        good / ".snapshot-1-throw-02.0cm-stress.png.tmp-26166",
+                                        good / "checkpoint" / ".case.json.tmp-77",
+                                        good / "checkpoint" / (engine_name + ".tmp"),
+                                        good / "checkpoint" / "driver.txt.tmp",
+                                        good / "checkpoint" / early_name};
+  const std::vector<fs::path> keepers{good / "notes.tmp-1", good / ".keep", good / "my.tmp-x"};
+  for (const auto& p : leftovers) touch(p);
+  for (const auto& p : keepers) touch(p);
+  ASSERT_EQ(run("sdem run " + tiny.string() + " --out " + good.string() +
+                    " --threads 1 --no-pictures --resume",
+                good.string() + ".log"),
+            0)
+      << slurp(good.string() + ".log");
+  for (const auto& p : leftovers) EXPECT_FALSE(fs::exists(p)) << p;
+  for (const auto& p : keepers) EXPECT_TRUE(fs::exists(p)) << p;
+  EXPECT_TRUE(fs::exists(good / "checkpoint" / driver_value(good / "checkpoint" / "driver.txt", "engine_file")));
+  EXPECT_EQ(result_numbers(pristine), result_numbers(good));
+}
+
+TEST(SdemRun, FreshRunRemovesAnEarlierRunsOutputsAndTemporaries) {
+  const fs::path root = scratch("stale");
+  const fs::path tiny = tiny_with_frequent_checkpoints(root);
+  const fs::path dir = root / "out";
+  fs::create_directories(dir / "checkpoint");
+  const std::vector<fs::path> stale{dir / "result.json", dir / "profile.png",
+                                    dir / "snapshot-2-throw-05.0cm.vtp",
+                                    dir / "snapshot-2-throw-05.0cm-zone-stress.png",
+                                    dir / ".snapshot-1-throw-02.0cm-stress.png.tmp-26166",
+                                    dir / "checkpoint" / ".case.json.tmp-12"};
+  const std::vector<fs::path> keepers{dir / "notes.txt", dir / ".hidden", dir / "snapshot-notes.txt"};
+  for (const auto& p : stale) touch(p, "{}");
+  for (const auto& p : keepers) touch(p);
+  pid_t pid = spawn({"sdem", "run", tiny.string(), "--out", dir.string(), "--threads", "1", "--no-pictures"});
+  ASSERT_GT(pid, 0);
+  for (int i = 0; i < 3000 && !fs::exists(dir / "checkpoint" / "driver.txt"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  kill(pid, SIGTERM);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before it was stopped";
+  for (const auto& p : stale) EXPECT_FALSE(fs::exists(p)) << p;
+  for (const auto& p : keepers) EXPECT_TRUE(fs::exists(p)) << p;
+}
+
+TEST(SdemRun, OutputProblemsExitTwoBeforeTheRun) {
+  const fs::path root = scratch("out-problems");
+  fs::create_directories(root);
+  const fs::path log = root / "log";
+  EXPECT_EQ(run("sdem run " + kTiny + " --out ''", log), 2) << slurp(log);
+  EXPECT_NE(slurp(log).find("--out: empty path"), std::string::npos) << slurp(log);
+  for (const char* name : {"result.json", "profile.png"}) {
+    const fs::path dir = root / (std::string("dir-") + name);
+    fs::create_directories(dir / name);
+    EXPECT_EQ(run("sdem run " + kTiny + " --out " + dir.string() + " --threads 1", log), 2) << slurp(log);
+    EXPECT_NE(slurp(log).find((dir / name).string() + " is a directory"), std::string::npos) << slurp(log);
+    EXPECT_FALSE(fs::exists(dir / "checkpoint")) << "not refused before the run";
+  }
+  const fs::path file_ckpt = root / "file-checkpoint";
+  fs::create_directories(file_ckpt);
+  touch(file_ckpt / "checkpoint");
+  EXPECT_EQ(run("sdem run " + kTiny + " --out " + file_ckpt.string() + " --resume", log), 2) << slurp(log);
+  EXPECT_NE(slurp(log).find("is not a directory"), std::string::npos) << slurp(log);
+}
+
+TEST(SdemRun, ProgressComesInEveryPhaseFromTheWallClockWithAnHonestTimeLeft) {
+  auto config = smear::cli::load_sdem_case_file(kTiny).config;
+  config.target_count = 400;
+  config.settling_min_time_s = 0.1;
+  config.settling_max_time_s = 0.3;
+  config.target_throw_m = 0.01;
+  config.snapshot_throws_m = {0.0, 0.01};
+  smear::sdem::SandboxRunOptions options;
+  options.threads = 1;
+  options.progress_interval_s = 0;  // every piece of steps: shows where reports can come
+  std::vector<smear::sdem::SandboxProgress> reports;
+  smear::sdem::SandboxCallbacks cb;
+  cb.progress = [&](const smear::sdem::SandboxProgress& p) { reports.push_back(p); };
+  smear::sdem::run_sandbox(config, options, cb);
+  ASSERT_FALSE(reports.empty());
+  std::vector<std::string> phases;
+  for (const auto& p : reports)
+    if (phases.empty() || phases.back() != p.phase) phases.push_back(p.phase);
+  EXPECT_EQ(phases, (std::vector<std::string>{"depositing", "settling", "faulting", "done"}));
+  using smear::sdem::TimeLeftKind;
+  int settling_lower_bounds = 0, faulting_estimates = 0, within_a_chunk = 0;
+  double last_settling_time = -1;
+  for (const auto& p : reports) {
+    EXPECT_TRUE(std::isfinite(p.time_left_s) && p.time_left_s >= 0) << p.phase << " " << p.time_left_s;
+    if (p.phase == "depositing") {
+      EXPECT_EQ(p.time_left_kind, TimeLeftKind::unknown);
+    }
+    if (p.phase == "settling") {
+      EXPECT_NE(p.time_left_kind, TimeLeftKind::estimate) << "settling's end is not known";
+      if (p.time_left_kind == TimeLeftKind::at_least) {
+        ++settling_lower_bounds;
+        EXPECT_GT(p.time_left_s, 0) << "the faulting is still to come";
+      }
+      // settling steps in chunks of 0.1 s of simulated time: reports come between
+      if (last_settling_time >= 0 && p.settling_time_s > last_settling_time &&
+          p.settling_time_s - last_settling_time < 0.05)
+        ++within_a_chunk;
+      last_settling_time = p.settling_time_s;
+    }
+    if (p.phase == "faulting" && p.time_left_kind == TimeLeftKind::estimate) ++faulting_estimates;
+  }
+  EXPECT_GT(settling_lower_bounds, 0);
+  EXPECT_GT(within_a_chunk, 0);
+  EXPECT_GT(faulting_estimates, 0);
+  EXPECT_EQ(reports.back().phase, "done");
+  EXPECT_EQ(reports.back().time_left_s, 0);
 }
 
 }  // namespace

@@ -3,8 +3,15 @@
 // smear::sdem::run_sandbox, and writes DIR/result.json, PNG snapshots (material, speed,
 // mean stress, a fault-zone close-up) and a VTK .vtp file per snapshot. Progress with the
 // time left goes to stderr. Checkpoints live in DIR/checkpoint/.
+//
+// DIR is checked before the run (result.json and profile.png can be created there); a run
+// removes temporaries a killed run left (.NAME.tmp-PID of the atomic writers) in DIR and
+// DIR/checkpoint, and a run that starts from the beginning removes the previous run's
+// result.json, profile.png and snapshot files, so that no earlier result survives a run
+// that is then stopped. A checkpoint that cannot be resumed from is bad input (exit 2).
 #include <unistd.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -46,6 +53,114 @@ std::string hms(double s) {
   return buf;
 }
 
+/// "time left 1m05s", "time left at least 1m05s" or "time left not known yet".
+std::string time_left_text(const sdem::SandboxProgress& p) {
+  switch (p.time_left_kind) {
+    case sdem::TimeLeftKind::at_least: return "time left at least " + hms(std::floor(p.time_left_s));
+    case sdem::TimeLeftKind::estimate: return "time left " + hms(p.time_left_s);
+    case sdem::TimeLeftKind::unknown: break;
+  }
+  return "time left not known yet";
+}
+
+/// The progress line of one report (without the "smear sdem run: " prefix).
+std::string progress_text(const sdem::SandboxProgress& p) {
+  char line[320];
+  if (p.phase == "depositing") {
+    std::snprintf(line, sizeof line, "depositing: %zu discs, %s so far", p.particles,
+                  hms(p.wall_time_s).c_str());
+  } else if (p.phase == "settling") {
+    std::snprintf(line, sizeof line,
+                  "settling: %.3f s simulated (at least %.3f, at most %.3f s), %zu particles, %.0f steps/s",
+                  p.settling_time_s, p.settling_min_time_s, p.settling_max_time_s, p.particles,
+                  p.steps_per_s);
+  } else {
+    std::snprintf(line, sizeof line, "%s: throw %.2f/%.2f cm, %zu particles, %.0f steps/s",
+                  p.phase.c_str(), 100 * p.throw_m, 100 * p.target_throw_m, p.particles, p.steps_per_s);
+  }
+  return std::string(line) + ", " + time_left_text(p);
+}
+
+/// A temporary of the atomic writers (AtomicOutput: ".NAME.tmp-PID") or of the probe below.
+bool is_writer_temporary(const std::string& name) {
+  const auto at = name.rfind(".tmp-");
+  if (name.size() < 2 || name[0] != '.' || at == std::string::npos || at < 2 || at + 5 >= name.size())
+    return false;
+  for (std::size_t k = at + 5; k < name.size(); ++k)
+    if (!std::isdigit(static_cast<unsigned char>(name[k]))) return false;
+  return true;
+}
+
+/// A snapshot output: snapshot-K-throw-XX.Xcm.vtp or snapshot-K-throw-XX.Xcm-FIELD.png.
+bool is_snapshot_output(const std::string& name) {
+  const std::string head = "snapshot-";
+  if (name.compare(0, head.size(), head) != 0) return false;
+  std::size_t k = head.size();
+  while (k < name.size() && std::isdigit(static_cast<unsigned char>(name[k]))) ++k;
+  if (k == head.size() || name.compare(k, 7, "-throw-") != 0) return false;
+  auto ends_with = [&](const std::string& tail) {
+    return name.size() > tail.size() && name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
+  };
+  return ends_with(".vtp") || ends_with(".png");
+}
+
+/// Removes the entries of `dir` (not directories, not recursively) whose name passes `match`.
+void remove_files_matching(const fs::path& dir, bool (*match)(const std::string&)) {
+  std::error_code ec;
+  std::vector<fs::path> doomed;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    std::error_code type_ec;
+    if (match(it->path().filename().string()) && !it->is_directory(type_ec)) doomed.push_back(it->path());
+  }
+  for (const auto& p : doomed) {
+    std::error_code rm_ec;
+    fs::remove(p, rm_ec);
+  }
+}
+
+bool is_previous_result(const std::string& name) {
+  return name == "result.json" || name == "profile.png" || is_snapshot_output(name);
+}
+
+/// Checks before anything runs that the outputs can be written in DIR (exit 2, not a
+/// failure after hours of simulation): DIR is (or can be made) a directory in which files
+/// can be created, result.json and (with pictures) profile.png are not directories, no
+/// snapshot name is taken by a directory, and DIR/checkpoint is a directory if it exists.
+void check_output_dir(const RunOptions& o) {
+  if (o.out.empty()) throw InputError("--out: empty path; give the output directory");
+  const fs::path dir(o.out);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir))
+    throw InputError("--out " + o.out + ": cannot create directory" + (ec ? ": " + ec.message() : ""));
+  std::vector<std::string> outputs{"result.json"};
+  if (!o.no_pictures) outputs.push_back("profile.png");
+  for (const auto& name : outputs)
+    if (fs::is_directory(dir / name, ec))
+      throw InputError("--out " + o.out + ": " + (dir / name).string() +
+                       " is a directory, so the run's " + name +
+                       " could not be written; remove it or choose another --out");
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    std::error_code type_ec;
+    if (is_snapshot_output(it->path().filename().string()) && it->is_directory(type_ec))
+      throw InputError("--out " + o.out + ": " + it->path().string() +
+                       " is a directory, so a snapshot could not be written; remove it or choose another --out");
+  }
+  const fs::path ckpt = dir / "checkpoint";
+  if (o.resume && fs::exists(fs::symlink_status(ckpt, ec)) && !fs::is_directory(ckpt, ec))
+    throw InputError("--resume: " + ckpt.string() + " is not a directory, so it holds no checkpoint; "
+                     "run again without --resume to start from the beginning");
+  // the writers' own temporary name, so a probe left by a kill is removed like theirs
+  const fs::path probe = dir / (".result.json.tmp-" + std::to_string(::getpid()));
+  bool writable = false;
+  {
+    std::ofstream f(probe, std::ios::binary | std::ios::trunc);
+    writable = f.good();
+  }
+  fs::remove(probe, ec);
+  if (!writable) throw InputError("--out " + o.out + ": cannot create files in this directory");
+}
+
 void draw_profile(const sdem::SandboxResult& r, const std::string& path) {
   using namespace figures;
   Canvas canvas(path, 520, 340);
@@ -74,12 +189,12 @@ void run_command(const RunOptions& o) {
   auto loaded = load_sdem_case_file(o.case_file);
   const sdem::SandboxCase& config = loaded.config;
   for (const auto& n : loaded.notes) std::cerr << "smear sdem run: note: " << n << "\n";
+  check_output_dir(o);
   std::error_code ec;
-  fs::create_directories(o.out, ec);
-  if (ec || !fs::is_directory(o.out)) throw InputError("--out " + o.out + ": cannot create directory");
   const fs::path dir(o.out);
   const fs::path ckpt = dir / "checkpoint";
   const std::string case_text = loaded.input.dump();
+  const bool have_driver_state = fs::exists(fs::symlink_status(ckpt / "driver.txt", ec));
   if (o.resume) {
     std::ifstream f(ckpt / "case.json");
     std::stringstream ss;
@@ -87,12 +202,22 @@ void run_command(const RunOptions& o) {
     if (f && ss.str() != case_text)
       throw InputError("--resume: " + (ckpt / "case.json").string() +
                        " was written for a different case than " + o.case_file);
+    if (!f && have_driver_state)
+      throw InputError("--resume: " + (ckpt / "case.json").string() +
+                       " is missing or unreadable, so the checkpoint cannot be checked against " +
+                       o.case_file + "; run again without --resume to start from the beginning");
     if (!f) std::cerr << "smear sdem run: note: no checkpoint in " << ckpt.string()
                       << ", starting from the beginning\n";
-  } else {
-    fs::remove_all(ckpt, ec);
   }
-  fs::create_directories(ckpt);
+  // leftovers of a killed run: the writers' temporaries (never a finished file)
+  remove_files_matching(dir, is_writer_temporary);
+  remove_files_matching(ckpt, is_writer_temporary);
+  if (!o.resume) fs::remove_all(ckpt, ec);
+  // a run from the beginning: nothing of an earlier run may look like its result
+  if (!(o.resume && have_driver_state)) remove_files_matching(dir, is_previous_result);
+  fs::create_directories(ckpt, ec);
+  if (ec || !fs::is_directory(ckpt))
+    throw InputError("--out " + o.out + ": cannot create " + ckpt.string() + (ec ? ": " + ec.message() : ""));
   write_file_atomic((ckpt / "case.json").string(), case_text);
 
   sdem::SandboxRunOptions run;
@@ -103,11 +228,7 @@ void run_command(const RunOptions& o) {
   sdem::SandboxCallbacks cb;
   if (!o.quiet) {
     cb.progress = [&](const sdem::SandboxProgress& p) {
-      char line[256];
-      std::snprintf(line, sizeof line,
-                    "smear sdem run: %s: throw %.2f/%.2f cm, %zu particles, %.0f steps/s, time left %s",
-                    p.phase.c_str(), 100 * p.throw_m, 100 * p.target_throw_m, p.particles,
-                    p.steps_per_s, p.phase == "done" ? "0s" : hms(p.time_left_s).c_str());
+      const std::string line = "smear sdem run: " + progress_text(p);
       std::cerr << (tty ? "\r" : "") << line << (tty ? "\033[K" : "\n") << std::flush;
       if (tty && p.phase == "done") std::cerr << "\n";
     };
@@ -153,6 +274,10 @@ void run_command(const RunOptions& o) {
   sdem::SandboxResult result;
   try {
     result = sdem::run_sandbox(config, run, cb);
+  } catch (const sdem::SandboxCheckpointError& e) {
+    throw InputError(std::string("--resume: ") + e.what() +
+                     "; the checkpoint cannot be resumed from: run again without --resume to start "
+                     "from the beginning");
   } catch (const std::invalid_argument& e) {
     throw InputError(o.case_file + ": " + e.what());
   }

@@ -227,7 +227,8 @@ double porosity_between(const ParticleState& s, double x_lo, double x_hi, double
   return 1.0 - solid / ((x_hi - x_lo) * (y_hi - y_lo));
 }
 
-SettleSummary settle(Simulation& sim, const SettleOptions& o) {
+SettleSummary settle(Simulation& sim, const SettleOptions& o,
+                     const std::function<void(std::uint64_t)>& advance) {
   o.validate();
   const auto t0 = std::chrono::steady_clock::now();
   SettleSummary out;
@@ -239,7 +240,11 @@ SettleSummary settle(Simulation& sim, const SettleOptions& o) {
   double width = 0;
   for (const auto& w : sim.walls()) width = std::max({width, w.x0, w.x1});
   while (sim.time() - t_start < o.max_time_s) {
-    sim.step(steps_per_check);
+    if (advance) {
+      advance(steps_per_check);
+    } else {
+      sim.step(steps_per_check);
+    }
     const ParticleState& s = sim.state();
     double mass_h = 0;
     for (std::size_t i = 0; i < s.size(); ++i) {

@@ -5,13 +5,17 @@
 #include "smear/sdem/deposition.hpp"
 
 #include <algorithm>
+#include <cctype>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <limits>
 #include <map>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -41,7 +45,10 @@ double draw_radius(const SandboxCase& c, SplitMix64& rng) {
 }
 
 /// What the driver adds to the engine's checkpoint (a text file of exact hex floats).
+/// Version 2 also records which engine checkpoint it was written with (engine_steps,
+/// engine_time_s, engine_checksum); version 1 files (without them) are still read.
 struct DriverState {
+  int version = 2;  // of the file read; files are always written as version 2
   int phase = 0;  // 0 settling, 1 faulting, 2 done
   double settle_time_s = 0;
   std::uint64_t settling_steps = 0;
@@ -58,19 +65,86 @@ struct DriverState {
   std::uint64_t control_count = 0;
   std::uint64_t saves = 0;
   std::string engine_file;
+  std::uint64_t engine_steps = 0;     ///< the engine checkpoint's step count, ...
+  double engine_time_s = 0;           ///< ... simulated time ...
+  std::uint64_t engine_checksum = 0;  ///< ... and trailing FNV-1a checksum (its last 8 bytes)
   std::vector<SandboxSnapshotStats> snapshots;
 };
+
+constexpr int kDriverVersion = 2;
+/// The driver's sediment stream starts from the case's seed.
+constexpr std::uint64_t kSedimentSeedMix = 0x5EDD1A7E5EDD1A7EULL;
+/// Settling steps in chunks of this much simulated time (checkpoints come between them).
+constexpr double kSettlingChunkS = 0.1;
+/// ... and tests the kinetic energy every this much simulated time within a chunk.
+constexpr double kSettlingCheckS = 0.01;
 
 std::string hexd(double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%a", v);
   return buf;
 }
-double parse_hexd(const std::string& s) { return std::strtod(s.c_str(), nullptr); }
+
+/// `v` as messages show numbers (%g).
+std::string shown(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+/// Whole-token parses: false unless all of `t` is the number.
+bool parse_u64(const std::string& t, std::uint64_t& v, int base = 10) {
+  if (t.empty()) return false;
+  const auto r = std::from_chars(t.data(), t.data() + t.size(), v, base);
+  return r.ec == std::errc() && r.ptr == t.data() + t.size();
+}
+bool parse_int(const std::string& t, int& v) {
+  if (t.empty()) return false;
+  const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
+  return r.ec == std::errc() && r.ptr == t.data() + t.size();
+}
+/// A finite number written by hexd (or in decimal).
+bool parse_finite(const std::string& t, double& v) {
+  if (t.empty() || std::isspace(static_cast<unsigned char>(t[0]))) return false;
+  char* end = nullptr;
+  v = std::strtod(t.c_str(), &end);
+  return end == t.c_str() + t.size() && std::isfinite(v);
+}
+
+/// The engine checkpoint's own trailing checksum (checkpoint.hpp: the last 8 bytes are an
+/// FNV-1a checksum of everything before): identifies the file the driver state belongs to.
+bool engine_checksum_of(const std::string& path, std::uint64_t& sum) {
+  std::ifstream f(path, std::ios::binary | std::ios::ate);
+  if (!f) return false;
+  const std::streamoff size = f.tellg();
+  if (size < 8) return false;
+  f.seekg(size - 8);
+  unsigned char b[8];
+  if (!f.read(reinterpret_cast<char*>(b), 8)) return false;
+  sum = 0;
+  for (int k = 7; k >= 0; --k) sum = (sum << 8) | b[k];  // little endian
+  return true;
+}
+
+/// "engine-N.ckpt" with N the save count (no directory part).
+std::string engine_file_name(std::uint64_t saves) { return "engine-" + std::to_string(saves) + ".ckpt"; }
+
+/// True for the names the driver writes: engine-N.ckpt with N a decimal number.
+bool is_engine_file_name(const std::string& name) {
+  const std::string head = "engine-", tail = ".ckpt";
+  if (name.size() <= head.size() + tail.size() || name.compare(0, head.size(), head) != 0 ||
+      name.compare(name.size() - tail.size(), tail.size(), tail) != 0)
+    return false;
+  for (std::size_t k = head.size(); k < name.size() - tail.size(); ++k)
+    if (!std::isdigit(static_cast<unsigned char>(name[k]))) return false;
+  return true;
+}
 
 void write_driver_state(const DriverState& d, const std::string& path) {
   std::ostringstream o;
-  o << "sandbox-driver 1\n";
+  char checksum[32];
+  std::snprintf(checksum, sizeof checksum, "%016llx", static_cast<unsigned long long>(d.engine_checksum));
+  o << "sandbox-driver " << kDriverVersion << "\n";
   o << "phase " << d.phase << "\nsettle_time_s " << hexd(d.settle_time_s) << "\nsettling_steps "
     << d.settling_steps << "\nsettled_height_m " << hexd(d.settled_height_m)
     << "\nsettled_porosity " << hexd(d.settled_porosity) << "\nlayer_scale " << hexd(d.layer_scale)
@@ -78,7 +152,8 @@ void write_driver_state(const DriverState& d, const std::string& path) {
     << hexd(d.fault_start_time_s) << "\nfault_steps " << d.fault_steps << "\nnext_snapshot "
     << d.next_snapshot << "\nrng " << d.rng << "\nwall_time_s " << hexd(d.wall_time_s)
     << "\nresumes " << d.resumes << "\ncontrol_count " << d.control_count << "\nsaves " << d.saves << "\nengine_file "
-    << d.engine_file << "\n";
+    << d.engine_file << "\nengine_steps " << d.engine_steps << "\nengine_time_s "
+    << hexd(d.engine_time_s) << "\nengine_checksum " << checksum << "\n";
   for (const auto& s : d.snapshots) {
     o << "snapshot " << hexd(s.throw_m) << ' ' << s.particles << ' ' << hexd(s.clay_fault_zone_p_pa)
       << ' ' << hexd(s.clay_far_p_pa) << ' ' << hexd(s.sand_fault_zone_p_pa) << ' '
@@ -101,72 +176,196 @@ void write_driver_state(const DriverState& d, const std::string& path) {
   std::filesystem::rename(tmp, path);
 }
 
-bool read_driver_state(const std::string& path, DriverState& d) {
-  std::ifstream f(path);
-  if (!f) return false;
-  std::string key;
-  int version = 0;
-  if (!(f >> key >> version) || key != "sandbox-driver" || version != 1)
-    throw std::runtime_error(path + ": not a sandbox driver checkpoint");
+[[noreturn]] void bad_checkpoint(const std::string& path, const std::string& what) {
+  throw SandboxCheckpointError(path + ": " + what);
+}
+
+/// Reads one "snapshot ..." line (its words after the key): 15 numbers, or 19 with the
+/// normalised pressures (files from before those existed have 15).
+SandboxSnapshotStats parse_snapshot_line(const std::vector<std::string>& w,
+                                         const std::function<void(const std::string&)>& bad) {
+  if (w.size() != 16 && w.size() != 20)
+    bad("snapshot: " + std::to_string(w.size() - 1) + " values, expected 15 or 19");
+  SandboxSnapshotStats s;
+  auto real = [&](std::size_t k, double& out) {
+    if (!parse_finite(w[k], out))
+      bad("snapshot: value " + std::to_string(k) + " \"" + w[k] + "\" is not a finite number");
+  };
+  std::uint64_t particles = 0;
+  if (!parse_u64(w[2], particles)) bad("snapshot: particle count \"" + w[2] + "\" is not an integer");
+  s.particles = std::size_t(particles);
+  int status = 0, cont = 0;
+  if (!parse_int(w[11], status) || status < 0 || status > int(SmearStatus::beds_in_contact))
+    bad("snapshot: smear status \"" + w[11] + "\" is not one of 0.." +
+        std::to_string(int(SmearStatus::beds_in_contact)));
+  if (!parse_int(w[15], cont) || (cont != 0 && cont != 1))
+    bad("snapshot: continuous \"" + w[15] + "\" is not 0 or 1");
+  real(1, s.throw_m);
+  real(3, s.clay_fault_zone_p_pa);
+  real(4, s.clay_far_p_pa);
+  real(5, s.sand_fault_zone_p_pa);
+  real(6, s.sand_far_p_pa);
+  real(7, s.sand_fault_zone_porosity);
+  real(8, s.sand_far_porosity);
+  real(9, s.footwall_bed_near_thickness_m);
+  real(10, s.footwall_bed_far_thickness_m);
+  s.smear.status = SmearStatus(status);
+  real(12, s.smear.fault_trace_length_m);
+  real(13, s.smear.thickness_mean_m);
+  real(14, s.smear.thickness_min_m);
+  s.smear.continuous = cont != 0;
+  if (w.size() == 20) {
+    real(16, s.clay_fault_zone_p_norm);
+    real(17, s.clay_far_p_norm);
+    real(18, s.sand_fault_zone_p_norm);
+    real(19, s.sand_far_p_norm);
+  }
+  return s;
+}
+
+/// Reads `path` into `d`; false when there is no such file (nothing to resume). Every field
+/// is checked: its syntax (whole-token integers, finite numbers), that it is given once, and
+/// its range for `c` and the phase (what only the engine checkpoint can tell, e.g. the step
+/// count, is checked by check_resumed_engine). Throws SandboxCheckpointError naming the
+/// file, the line or field and the allowed values.
+bool read_driver_state(const std::string& path, const SandboxCase& c, DriverState& d) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const auto status = fs::status(path, ec);
+  if (!fs::exists(status)) return false;
+  if (!fs::is_regular_file(status)) bad_checkpoint(path, "not a regular file");
+  std::ifstream f(path, std::ios::binary);
+  if (!f) bad_checkpoint(path, "cannot be read");
+  d = DriverState{};
+  int line_no = 0;
+  auto bad_line = [&](const std::string& what) {
+    bad_checkpoint(path, "line " + std::to_string(line_no) + ": " + what);
+  };
+  auto words_of = [](const std::string& line) {
+    std::vector<std::string> w;
+    std::istringstream ls(line);
+    for (std::string t; ls >> t;) w.push_back(t);
+    return w;
+  };
+  std::string line;
+  if (!std::getline(f, line)) bad_checkpoint(path, "empty, not a sandbox driver checkpoint");
+  ++line_no;
+  {
+    const auto w = words_of(line);
+    if (w.size() != 2 || w[0] != "sandbox-driver")
+      bad_checkpoint(path, "not a sandbox driver checkpoint (no \"sandbox-driver\" header)");
+    if (!parse_int(w[1], d.version) || d.version < 1 || d.version > kDriverVersion)
+      bad_checkpoint(path, "sandbox driver checkpoint version \"" + w[1] + "\" (this build reads 1.." +
+                               std::to_string(kDriverVersion) + ")");
+  }
+  // key → where its value goes
+  std::map<std::string, std::uint64_t*> integers{
+      {"settling_steps", &d.settling_steps}, {"particles_initial", &d.particles_initial},
+      {"fault_steps", &d.fault_steps},       {"next_snapshot", &d.next_snapshot},
+      {"rng", &d.rng},                       {"resumes", &d.resumes},
+      {"control_count", &d.control_count},   {"saves", &d.saves}};
+  std::map<std::string, double*> reals{{"settle_time_s", &d.settle_time_s},
+                                       {"settled_height_m", &d.settled_height_m},
+                                       {"settled_porosity", &d.settled_porosity},
+                                       {"layer_scale", &d.layer_scale},
+                                       {"fault_start_time_s", &d.fault_start_time_s},
+                                       {"wall_time_s", &d.wall_time_s}};
+  std::vector<std::string> required{"phase", "engine_file"};
+  if (d.version >= 2) {
+    integers["engine_steps"] = &d.engine_steps;
+    reals["engine_time_s"] = &d.engine_time_s;
+    required.push_back("engine_checksum");
+  }
+  for (const auto& [key, where] : integers) required.push_back(key);
+  for (const auto& [key, where] : reals) required.push_back(key);
+  std::set<std::string> seen;
   bool ended = false;
-  while (f >> key) {
-    std::string v;
+  while (std::getline(f, line)) {
+    ++line_no;
+    const auto w = words_of(line);
+    if (w.empty()) continue;
+    if (ended) bad_line("text after \"end\"");
+    const std::string& key = w[0];
     if (key == "end") {
+      if (w.size() != 1) bad_line("\"end\" takes no value");
       ended = true;
-      break;
-    }
-    if (key == "snapshot") {
-      SandboxSnapshotStats s;
-      std::string t[14];
-      int status = 0, cont = 0;
-      std::string line;
-      std::getline(f, line);
-      std::istringstream ls(line);
-      ls >> t[0] >> s.particles >> t[1] >> t[2] >> t[3] >> t[4] >> t[5] >> t[6] >> t[7] >> t[8] >>
-          status >> t[9] >> t[10] >> t[11] >> cont;
-      std::string nrm[4];
-      if (ls >> nrm[0] >> nrm[1] >> nrm[2] >> nrm[3]) {  // absent in files from before they existed
-        s.clay_fault_zone_p_norm = parse_hexd(nrm[0]);
-        s.clay_far_p_norm = parse_hexd(nrm[1]);
-        s.sand_fault_zone_p_norm = parse_hexd(nrm[2]);
-        s.sand_far_p_norm = parse_hexd(nrm[3]);
-      }
-      s.throw_m = parse_hexd(t[0]);
-      s.clay_fault_zone_p_pa = parse_hexd(t[1]);
-      s.clay_far_p_pa = parse_hexd(t[2]);
-      s.sand_fault_zone_p_pa = parse_hexd(t[3]);
-      s.sand_far_p_pa = parse_hexd(t[4]);
-      s.sand_fault_zone_porosity = parse_hexd(t[5]);
-      s.sand_far_porosity = parse_hexd(t[6]);
-      s.footwall_bed_near_thickness_m = parse_hexd(t[7]);
-      s.footwall_bed_far_thickness_m = parse_hexd(t[8]);
-      s.smear.status = SmearStatus(status);
-      s.smear.fault_trace_length_m = parse_hexd(t[9]);
-      s.smear.thickness_mean_m = parse_hexd(t[10]);
-      s.smear.thickness_min_m = parse_hexd(t[11]);
-      s.smear.continuous = cont != 0;
-      d.snapshots.push_back(s);
       continue;
     }
-    f >> v;
-    if (key == "phase") d.phase = std::stoi(v);
-    else if (key == "settle_time_s") d.settle_time_s = parse_hexd(v);
-    else if (key == "settling_steps") d.settling_steps = std::stoull(v);
-    else if (key == "settled_height_m") d.settled_height_m = parse_hexd(v);
-    else if (key == "settled_porosity") d.settled_porosity = parse_hexd(v);
-    else if (key == "layer_scale") d.layer_scale = parse_hexd(v);
-    else if (key == "particles_initial") d.particles_initial = std::stoull(v);
-    else if (key == "fault_start_time_s") d.fault_start_time_s = parse_hexd(v);
-    else if (key == "fault_steps") d.fault_steps = std::stoull(v);
-    else if (key == "next_snapshot") d.next_snapshot = std::stoull(v);
-    else if (key == "rng") d.rng = std::stoull(v);
-    else if (key == "wall_time_s") d.wall_time_s = parse_hexd(v);
-    else if (key == "resumes") d.resumes = std::stoull(v);
-    else if (key == "control_count") d.control_count = std::stoull(v);
-    else if (key == "saves") d.saves = std::stoull(v);
-    else if (key == "engine_file") d.engine_file = v;
+    if (key == "snapshot") {
+      d.snapshots.push_back(parse_snapshot_line(w, bad_line));
+      continue;
+    }
+    if (w.size() != 2) bad_line(key + ": expected one value, found " + std::to_string(w.size() - 1));
+    if (!seen.insert(key).second) bad_line(key + ": given twice");
+    const std::string& v = w[1];
+    if (key == "phase") {
+      if (!parse_int(v, d.phase)) bad_line("phase: \"" + v + "\" is not an integer");
+    } else if (key == "engine_file") {
+      d.engine_file = v;
+    } else if (key == "engine_checksum" && d.version >= 2) {
+      if (v.size() != 16 || !parse_u64(v, d.engine_checksum, 16))
+        bad_line("engine_checksum: \"" + v + "\" is not 16 hexadecimal digits");
+    } else if (auto i = integers.find(key); i != integers.end()) {
+      if (!parse_u64(v, *i->second)) bad_line(key + ": \"" + v + "\" is not a non-negative integer");
+    } else if (auto r = reals.find(key); r != reals.end()) {
+      if (!parse_finite(v, *r->second)) bad_line(key + ": \"" + v + "\" is not a finite number");
+    } else {
+      bad_line("unknown key \"" + key + "\"");
+    }
   }
-  if (!ended) throw std::runtime_error(path + ": truncated sandbox driver checkpoint");
+  if (!ended) bad_checkpoint(path, "truncated (no \"end\" line)");
+  for (const auto& key : required)
+    if (!seen.count(key)) bad_checkpoint(path, key + ": required field is missing");
+
+  // ranges, for this case and the phase
+  auto bad = [&](const std::string& what) { bad_checkpoint(path, what); };
+  auto range = [&](const std::string& key, double v, double lo, double hi) {
+    if (!(v >= lo && v <= hi))
+      bad(key + ": " + shown(v) + " is outside [" + shown(lo) + ", " + shown(hi) + "]");
+  };
+  auto equal = [&](const std::string& key, double v, double expected, const std::string& why) {
+    if (!(v == expected)) bad(key + ": " + shown(v) + " is not " + shown(expected) + " (" + why + ")");
+  };
+  if (d.phase != 0 && d.phase != 1)
+    bad("phase: " + std::to_string(d.phase) +
+        " is not 0 (settling) or 1 (faulting), the phases a checkpoint is written in");
+  const bool faulting = d.phase == 1;
+  range("settle_time_s", d.settle_time_s, 0, 1e12);  // the bound with dt: check_resumed_engine
+  range("wall_time_s", d.wall_time_s, 0, 1e12);
+  range("particles_initial", double(d.particles_initial), 1, double(c.target_count));
+  range("next_snapshot", double(d.next_snapshot), 0, double(c.snapshot_throws_m.size()));
+  if (d.snapshots.size() != d.next_snapshot)
+    bad("next_snapshot: " + std::to_string(d.next_snapshot) + " but " +
+        std::to_string(d.snapshots.size()) + " snapshot lines");
+  if (d.saves < 1) bad("saves: 0, but a driver checkpoint is written by a save");
+  if (!is_engine_file_name(d.engine_file) || d.engine_file != engine_file_name(d.saves))
+    bad("engine_file: \"" + d.engine_file + "\" is not " + engine_file_name(d.saves) +
+        " (a file name of the form engine-N.ckpt in the checkpoint folder, N = saves)");
+  if (d.version >= 2 && d.engine_steps != d.settling_steps + d.fault_steps)
+    bad("engine_steps: " + std::to_string(d.engine_steps) + " is not settling_steps + fault_steps = " +
+        std::to_string(d.settling_steps + d.fault_steps));
+  if (d.version >= 2) range("engine_time_s", d.engine_time_s, 0, 1e12);
+  if (!faulting) {
+    // nothing of the faulting phase exists yet: the values are those of a new run
+    equal("settled_height_m", d.settled_height_m, 0, "not settled yet in phase 0");
+    equal("settled_porosity", d.settled_porosity, 0, "not settled yet in phase 0");
+    equal("layer_scale", d.layer_scale, 1, "not settled yet in phase 0");
+    equal("fault_start_time_s", d.fault_start_time_s, 0, "not faulting yet in phase 0");
+    equal("fault_steps", double(d.fault_steps), 0, "not faulting yet in phase 0");
+    equal("next_snapshot", double(d.next_snapshot), 0, "no snapshot before faulting");
+    if (d.rng != (c.seed ^ kSedimentSeedMix))
+      bad("rng: " + std::to_string(d.rng) + " is not the sediment stream's start for seed " +
+          std::to_string(c.seed) + " (no sediment before faulting)");
+  } else {
+    if (!(d.settled_height_m > 0)) bad("settled_height_m: " + shown(d.settled_height_m) + " must be > 0");
+    // the layers are rescaled to the settled height: the same division as in run_sandbox
+    equal("layer_scale", d.layer_scale, d.settled_height_m / c.layers_thickness_m(),
+          "settled_height_m / the case's total layer thickness");
+    range("fault_start_time_s", d.fault_start_time_s, 0, 1e12);
+  }
+  for (std::size_t k = 0; k < d.snapshots.size(); ++k)
+    range("snapshot " + std::to_string(k) + " throw", d.snapshots[k].throw_m, 0,
+          c.target_throw_m + 1e-9);
   return true;
 }
 
@@ -228,6 +427,150 @@ void validate_case(const SandboxCase& c) {
   if (!(c.control_throw_m > 0)) bad("control_throw_m must be > 0");
   for (double t : c.snapshot_throws_m)
     if (t < 0 || t > c.target_throw_m + 1e-12) bad("snapshot throws must lie in [0, throw]");
+}
+
+/// Fault steps of the whole run for time step dt (the run's end).
+std::uint64_t total_fault_steps_of(const SandboxCase& c, double dt) {
+  const double dip = c.fault_dip_deg * kPi / 180.0;
+  const double target_slip = c.target_throw_m / std::sin(dip);
+  return std::uint64_t(std::ceil(target_slip / c.fault_speed_m_s / dt - 1e-9));
+}
+
+/// Throw after `fault_steps` faulting steps of dt.
+double throw_after(const SandboxCase& c, std::uint64_t fault_steps, double dt) {
+  const double dip = c.fault_dip_deg * kPi / 180.0;
+  return double(fault_steps) * dt * c.fault_speed_m_s * std::sin(dip);
+}
+
+/// How many of the snapshots (taken in order as each comes due) are due at `throw_m`.
+std::size_t snapshots_due_at(const SandboxCase& c, double throw_m) {
+  std::size_t k = 0;
+  while (k < c.snapshot_throws_m.size() && throw_m >= c.snapshot_throws_m[k] - 1e-9) ++k;
+  return k;
+}
+
+/// The settling of a run without checkpoints before its minimum time: 12 H / c, c =
+/// √(kn / (ρ·density_scaling)) the compressional wave speed (three round trips of a wave
+/// through the column), or settling_min_time_s; never beyond settling_max_time_s.
+double settling_min_time_of(const SandboxCase& c) {
+  const double wave_speed = std::sqrt(c.normal_stiffness_pa / (c.density_kg_m3 * c.engine.density_scaling));
+  return std::min(c.settling_max_time_s, c.settling_min_time_s > 0 ? c.settling_min_time_s
+                                                                    : 12.0 * c.box_height_m / wave_speed);
+}
+
+/// Loads the engine checkpoint `engine_path` that the driver state `d` (read from
+/// `driver_path`) names, after checking that it is the file the driver state was written
+/// with (its trailing checksum, driver version 2). Every failure of the engine's loader
+/// (unreadable, not a checkpoint, checksum mismatch, corrupt) is a SandboxCheckpointError.
+Simulation load_engine_checkpoint(const std::string& driver_path, const std::string& engine_path,
+                                  const DriverState& d) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const auto status = fs::status(engine_path, ec);
+  if (!fs::exists(status))
+    bad_checkpoint(driver_path, "names the engine checkpoint " + engine_path + ", which does not exist");
+  if (!fs::is_regular_file(status)) bad_checkpoint(engine_path, "not a regular file");
+  if (d.version >= 2) {
+    std::uint64_t sum = 0;
+    if (!engine_checksum_of(engine_path, sum))
+      bad_checkpoint(engine_path, "not an SDEM checkpoint (shorter than its checksum)");
+    if (sum != d.engine_checksum) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, " (checksum %016llx, %s records %016llx)",
+                    static_cast<unsigned long long>(sum), fs::path(driver_path).filename().c_str(),
+                    static_cast<unsigned long long>(d.engine_checksum));
+      bad_checkpoint(engine_path, "not the engine checkpoint " + driver_path + " was written with" + buf);
+    }
+  }
+  try {
+    return Simulation::load_checkpoint(engine_path);
+  } catch (const std::exception& e) {
+    const std::string what = e.what();
+    if (what.find(engine_path) != std::string::npos) throw SandboxCheckpointError(what);
+    bad_checkpoint(engine_path, "cannot be loaded: " + what);
+  }
+}
+
+/// What only the loaded engine can tell about the driver state: that the two files belong
+/// together (step count, simulated time) and to the case (material table, walls, particle
+/// count before faulting, the faulting step and snapshot index, the settled height below
+/// the side walls' top). Throws SandboxCheckpointError.
+void check_resumed_engine(const std::string& driver_path, const std::string& engine_path,
+                          const DriverState& d, const SandboxCase& c, const Simulation& sim) {
+  auto bad = [&](const std::string& what) { bad_checkpoint(driver_path, what); };
+  const std::string engine_name = std::filesystem::path(engine_path).filename().string();
+  if (sim.step_count() != d.settling_steps + d.fault_steps)
+    bad("settling_steps + fault_steps = " + std::to_string(d.settling_steps + d.fault_steps) + " but " +
+        engine_name + " is at step " + std::to_string(sim.step_count()) +
+        ": the driver state and the engine checkpoint do not belong together");
+  if (d.version >= 2 && !(sim.time() == d.engine_time_s))
+    bad("engine_time_s " + shown(d.engine_time_s) + " but " + engine_name + " is at time " +
+        shown(sim.time()) + " s: the driver state and the engine checkpoint do not belong together");
+  const MaterialTable expected = make_materials(c);
+  const MaterialTable& got = sim.materials();
+  if (got.size() != expected.size())
+    bad_checkpoint(engine_path, std::to_string(got.size()) + " materials, the case has " +
+                                    std::to_string(expected.size()) + ": it belongs to another case");
+  for (std::size_t k = 0; k < got.size(); ++k) {
+    const Material &a = got[k], &b = expected[k];
+    if (a.name != b.name || a.friction_angle_deg != b.friction_angle_deg ||
+        a.cohesion_pa != b.cohesion_pa || a.density_kg_m3 != b.density_kg_m3 ||
+        a.normal_stiffness_pa != b.normal_stiffness_pa ||
+        a.tangential_stiffness_ratio != b.tangential_stiffness_ratio)
+      bad_checkpoint(engine_path, "material " + std::to_string(k) + " (\"" + a.name +
+                                      "\") is not the case's: it belongs to another case");
+  }
+  if (sim.walls().size() != 5)
+    bad_checkpoint(engine_path, std::to_string(sim.walls().size()) + " walls, not the sandbox's 5");
+  const double dt = sim.dt();
+  const double settle_max = c.settling_max_time_s + kSettlingCheckS + dt;
+  if (!(d.settle_time_s <= settle_max))
+    bad("settle_time_s: " + shown(d.settle_time_s) + " is outside [0, " + shown(settle_max) +
+        "] (settling.max_time_s + one kinetic-energy check + one step)");
+  if (d.phase == 0) {
+    if (sim.state().size() != d.particles_initial)
+      bad("particles_initial " + std::to_string(d.particles_initial) + " but " + engine_name + " has " +
+          std::to_string(sim.state().size()) + " particles while settling");
+    return;
+  }
+  const std::uint64_t total = total_fault_steps_of(c, dt);
+  if (d.fault_steps >= total)
+    bad("fault_steps: " + std::to_string(d.fault_steps) + " is outside [0, " + std::to_string(total - 1) +
+        "] (the run ends at step " + std::to_string(total) + ")");
+  const double throw_now = throw_after(c, d.fault_steps, dt);
+  if (d.next_snapshot != snapshots_due_at(c, throw_now))
+    bad("next_snapshot: " + std::to_string(d.next_snapshot) + " but " +
+        std::to_string(snapshots_due_at(c, throw_now)) + " snapshots are due at the throw of " +
+        std::to_string(d.fault_steps) + " fault steps (" + shown(throw_now) + " m)");
+  for (std::size_t k = 0; k < d.snapshots.size(); ++k)
+    if (d.snapshots[k].throw_m > throw_now + 1e-9)
+      bad("snapshot " + std::to_string(k) + " throw " + shown(d.snapshots[k].throw_m) +
+          " m is beyond the throw reached (" + shown(throw_now) + " m)");
+  const double wall_top = std::max(sim.walls()[kLeftWall].y0, sim.walls()[kLeftWall].y1);
+  if (!(d.settled_height_m <= wall_top))
+    bad("settled_height_m: " + shown(d.settled_height_m) + " is outside (0, " + shown(wall_top) +
+        "] (below the top of the side walls)");
+  if (!(d.fault_start_time_s <= sim.time()))
+    bad("fault_start_time_s: " + shown(d.fault_start_time_s) + " is beyond the engine's time " +
+        shown(sim.time()) + " s");
+}
+
+/// After a successful resume: removes what the checkpoint writers leave when killed
+/// (engine-N.ckpt.tmp, driver.txt.tmp) and engine files other than `current` (a kill
+/// between writing the driver state and removing the previous engine file).
+void remove_stale_checkpoint_files(const std::string& dir, const std::string& current) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  std::vector<fs::path> stale;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    const bool engine_tmp = name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0 &&
+                            is_engine_file_name(name.substr(0, name.size() - 4));
+    const bool old_engine = is_engine_file_name(name) && name != current;
+    if ((engine_tmp || old_engine || name == "driver.txt.tmp") && !it->is_directory(ec))
+      stale.push_back(it->path());
+  }
+  for (const auto& p : stale) fs::remove(p, ec);
 }
 
 /// Porosity-like statistics of regions selected per grid cell (see fault_zone_stats).
@@ -374,9 +717,9 @@ std::vector<std::uint8_t> source_mask_of(const ParticleState& s, int source_laye
   return m;
 }
 
-Simulation sandbox_initial_simulation(const SandboxCase& c, int threads) {
-  validate_case(c);
-  const double dip = c.fault_dip_deg * kPi / 180.0;
+namespace {
+
+PackingOptions packing_options_of(const SandboxCase& c) {
   PackingOptions po;
   po.box_width_m = c.box_width_m;
   po.fill_height_m = c.box_height_m;
@@ -386,7 +729,12 @@ Simulation sandbox_initial_simulation(const SandboxCase& c, int threads) {
   po.distribution = c.size_distribution;
   po.material = kSettlingMaterial;
   po.seed = c.seed;
-  ParticleState packing = deposit_packing(po);
+  return po;
+}
+
+/// sandbox_initial_simulation from an already deposited packing.
+Simulation simulation_from_packing(const SandboxCase& c, ParticleState packing, int threads) {
+  const double dip = c.fault_dip_deg * kPi / 180.0;
   double top = 0;
   for (std::size_t i = 0; i < packing.size(); ++i)
     top = std::max(top, packing.y[i] + packing.radius[i]);
@@ -400,47 +748,151 @@ Simulation sandbox_initial_simulation(const SandboxCase& c, int threads) {
   return Simulation(std::move(packing), make_materials(c), make_walls(c, g), so);
 }
 
+}  // namespace
+
+Simulation sandbox_initial_simulation(const SandboxCase& c, int threads) {
+  validate_case(c);
+  return simulation_from_packing(c, deposit_packing(packing_options_of(c)), threads);
+}
+
 SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
                           const SandboxCallbacks& cb) {
   validate_case(c);
   const auto wall_start = Clock::now();
   const double dip = c.fault_dip_deg * kPi / 180.0;
-  const double target_slip = c.target_throw_m / std::sin(dip);
   const int source_layer = c.source_layer();
   const bool checkpoints = !run.checkpoint_dir.empty();
   const std::string driver_file =
       checkpoints ? (std::filesystem::path(run.checkpoint_dir) / "driver.txt").string() : "";
   if (checkpoints) std::filesystem::create_directories(run.checkpoint_dir);
+  auto elapsed_here = [&] { return std::chrono::duration<double>(Clock::now() - wall_start).count(); };
+  auto seconds_since = [](Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+  };
+  // The packing starts at rest, so "static" only counts once gravity has loaded the
+  // column: after settling_min_time_s (settling_min_time_of).
+  const double min_time = settling_min_time_of(c);
 
   DriverState d;
   std::unique_ptr<Simulation> sim;
-  bool resumed = false;
-  if (checkpoints && run.resume && read_driver_state(driver_file, d)) {
-    const auto engine_path = std::filesystem::path(run.checkpoint_dir) / d.engine_file;
-    sim = std::make_unique<Simulation>(Simulation::load_checkpoint(engine_path.string()));
+  const bool resumed = checkpoints && run.resume && read_driver_state(driver_file, c, d);
+
+  // ---- progress --------------------------------------------------------------------
+  // Reports come from the wall clock (report() after every piece of steps, piece_steps ≈
+  // 0.1 s of wall time), not from the control interval, so they come in every phase
+  // however long a chunk or a control step takes. The time left is estimated from the cost
+  // of a particle-step measured in this invocation (snapshot writing excluded).
+  std::size_t particles_now = c.target_count;
+  auto last_progress = Clock::now();
+  std::uint64_t progress_step_mark = 0;
+  std::uint64_t piece_steps = 1;
+  auto phase_start = Clock::now();
+  double phase_particle_steps = 0;        // stepped in this phase of this invocation
+  double phase_snapshot_wall_s = 0;       // of which spent on snapshots
+  double settling_cost_s = 0;             // wall s per particle-step while settling (0: unknown)
+  std::size_t snapshots_timed = 0;
+  double snapshot_wall_s = 0;             // all snapshots of this invocation
+  std::function<void(SandboxProgress&)> describe_phase = [&](SandboxProgress& p) {
+    p.phase = "depositing";
+  };
+  auto start_phase = [&](std::function<void(SandboxProgress&)> describe) {
+    describe_phase = std::move(describe);
+    phase_start = Clock::now();
+    phase_particle_steps = 0;
+    phase_snapshot_wall_s = 0;
+  };
+  // wall seconds per particle-step in this phase (0 = not measured yet)
+  auto phase_cost_s = [&] {
+    return phase_particle_steps > 0
+               ? std::max(0.0, seconds_since(phase_start) - phase_snapshot_wall_s) / phase_particle_steps
+               : 0.0;
+  };
+  auto report = [&](bool force) {
+    if (!cb.progress) return;
+    const auto now = Clock::now();
+    const double since = std::chrono::duration<double>(now - last_progress).count();
+    if (!force && since < run.progress_interval_s) return;
+    SandboxProgress p;
+    p.target_throw_m = c.target_throw_m;
+    p.settling_min_time_s = min_time;
+    p.settling_max_time_s = c.settling_max_time_s;
+    p.settling_time_s = d.settle_time_s;
+    p.wall_time_s = elapsed_here();
+    p.particles = particles_now;
+    if (sim) {
+      p.sim_time_s = sim->time();
+      p.steps = sim->step_count();
+      p.steps_per_s = since > 0 ? double(p.steps - progress_step_mark) / since : 0;
+      progress_step_mark = p.steps;
+    }
+    describe_phase(p);
+    if (!std::isfinite(p.time_left_s) || p.time_left_s < 0 || p.time_left_kind == TimeLeftKind::unknown) {
+      p.time_left_s = 0;
+      p.time_left_kind = TimeLeftKind::unknown;
+    }
+    last_progress = now;
+    cb.progress(p);
+  };
+  // sim->step(n) in pieces of about 0.1 s of wall time with report() between them
+  // (step(a) then step(b) is step(a + b): the run is unchanged).
+  auto advance = [&](std::uint64_t n) {
+    while (n > 0) {
+      const std::uint64_t piece = std::min(n, piece_steps);
+      const auto t = Clock::now();
+      sim->step(piece);
+      const double per_step = seconds_since(t) / double(piece);
+      phase_particle_steps += double(piece) * double(particles_now);
+      n -= piece;
+      piece_steps = std::uint64_t(std::clamp(0.1 / std::max(per_step, 1e-9), 1.0, 2.0 * double(piece_steps)));
+      report(false);
+    }
+  };
+
+  if (resumed) {
+    const auto engine_path = (std::filesystem::path(run.checkpoint_dir) / d.engine_file).string();
+    sim = std::make_unique<Simulation>(load_engine_checkpoint(driver_file, engine_path, d));
+    check_resumed_engine(driver_file, engine_path, d, c, *sim);
+    remove_stale_checkpoint_files(run.checkpoint_dir, d.engine_file);
     sim->set_threads(run.threads);  // --threads of this invocation, not of the first one
     ++d.resumes;
-    resumed = true;
   } else {
     d = DriverState{};
-    d.rng = c.seed ^ 0x5EDD1A7E5EDD1A7EULL;
-    sim = std::make_unique<Simulation>(sandbox_initial_simulation(c, run.threads));
+    d.rng = c.seed ^ kSedimentSeedMix;
+    // deposition has no steps to report between: it runs beside the progress reports
+    report(true);
+    ParticleState packing;
+    if (cb.progress) {
+      auto job = std::async(std::launch::async, [&c] { return deposit_packing(packing_options_of(c)); });
+      const auto poll = std::chrono::duration<double>(std::max(0.05, run.progress_interval_s));
+      while (job.wait_for(poll) != std::future_status::ready) report(false);
+      packing = job.get();
+    } else {
+      packing = deposit_packing(packing_options_of(c));
+    }
+    sim = std::make_unique<Simulation>(simulation_from_packing(c, std::move(packing), run.threads));
     d.particles_initial = sim->state().size();
   }
+  particles_now = sim->state().size();
+  progress_step_mark = sim->step_count();
+  // the run's number of faulting steps for the time left while settling
+  const std::uint64_t fault_steps_planned = total_fault_steps_of(c, sim->dt());
 
-  double progress_wall_mark = 0, progress_step_mark = double(sim->step_count());
-  auto last_progress = Clock::now();
   auto last_checkpoint = Clock::now();
-  auto elapsed_here = [&] { return std::chrono::duration<double>(Clock::now() - wall_start).count(); };
   auto save = [&] {
     if (!checkpoints) return;
     // engine file first (a new name each time), then the driver file that points to it
-    // (renamed into place), then the previous engine file is removed.
+    // (renamed into place) with the engine's step, time and checksum, then the previous
+    // engine file is removed.
     const std::string previous = d.engine_file;
     ++d.saves;
-    d.engine_file = "engine-" + std::to_string(d.saves) + ".ckpt";
+    d.engine_file = engine_file_name(d.saves);
     const auto dir = std::filesystem::path(run.checkpoint_dir);
-    sim->save_checkpoint((dir / d.engine_file).string());
+    const std::string engine_path = (dir / d.engine_file).string();
+    sim->save_checkpoint(engine_path);
+    d.engine_steps = sim->step_count();
+    d.engine_time_s = sim->time();
+    if (!engine_checksum_of(engine_path, d.engine_checksum))
+      throw std::runtime_error(engine_path + ": cannot read back the checkpoint just written");
     DriverState copy = d;
     copy.wall_time_s = d.wall_time_s + elapsed_here();
     write_driver_state(copy, driver_file);
@@ -455,67 +907,49 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
         std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >= c.checkpoint_interval_s)
       save();
   };
-  auto report = [&](const std::string& phase, double slip, double frac_done_phase_rate, bool force) {
-    if (!cb.progress) return;
-    const auto now = Clock::now();
-    const double since = std::chrono::duration<double>(now - last_progress).count();
-    if (!force && since < run.progress_interval_s) return;
-    SandboxProgress p;
-    p.phase = phase;
-    p.throw_m = slip * std::sin(dip);
-    p.target_throw_m = c.target_throw_m;
-    p.sim_time_s = sim->time();
-    p.steps = sim->step_count();
-    p.particles = sim->state().size();
-    const double here = elapsed_here();
-    p.steps_per_s = since > 0 ? (double(sim->step_count()) - progress_step_mark) / since : 0;
-    p.time_left_s = frac_done_phase_rate;
-    (void)progress_wall_mark;
-    progress_wall_mark = here;
-    progress_step_mark = double(sim->step_count());
-    last_progress = now;
-    cb.progress(p);
-  };
 
   // ---- 1. settling -------------------------------------------------------------
   if (d.phase == 0) {
-    const double chunk = 0.1;
     SettleOptions so;
     so.kinetic_ratio = c.settling_kinetic_ratio;
-    so.check_interval_s = 0.01;
+    so.check_interval_s = kSettlingCheckS;
     bool settled = false;
-    const auto t0 = Clock::now();
-    const double sim0 = d.settle_time_s;
-    // The packing starts at rest, so "static" only counts once gravity has loaded the
-    // column: after settling_min_time_s (0 = 12 H / c, c = √(kn / (ρ·density_scaling)) the
-    // compressional wave speed, i.e. three round trips of a wave through the column).
-    const double wave_speed =
-        std::sqrt(c.normal_stiffness_pa / (c.density_kg_m3 * c.engine.density_scaling));
-    const double min_time = std::min(c.settling_max_time_s, c.settling_min_time_s > 0
-                                                                ? c.settling_min_time_s
-                                                                : 12.0 * c.box_height_m / wave_speed);
+    double chunk_start_time = sim->time();  // sim time at the start of the current chunk
+    // Time left: at least the rest of the minimum settling time and every faulting step,
+    // at the cost per particle-step measured now (settling may last up to its maximum, and
+    // the sediment grows the particle count: neither is counted).
+    start_phase([&](SandboxProgress& p) {
+      p.phase = "settling";
+      p.settling_time_s = d.settle_time_s + (sim->time() - chunk_start_time);
+      const double cost = phase_cost_s();
+      if (cost <= 0) return;
+      const double settle_steps_left = std::max(0.0, min_time - p.settling_time_s) / sim->dt();
+      p.time_left_s = cost * double(particles_now) * (settle_steps_left + double(fault_steps_planned));
+      p.time_left_kind = TimeLeftKind::at_least;
+    });
+    report(true);
     while (d.settle_time_s < c.settling_max_time_s - 1e-12) {
-      so.max_time_s = std::min(chunk, c.settling_max_time_s - d.settle_time_s);
+      so.max_time_s = std::min(kSettlingChunkS, c.settling_max_time_s - d.settle_time_s);
       const std::uint64_t before = sim->step_count();
+      chunk_start_time = sim->time();
       if (d.settle_time_s < min_time) {
         // step through the minimum time in whole chunks of simulated time
-        const auto n = std::uint64_t(std::ceil(std::min(chunk, min_time - d.settle_time_s) / sim->dt()));
-        sim->step(std::max<std::uint64_t>(1, n));
+        const auto n = std::uint64_t(std::ceil(std::min(kSettlingChunkS, min_time - d.settle_time_s) / sim->dt()));
+        advance(std::max<std::uint64_t>(1, n));
         d.settle_time_s += double(sim->step_count() - before) * sim->dt();
       } else {
-        SettleSummary s = settle(*sim, so);
+        const SettleSummary s = settle(*sim, so, advance);
         d.settle_time_s += s.time_s;
         if (s.settled) settled = true;
       }
+      chunk_start_time = sim->time();
       d.settling_steps += sim->step_count() - before;
       ++d.control_count;
       if (settled) break;
-      const double rate = (d.settle_time_s - sim0) /
-                          std::max(1e-9, std::chrono::duration<double>(Clock::now() - t0).count());
-      report("settling", 0, (c.settling_max_time_s - d.settle_time_s) / std::max(rate, 1e-12), false);
+      report(false);
       maybe_checkpoint();
     }
-    (void)settled;
+    settling_cost_s = phase_cost_s();
     // layers by depth below the settled surface
     const ParticleState& st = sim->state();
     const std::size_t n = st.size();
@@ -567,8 +1001,7 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
   const double control_slip = c.control_throw_m / std::sin(dip);
   const std::uint64_t steps_per_control =
       std::max<std::uint64_t>(1, std::uint64_t(std::llround(control_slip / c.fault_speed_m_s / dt)));
-  const std::uint64_t total_fault_steps =
-      std::uint64_t(std::ceil(target_slip / c.fault_speed_m_s / dt - 1e-9));
+  const std::uint64_t total_fault_steps = total_fault_steps_of(c, dt);
   const double solid_fraction = 1.0 - d.settled_porosity;
   const double tc = source_layer >= 0 ? c.layers[source_layer].thickness_m * d.layer_scale
                                       : c.layers[c.layers.size() / 2].thickness_m * d.layer_scale;
@@ -603,17 +1036,53 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
   if (d.phase == 1) {
     sim->set_wall_velocity(kHangingBase, vx, vy);
     sim->set_wall_velocity(kRightWall, vx, vy);
-    const auto t0 = Clock::now();
     const std::uint64_t steps0 = d.fault_steps;
-    const double particles0 = double(sim->state().size());  // at the start of this invocation
-    double particle_steps_here = 0;
+    const double particles0 = double(particles_now);  // at the start of this invocation
+    // Time left: the cost of a step grows with the particle count (hanging-wall sediment),
+    // so it is the time per particle-step so far (snapshots excluded) × the remaining steps
+    // × the mean count expected over them, the count extrapolated linearly in steps from
+    // its growth so far, plus the snapshots left at the mean time of those taken. Before a
+    // faulting step is measured it is a lower bound from the settling's cost per
+    // particle-step (unknown when this invocation did not settle either).
+    start_phase([&](SandboxProgress& p) {
+      p.phase = "faulting";
+      const std::uint64_t fault_steps_now =
+          std::min(total_fault_steps, sim->step_count() - d.settling_steps);  // mid control step too
+      p.throw_m = throw_after(c, fault_steps_now, dt);
+      double cost = phase_cost_s();
+      p.time_left_kind = TimeLeftKind::estimate;
+      if (cost <= 0) {
+        cost = settling_cost_s;
+        p.time_left_kind = TimeLeftKind::at_least;
+      }
+      if (cost <= 0) {
+        p.time_left_kind = TimeLeftKind::unknown;
+        return;
+      }
+      const std::size_t snapshots_left = c.snapshot_throws_m.size() - std::size_t(d.next_snapshot);
+      if (snapshots_left > 0 && snapshots_timed == 0) p.time_left_kind = TimeLeftKind::at_least;
+      const double snapshots_left_s =
+          snapshots_timed > 0 ? double(snapshots_left) * snapshot_wall_s / double(snapshots_timed) : 0.0;
+      const double done = double(fault_steps_now - std::min(fault_steps_now, steps0));
+      const double remaining = double(total_fault_steps - fault_steps_now);
+      const double n_now = double(particles_now);
+      const double growth_per_step = done > 0 ? (n_now - particles0) / done : 0.0;
+      const double mean_count_left = n_now + 0.5 * std::max(0.0, growth_per_step) * remaining;
+      p.time_left_s = cost * remaining * mean_count_left + snapshots_left_s;
+    });
+    report(true);
     SplitMix64 rng{d.rng};
     while (true) {
       // snapshots due at this throw
       while (d.next_snapshot < c.snapshot_throws_m.size() &&
              slip_now() * std::sin(dip) >= c.snapshot_throws_m[d.next_snapshot] - 1e-9) {
+        const auto snapshot_start = Clock::now();
         d.snapshots.push_back(take_snapshot(d.next_snapshot));
         ++d.next_snapshot;
+        const double w = seconds_since(snapshot_start);
+        snapshot_wall_s += w;
+        phase_snapshot_wall_s += w;
+        ++snapshots_timed;
       }
       if (d.fault_steps >= total_fault_steps) break;
       std::uint64_t n = std::min(steps_per_control, total_fault_steps - d.fault_steps);
@@ -622,8 +1091,8 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
             c.snapshot_throws_m[d.next_snapshot] / std::sin(dip) / c.fault_speed_m_s / dt - 1e-9));
         if (snap_step > d.fault_steps) n = std::min(n, snap_step - d.fault_steps);
       }
-      sim->step(n);
-      particle_steps_here += double(n) * double(sim->state().size());
+      advance(n);
+      particles_now = sim->state().size();
       d.fault_steps += n;
       ++d.control_count;
       const double slip = slip_now();
@@ -674,18 +1143,8 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
         }
         d.rng = rng.s;
       }
-      // Time left: the cost of a step grows with the particle count (hanging-wall sediment),
-      // so it is the time per particle-step so far × the remaining steps × the mean count
-      // expected over them, the count extrapolated linearly in steps from its growth so far.
-      const double done = double(d.fault_steps - steps0);
-      const double el = std::chrono::duration<double>(Clock::now() - t0).count();
-      const double remaining = double(total_fault_steps - d.fault_steps);
-      const double n_now = double(sim->state().size());
-      const double growth_per_step = done > 0 ? (n_now - particles0) / done : 0.0;
-      const double mean_count_left = n_now + 0.5 * std::max(0.0, growth_per_step) * remaining;
-      const double left =
-          particle_steps_here > 0 ? el / particle_steps_here * remaining * mean_count_left : 0;
-      report("faulting", slip, left, false);
+      particles_now = sim->state().size();
+      report(false);
       // never checkpoint where a snapshot is due next: it reads the stresses of the last
       // step, which a checkpoint does not carry
       const bool snapshot_due =
@@ -739,8 +1198,14 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
   r.wall_time_s = d.wall_time_s + elapsed_here();
   r.resumes = d.resumes;
   r.snapshots = d.snapshots;
-  (void)resumed;
-  report("done", slip, 0, true);
+  particles_now = st.size();
+  start_phase([&](SandboxProgress& p) {
+    p.phase = "done";
+    p.throw_m = r.throw_m;
+    p.time_left_s = 0;
+    p.time_left_kind = TimeLeftKind::estimate;
+  });
+  report(true);
   return r;
 }
 

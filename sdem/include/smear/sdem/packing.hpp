@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -72,7 +73,10 @@ struct SettleSummary {
 };
 
 /// Steps `sim` under its gravity until static (or max_time_s). Walls stay where they are.
-SettleSummary settle(Simulation& sim, const SettleOptions& options);
+/// `advance(n)` takes each check interval's n steps (default sim.step(n)); a caller may take
+/// them in pieces, e.g. to report progress in between, without changing the run.
+SettleSummary settle(Simulation& sim, const SettleOptions& options,
+                     const std::function<void(std::uint64_t)>& advance = {});
 
 /// Solid area of the discs in each cell of a grid of square cells of side h, with cell
 /// (cx, cy) = [x0 + cx h, x0 + (cx + 1) h) × [y0 + cy h, ...), row-major (index cy·nx + cx).

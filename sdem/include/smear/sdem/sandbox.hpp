@@ -23,6 +23,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -96,16 +97,35 @@ struct SandboxCase {
   double mean_disc_area_m2() const;
 };
 
-/// Where a run stands (progress callback).
+/// How much a progress report's time left says.
+enum class TimeLeftKind {
+  unknown,   ///< nothing measured yet (deposition, the first moments of a resumed run)
+  at_least,  ///< the work known to remain at the cost per particle-step measured so far,
+             ///< without the work not known in advance: while settling, the rest of its
+             ///< minimum time and every faulting step (settling may last up to its maximum,
+             ///< the sediment grows the particle count, snapshots take time); at the start
+             ///< of faulting, before a faulting step is measured, the same from settling
+  estimate,  ///< the measured cost per particle-step × the work left, snapshots included
+};
+
+/// Where a run stands (progress callback). Reports come from the wall clock, every
+/// SandboxRunOptions::progress_interval_s, in every phase, and always at a phase change.
 struct SandboxProgress {
-  std::string phase;       ///< "settling" | "faulting" | "done"
+  std::string phase;       ///< "depositing" | "settling" | "faulting" | "done"
   double throw_m = 0;
   double target_throw_m = 0;
   double sim_time_s = 0;
+  double settling_time_s = 0;      ///< simulated settling time so far
+  double settling_min_time_s = 0;  ///< settling lasts at least this long (simulated) ...
+  double settling_max_time_s = 0;  ///< ... and at most this long
   std::uint64_t steps = 0;
   double steps_per_s = 0;  ///< over the last progress interval
-  double time_left_s = 0;  ///< estimate for the current phase and what follows
-  std::size_t particles = 0;
+  /// Wall-clock seconds left for the whole run (this phase and all that follow), never
+  /// negative; what it means is time_left_kind (0 and `unknown` when nothing is measured).
+  double time_left_s = 0;
+  TimeLeftKind time_left_kind = TimeLeftKind::unknown;
+  double wall_time_s = 0;  ///< wall-clock seconds of this process so far
+  std::size_t particles = 0;  ///< while depositing: the number of discs being deposited
 };
 
 /// Statistics at one snapshot (Fig. 2 stages; Fig. 3B clay pressure vs sand dilation).
@@ -170,8 +190,25 @@ struct SandboxResult {
   SandboxSnapshotStats final_stats;  ///< the statistics of the final state
 };
 
-/// Runs the experiment. Throws std::invalid_argument for an inconsistent case and
-/// std::runtime_error for an unreadable checkpoint.
+/// A checkpoint that cannot be resumed from: the driver state (driver.txt) or the engine
+/// checkpoint it names is unreadable, corrupt, out of range, inconsistent with the case or
+/// with each other. The message names the file and what is wrong with it.
+class SandboxCheckpointError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Runs the experiment. Throws std::invalid_argument for an inconsistent case,
+/// SandboxCheckpointError for a checkpoint that cannot be resumed from (run.resume) and
+/// std::runtime_error when a checkpoint cannot be written.
+///
+/// A resume checks every field of the driver state (allowed phase, finite numbers in their
+/// ranges, an engine file named engine-N.ckpt inside checkpoint_dir), that the engine file
+/// is the one the driver state was written with (its trailing checksum, step count and
+/// simulated time) and that both belong to `config` (material table, step counts, snapshot
+/// index) before it continues. After a successful load, leftover temporaries of the
+/// checkpoint writers (engine-N.ckpt.tmp, driver.txt.tmp) and engine files the driver no
+/// longer names are removed.
 SandboxResult run_sandbox(const SandboxCase& config, const SandboxRunOptions& run,
                           const SandboxCallbacks& callbacks = {});
 
