@@ -3,11 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <set>
 #include <stdexcept>
+#include <thread>
 
 #include "smear/calibrate/batch.hpp"
 #include "smear/calibrate/process.hpp"
@@ -274,4 +277,55 @@ TEST(CalibrateProcess, RunsAChildAndReportsItsExit) {
   EXPECT_TRUE(r.timed_out);
   EXPECT_LT(r.wall_s, 5.0);
   EXPECT_FALSE(cal::self_executable().empty());
+}
+
+TEST(CalibratePool, AStopRequestStartsNoFurtherCase) {
+  std::atomic<bool> stop{false};
+  std::vector<std::size_t> ran;
+  const std::vector<std::size_t> todo{0, 1, 2, 3, 4};
+  const auto report = cal::run_pool(
+      todo, {1},
+      [&](std::size_t i) {
+        ran.push_back(i);
+        if (i == 1) stop = true;  // e.g. SIGINT while case 1 runs
+        return cal::CaseOutcome{true, "", 0.0};
+      },
+      {}, [&] { return stop.load(); });
+  EXPECT_EQ(ran, (std::vector<std::size_t>{0, 1}));  // the running case finishes
+  EXPECT_EQ(report.succeeded, 2u);
+  EXPECT_EQ(report.not_started, 3u);
+  EXPECT_EQ(cal::run_pool(todo, {2}, [](std::size_t) { return cal::CaseOutcome{true, "", 0.0}; })
+                .not_started,
+            0u);
+}
+
+TEST(CalibrateProcess, OwnProcessGroupReachesTheWholeTreeOnTimeout) {
+  // A wrapper whose child would outlive it by 30 s: with its own process group the timeout's
+  // SIGTERM reaches both, so nothing is left running.
+  const fs::path root = fresh_dir("calibrate_process_group");
+  cal::ProcessOptions o;
+  o.own_process_group = true;
+  o.timeout_s = 0.3;
+  const std::string pid_file = (root / "grandchild.pid").string();
+  const auto r = cal::run_process(
+      {"/bin/sh", "-c", "sh -c 'echo $$ > \"" + pid_file + "\"; exec sleep 30' & wait"}, o);
+  EXPECT_TRUE(r.timed_out);
+  EXPECT_NE(cal::describe(r).find("timed out"), std::string::npos);
+  long pid = 0;
+  std::ifstream(pid_file) >> pid;
+  ASSERT_GT(pid, 0);
+  // Gone, or a zombie waiting for its new parent to reap it (no time limit is asserted:
+  // without the process group it would sleep on for 30 s and this loop would fail).
+  auto running = [&] {
+    std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+    std::string line;
+    if (!std::getline(stat, line)) return false;
+    const auto close = line.rfind(')');
+    return close != std::string::npos && close + 2 < line.size() && line[close + 2] != 'Z';
+  };
+  for (int i = 0; i < 200 && running(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_FALSE(running()) << "pid " << pid << " outlived the timeout";
+  EXPECT_EQ(cal::signal_name(SIGINT), "SIGINT");
+  EXPECT_EQ(cal::signal_name(SIGTERM), "SIGTERM");
+  EXPECT_EQ(cal::stop_signal(), 0);  // no handlers in this process
 }

@@ -1,11 +1,18 @@
 // `smear calibrate plan|run|fit` through the real binary: CSV errors (exit 2 naming file,
 // row and column), a table fit whose calibration.json `smear predict` accepts, planning from
 // the paper preset, and `run` after a simulated crash doing only the missing cases (with a
-// fake runner script in place of `smear sdem run`).
+// fake runner script in place of `smear sdem run`); outputs checked before any work, stop
+// signals passed on to the running cases, degenerate fits without R² or interval, and the
+// shipped default calibration reproduced from its tables.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -15,11 +22,13 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include "smear/calibrate/case.hpp"
 #include "support/cli_fixture.hpp"
 
 namespace fs = std::filesystem;
+extern char** environ;
 
 namespace {
 
@@ -59,9 +68,9 @@ TEST_F(CalibrateCli, CsvErrorsNameFileRowAndColumn) {
       {std::string(kHeader) + "5,35,0.1,0.5,0.01\n5,35,0.1,0.5,nan\n",
        "row 2 (line 3), column smear_thickness_mean_m: \"nan\" is not a finite number"},
       {std::string(kHeader) + "5,35,0.1,0.5,-0.01\n",
-       "row 1 (line 2), column smear_thickness_mean_m: -0.01 is outside [0, inf"},
+       "row 1 (line 2), column smear_thickness_mean_m: -0.01 is outside [0, 100000] m"},
       {std::string(kHeader) + "5,35,0.1,abc,0.01\n", "column fault_trace_length_m: \"abc\" is not a number"},
-      {std::string(kHeader) + "5,35,0.1,0,0.01\n", "column fault_trace_length_m: 0 is outside (0, inf"},
+      {std::string(kHeader) + "5,35,0.1,0,0.01\n", "column fault_trace_length_m: 0 is outside [1e-06, 1000000] m"},
       {std::string(kHeader) + "5,35,0.1,0.5\n", "row 1 (line 2): 4 fields, the header has 5"},
       {std::string(kHeader) + "5,35,,0.5,0.01\n", "column clay_thickness_m: empty"},
       {std::string(kHeader) + "95,35,0.1,0.5,0.01\n", "column phi_clay_deg: 95 is outside [0, 90)"},
@@ -100,7 +109,7 @@ TEST_F(CalibrateCli, TableFitWritesACalibrationThatPredictReads) {
   const std::string csv = write("cases.csv", std::string("# exact Eq. 5 data, k = 1.3\n") +
                                                  kHeader + exact_rows(1.3));
   const auto r = run("calibrate fit --table '" + csv + "' --out '" + path("cal.json") + "' --plot '" +
-                     path("fig4.png") + "' --bootstrap 200");
+                     path("fig4.png") + "' --bootstrap 1000");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(slurp(path("cal.json")));
   EXPECT_EQ(j["schema"], "smear-calibration/1");
@@ -215,7 +224,7 @@ TEST_F(CalibrateCli, RunAfterCrashDoesOnlyTheMissingCasesThenFits) {
   EXPECT_EQ(r.out, id1 + "\n" + id3 + "\n");
 
   // A fit now uses the 2 results it has and says what is missing.
-  r = run("calibrate fit '" + batch + "' --out '" + path("partial.json") + "' --bootstrap 50");
+  r = run("calibrate fit '" + batch + "' --out '" + path("partial.json") + "' --bootstrap 100");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("2 of 4 cases have no result"), std::string::npos) << r.err;
 
@@ -268,7 +277,7 @@ TEST_F(CalibrateCli, MeasuredFrictionMapIsUsedAndRecorded) {
   const std::string identity = write("id.json", R"({"source": "identity", "points": [
       {"assigned_deg": 0, "measured_deg": 0}, {"assigned_deg": 40, "measured_deg": 40}]})");
   auto r = run("calibrate fit --table '" + csv + "' --out '" + path("cal.json") +
-               "' --bootstrap 20 --measured-friction '" + identity + "'");
+               "' --bootstrap 100 --measured-friction '" + identity + "'");
   ASSERT_EQ(r.code, 0) << r.err;
   auto j = nlohmann::json::parse(slurp(path("cal.json")));
   EXPECT_NEAR(j["k"].get<double>(), 1.3, 1e-8);
@@ -279,7 +288,7 @@ TEST_F(CalibrateCli, MeasuredFrictionMapIsUsedAndRecorded) {
       {"assigned_deg": 0, "measured_deg": 2}, {"assigned_deg": 30, "measured_deg": 32},
       {"assigned_deg": 35, "measured_deg": 35}]})");
   r = run("calibrate fit --table '" + csv + "' --out '" + path("cal2.json") +
-          "' --bootstrap 20 --measured-friction '" + shifted + "'");
+          "' --bootstrap 100 --measured-friction '" + shifted + "'");
   ASSERT_EQ(r.code, 0) << r.err;
   j = nlohmann::json::parse(slurp(path("cal2.json")));
   EXPECT_GT(j["k"].get<double>(), 1.35);
@@ -313,7 +322,7 @@ TEST_F(CalibrateCli, RunsWithNoSmearMeasuredAreLeftOutAndListed) {
     }
     write("batch/runs/" + m["cases"][i]["id"].get<std::string>() + "/result.json", res.dump());
   }
-  const auto r = run("calibrate fit '" + batch + "' --out '" + path("cal.json") + "' --bootstrap 20");
+  const auto r = run("calibrate fit '" + batch + "' --out '" + path("cal.json") + "' --bootstrap 100");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("left out: no smear measured (beds_in_contact"), std::string::npos) << r.err;
   const auto j = nlohmann::json::parse(slurp(path("cal.json")));
@@ -339,13 +348,13 @@ TEST_F(CalibrateCli, ModelLfUsesThrowClayThicknessAndDip) {
                           {"input", {{"fault", {{"dip_deg", 65}}}}}};
     write("batch/runs/" + m["cases"][i]["id"].get<std::string>() + "/result.json", res.dump());
   }
-  auto r = run("calibrate fit '" + batch + "' --lf model --out '" + path("cal.json") + "' --bootstrap 20");
+  auto r = run("calibrate fit '" + batch + "' --lf model --out '" + path("cal.json") + "' --bootstrap 100");
   ASSERT_EQ(r.code, 0) << r.err;
   auto j = nlohmann::json::parse(slurp(path("cal.json")));
   EXPECT_NEAR(j["k"].get<double>(), 0.7, 1e-8);
   EXPECT_NEAR(j["cases"][0]["fault_trace_length_m"].get<double>(), lf_model, 1e-12);
   EXPECT_EQ(j["cases"][0]["fault_trace_length_measured_m"].get<double>(), 0.2);
-  r = run("calibrate fit '" + batch + "' --out '" + path("cal2.json") + "' --bootstrap 20");
+  r = run("calibrate fit '" + batch + "' --out '" + path("cal2.json") + "' --bootstrap 100");
   ASSERT_EQ(r.code, 0) << r.err;
   j = nlohmann::json::parse(slurp(path("cal2.json")));
   EXPECT_NEAR(j["k"].get<double>(), 0.7 * 0.2 / lf_model, 1e-8);  // measured Lf = 0.2 m
@@ -448,10 +457,344 @@ TEST_F(CalibrateCli, GrainFloorOfABatchTakesEachRunsMeanParticleDiameter) {
                                   {"size_distribution", "uniform"}}}}}};
     write("batch/runs/" + m["cases"][i]["id"].get<std::string>() + "/result.json", res.dump());
   }
-  auto r = run("calibrate fit '" + batch + "' --grain-floor --out '" + path("cal.json") + "' --bootstrap 20");
+  auto r = run("calibrate fit '" + batch + "' --grain-floor --out '" + path("cal.json") + "' --bootstrap 100");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(slurp(path("cal.json")));
   EXPECT_NEAR(j["k"].get<double>(), 0.9, 1e-6);
   EXPECT_NEAR(j["grain_floor_diameters"].get<double>(), 2.0, 1e-6);
   EXPECT_NEAR(j["cases"][1]["grain_diameter_m"].get<double>(), 0.008, 1e-12);
+}
+
+namespace {
+
+/// The lines of a file (none when it does not exist).
+std::vector<std::string> lines_of(const std::string& path) {
+  std::vector<std::string> out;
+  std::ifstream in(path);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+/// The same measurement as the result.json of every case of a planned batch.
+void write_identical_results(const std::string& batch, const nlohmann::json& m) {
+  for (const auto& c : m["cases"]) {
+    const fs::path p = fs::path(batch) / "runs" / c["id"].get<std::string>() / "result.json";
+    fs::create_directories(p.parent_path());
+    std::ofstream(p) << R"({"phi_clay_deg": 5, "phi_sand_deg": 35, "clay_thickness_m": 0.1,
+        "fault_trace_length_m": 0.6, "smear_thickness_mean_m": 0.1})";
+  }
+}
+
+}  // namespace
+
+TEST_F(CalibrateCli, OutputsThatAreInputsAreRefusedBeforeAnyWork) {
+  const std::string text = std::string(kHeader) + exact_rows(1.3);
+  const std::string csv = write("sc2.csv", text);
+  auto r = run("calibrate fit --table '" + csv + "' --out '" + csv + "'");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("--out " + csv + ": is also an input of this run (--table " + csv),
+            std::string::npos) << r.err;
+  EXPECT_EQ(slurp(csv), text);  // the input is untouched
+  // The same file by another spelling, and --plot over the table.
+  r = run("calibrate fit --table '" + csv + "' --out '" + path("cal.json") + "' --plot '" +
+          path(".") + "/./sc2.csv'");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(slurp(csv), text);
+  EXPECT_FALSE(fs::exists(path("cal.json")));
+  // --out and --plot the same file: both named, nothing written.
+  r = run("calibrate fit --table '" + csv + "' --out '" + path("same.png") + "' --plot '" +
+          path("same.png") + "'");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("--out " + path("same.png") + " and --plot " + path("same.png")),
+            std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(path("same.png")));
+  // The friction map is an input too.
+  const std::string map = write("map.json", R"({"points": [{"assigned_deg": 0, "measured_deg": 0},
+      {"assigned_deg": 40, "measured_deg": 40}]})");
+  r = run("calibrate fit --table '" + csv + "' --measured-friction '" + map + "' --out '" + map + "'");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("--measured-friction " + map), std::string::npos) << r.err;
+  // A batch: its manifest and every result file are inputs.
+  const std::string sweep = write("sweep.json", R"({"preset": "paper", "phi_clay_deg": [5, 15, 25],
+      "clay_thickness_m": []})");
+  const std::string batch = path("batch");
+  ASSERT_EQ(run("calibrate plan '" + sweep + "' --out '" + batch + "'").code, 0);
+  const auto m = nlohmann::json::parse(slurp(batch + "/manifest.json"));
+  write_identical_results(batch, m);
+  const std::string result = batch + "/runs/" + m["cases"][1]["id"].get<std::string>() + "/result.json";
+  const std::string before = slurp(result);
+  r = run("calibrate fit '" + batch + "' --out '" + result + "'");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("is also an input of this run (result of case"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(result), before);
+  const std::string manifest_text = slurp(batch + "/manifest.json");
+  r = run("calibrate fit '" + batch + "' --out '" + path("c.json") + "' --plot '" + batch + "/manifest.json'");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(slurp(batch + "/manifest.json"), manifest_text);
+  EXPECT_FALSE(fs::exists(path("c.json")));
+}
+
+TEST_F(CalibrateCli, BadOutputsAreFoundBeforeTheFitAndNothingIsWritten) {
+  const std::string csv = write("cases.csv", std::string(kHeader) + exact_rows(1.3));
+  fs::create_directories(path("odir"));
+  auto r = run("calibrate fit --table '" + csv + "' --out '" + path("odir") + "' --plot '" +
+               path("p.png") + "'");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("--out " + path("odir") + ": is a directory"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(path("p.png")));
+  EXPECT_EQ(r.err.find("Fit of"), std::string::npos) << "refused before the fit: " << r.err;
+  r = run("calibrate fit --table '" + csv + "' --out '" + path("cal.json") + "' --plot '" +
+          path("nodir/p.png") + "'");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("--plot " + path("nodir/p.png") + ": directory"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(path("cal.json")));
+  r = run("calibrate fit --table '" + csv + "' --out ''");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("--out: the output path is empty"), std::string::npos) << r.err;
+  r = run("calibrate fit --table '" + csv + "' --out '" + path("cal.json") + "' --plot ''");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("--plot: the output path is empty"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(path("cal.json")));
+  // A directory given as the table is named as one.
+  r = run("calibrate fit --table '" + path("odir") + "' --out '" + path("cal.json") + "'");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find(path("odir") + ": is a directory, not a CSV file"), std::string::npos) << r.err;
+}
+
+TEST_F(CalibrateCli, PlanRefusesAnEmptyOrExistingFileOut) {
+  const std::string sweep = write("sweep.json", R"({"preset": "paper", "phi_clay_deg": [5],
+      "clay_thickness_m": []})");
+  const std::string text = slurp(sweep);
+  const bool root_cases = fs::exists("/cases");
+  auto r = run("calibrate plan '" + sweep + "' --out ''");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("--out: the batch directory path is empty"), std::string::npos) << r.err;
+  EXPECT_EQ(fs::exists("/cases"), root_cases);
+  r = run("calibrate plan '" + sweep + "' --out '" + sweep + "'");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("exists and is not a directory"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(sweep), text);
+  r = run("calibrate plan '" + sweep + "' --out '" + sweep + "/batch'");  // under a file
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("is not a directory"), std::string::npos) << r.err;
+  // Empty batch paths for run and fit, too.
+  EXPECT_EQ(run("calibrate run ''").code, 2);
+}
+
+TEST_F(CalibrateCli, RunChecksTimeoutAndRunnerUpFront) {
+  const std::string sweep = write("sweep.json", R"({"preset": "paper", "phi_clay_deg": [5, 15],
+      "clay_thickness_m": []})");
+  const std::string batch = path("batch");
+  ASSERT_EQ(run("calibrate plan '" + sweep + "' --out '" + batch + "'").code, 0);
+  auto r = run("calibrate run '" + batch + "' --timeout nan");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("--timeout nan"), std::string::npos) << r.err;
+  EXPECT_EQ(run("calibrate run '" + batch + "' --timeout -1").code, 2);
+  r = run("calibrate run '" + batch + "' --runner /nonexistent/runner");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("--runner /nonexistent/runner: no such file"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::is_empty(batch + "/logs"));  // nothing was run
+  const std::string plain = write("plain.sh", "#!/bin/sh\nexit 0\n");
+  fs::permissions(plain, fs::perms::owner_read | fs::perms::owner_write);
+  r = run("calibrate run '" + batch + "' --runner '" + plain + "'");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("not executable"), std::string::npos) << r.err;
+  r = run("calibrate run '" + batch + "' --runner '" + path(".") + "'");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("not a regular file"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(batch + "/failed"));
+}
+
+TEST_F(CalibrateCli, StopSignalsArePassedOnToTheRunningCasesWhichAreWaitedFor) {
+  const std::string sweep = write("sweep.json", R"({"preset": "paper", "phi_clay_deg": [5, 15, 25],
+      "clay_thickness_m": []})");
+  // A runner that runs until it is signalled, then records that and exits (as a case that
+  // checkpoints would); started.txt tells the test that the runs are under way.
+  const std::string runner = write("runner.sh",
+      "#!/bin/sh\nid=$(basename \"$1\" .json)\n"
+      "trap 'echo \"$id\" >> \"" + path("stopped.txt") + "\"; exit 3' INT TERM\n"
+      "echo \"$id\" >> \"" + path("started.txt") + "\"\n"
+      "while :; do sleep 0.05; done\n");
+  fs::permissions(runner, fs::perms::owner_all);
+  for (const int sig : {SIGINT, SIGTERM}) {
+    SCOPED_TRACE(sig == SIGINT ? "SIGINT" : "SIGTERM");
+    const std::string batch = path("batch" + std::to_string(sig));
+    ASSERT_EQ(run("calibrate plan '" + sweep + "' --out '" + batch + "'").code, 0);
+    fs::remove(path("started.txt"));
+    fs::remove(path("stopped.txt"));
+    const std::string err_file = path("run_err.txt");
+    std::vector<std::string> args{SMEAR_EXE, "calibrate", "run", batch, "--jobs", "2", "--runner", runner};
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 2, err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    pid_t pid = -1;
+    ASSERT_EQ(posix_spawn(&pid, SMEAR_EXE, &fa, nullptr, argv.data(), environ), 0);
+    posix_spawn_file_actions_destroy(&fa);
+    // Wait (up to a minute, no timing is asserted) until both parallel cases run.
+    for (int i = 0; i < 1200 && lines_of(path("started.txt")).size() < 2; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    ASSERT_EQ(lines_of(path("started.txt")).size(), 2u);
+    ASSERT_EQ(kill(pid, sig), 0);
+    int status = 0;
+    ASSERT_EQ(waitpid(pid, &status, 0), pid);
+    ASSERT_TRUE(WIFEXITED(status)) << "ended by signal " << WTERMSIG(status);
+    EXPECT_EQ(WEXITSTATUS(status), 128 + sig) << slurp(err_file);
+    // Both children got the signal and had finished before the parent exited; the third
+    // case was not started, and nothing is recorded as failed.
+    EXPECT_EQ(lines_of(path("stopped.txt")).size(), 2u) << slurp(err_file);
+    EXPECT_EQ(lines_of(path("started.txt")).size(), 2u);
+    EXPECT_FALSE(fs::exists(batch + "/failed")) << slurp(err_file);
+    const std::string err = slurp(err_file);
+    EXPECT_NE(err.find(std::string("stopped by ") + (sig == SIGINT ? "SIGINT" : "SIGTERM")),
+              std::string::npos) << err;
+    EXPECT_NE(err.find("1 not started"), std::string::npos) << err;
+    // Running again does the three cases without a result.
+    const std::string todo = run("calibrate run '" + batch + "' --dry-run").out;
+    EXPECT_EQ(std::count(todo.begin(), todo.end(), '\n'), 3) << todo;
+  }
+}
+
+TEST_F(CalibrateCli, OneValueOfVOverLfGivesNoRSquaredAndNoInterval) {
+  // Three identical rows: k is only a ratio; no R², no interval, said on stderr and in the file.
+  const std::string csv = write("same.csv", std::string(kHeader) + "5,35,0.1,0.6,0.004\n"
+                                                                   "5,35,0.1,0.6,0.004\n"
+                                                                   "5,35,0.1,0.6,0.004\n");
+  auto r = run("calibrate fit --table '" + csv + "' --out '" + path("cal.json") + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("(no interval)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("R² undefined"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("nan"), std::string::npos) << r.out;
+  EXPECT_EQ(r.err.find("nan"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("warning: every case has the same V/Lf"), std::string::npos) << r.err;
+  auto j = nlohmann::json::parse(slurp(path("cal.json")));
+  EXPECT_FALSE(j.contains("r2"));
+  EXPECT_FALSE(j.contains("k_ci95"));
+  ASSERT_TRUE(j["provenance"]["fit"].contains("warnings"));
+  EXPECT_NE(j["provenance"]["fit"]["warnings"][0].get<std::string>().find("R² is undefined"),
+            std::string::npos);
+  EXPECT_NE(j["method"].get<std::string>().find("no confidence interval"), std::string::npos);
+  // smear predict still reads it (k_ci95 and r2 are optional there).
+  const auto p = run("predict --strat '" + example("stratigraphy.json") + "' --fault '" +
+                     example("fault.json") + "' --calibration '" + path("cal.json") + "'");
+  EXPECT_EQ(p.code, 0) << p.err;
+  // A figure would show an R² and an interval that do not exist: refused, nothing written.
+  fs::remove(path("cal.json"));
+  r = run("calibrate fit --table '" + csv + "' --out '" + path("cal.json") + "' --plot '" + path("f.png") + "'");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("--plot " + path("f.png") + ": the figure needs R²"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(path("cal.json")));
+  EXPECT_FALSE(fs::exists(path("f.png")));
+
+  // The same from a batch (identical runs: the mean of y is off by a rounding error, which
+  // gave R² = -1.1e4 before).
+  const std::string sweep = write("sweep.json", R"({"preset": "paper", "phi_clay_deg": [5, 15, 25],
+      "clay_thickness_m": []})");
+  const std::string batch = path("batch");
+  ASSERT_EQ(run("calibrate plan '" + sweep + "' --out '" + batch + "'").code, 0);
+  write_identical_results(batch, nlohmann::json::parse(slurp(batch + "/manifest.json")));
+  r = run("calibrate fit '" + batch + "' --out '" + path("b.json") + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("R² undefined"), std::string::npos) << r.out;
+  j = nlohmann::json::parse(slurp(path("b.json")));
+  EXPECT_FALSE(j.contains("r2"));
+  EXPECT_FALSE(j.contains("k_ci95"));
+}
+
+TEST_F(CalibrateCli, BootstrapIsZeroForNoIntervalOrAtLeastAHundred) {
+  const std::string csv = write("cases.csv", std::string(kHeader) + exact_rows(1.3));
+  for (const char* n : {"1", "2", "99"}) {
+    const auto r = run("calibrate fit --table '" + csv + "' --out '" + path("cal.json") + "' --bootstrap " + n);
+    EXPECT_EQ(r.code, 2) << n << r.err;
+    EXPECT_NE(r.err.find(std::string("--bootstrap ") + n + ": give 0 (no interval) or at least 100"),
+              std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(path("cal.json")));
+  }
+  EXPECT_EQ(run("calibrate fit --table '" + csv + "' --out '" + path("cal.json") + "' --bootstrap -5").code, 2);
+  auto r = run("calibrate fit --table '" + csv + "' --out '" + path("cal.json") + "' --bootstrap 0 --plot '" +
+               path("f.png") + "'");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_FALSE(fs::exists(path("f.png")));
+  r = run("calibrate fit --table '" + csv + "' --out '" + path("cal.json") + "' --bootstrap 0");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("k = 1.3 (no interval)"), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(slurp(path("cal.json")));
+  EXPECT_NEAR(j["k"].get<double>(), 1.3, 1e-8);
+  EXPECT_FALSE(j.contains("k_ci95"));
+  EXPECT_NEAR(j["r2"].get<double>(), 1.0, 1e-9);
+  EXPECT_NE(j["method"].get<std::string>().find("no confidence interval (--bootstrap 0)"), std::string::npos);
+}
+
+TEST_F(CalibrateCli, EveryCsvColumnHasAPhysicalRange) {
+  struct Bad {
+    std::string row, expect;
+  };
+  const std::vector<Bad> bad = {
+      {"5,35,1e300,0.6,0.01", "row 1 (line 2), column clay_thickness_m: 1e+300 is outside [1e-06, 100000] m"},
+      {"5,35,1e-300,0.6,0.01", "column clay_thickness_m: 1e-300 is outside [1e-06, 100000] m"},
+      {"5,35,0.1,1e-300,0.01", "column fault_trace_length_m: 1e-300 is outside [1e-06, 1000000] m"},
+      {"5,35,0.1,1e7,0.01", "column fault_trace_length_m: 1e+07 is outside [1e-06, 1000000] m"},
+      {"5,35,0.1,0.6,1e300", "column smear_thickness_mean_m: 1e+300 is outside [0, 100000] m"},
+      {"5,35,0.1,0.6,inf", "column smear_thickness_mean_m: \"inf\" is not a finite number"},
+      {"5,35,0.1,0.6,1e-300", "column smear_thickness_mean_m: 1e-300 m is below 1e-09 m (1 nm): give 0"},
+      {"5,90,0.1,0.6,0.01", "column phi_sand_deg: 90 is outside [0, 90) deg"},
+      {"-1,35,0.1,0.6,0.01", "column phi_clay_deg: -1 is outside [0, 90) deg"},
+  };
+  for (std::size_t i = 0; i < bad.size(); ++i) {
+    const std::string csv = write("r" + std::to_string(i) + ".csv",
+                                  std::string(kHeader) + bad[i].row + "\n5,35,0.1,0.6,0.01\n");
+    const auto r = run("calibrate fit --table '" + csv + "' --out '" + path("cal.json") + "'");
+    EXPECT_EQ(r.code, 2) << bad[i].row << r.err;
+    EXPECT_NE(r.err.find(csv + ": row 1 (line 2), column "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(bad[i].expect), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(path("cal.json")));
+  }
+  const std::string gd = write("gd.csv", "phi_clay_deg,phi_sand_deg,clay_thickness_m,fault_trace_length_m,"
+                                         "smear_thickness_mean_m,grain_diameter_m\n5,35,0.1,0.6,0.01,5\n");
+  const auto r = run("calibrate fit --table '" + gd + "' --grain-floor --out '" + path("cal.json") + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("column grain_diameter_m: 5 is outside [0, 1] m"), std::string::npos) << r.err;
+}
+
+TEST_F(CalibrateCli, ExtremeValidTablesNeverReachAnNloptFailure) {
+  // The corners of the ranges: huge and tiny V/Lf, thick smears on thin beds. Each fits or
+  // is refused with its reason (exit 2); never "internal error".
+  const std::vector<std::string> tables = {
+      "5,35,100000,0.000001,100000\n30,35,100000,0.000001,0\n",
+      "5,35,0.000001,1000000,100000\n20,35,0.000001,1000000,100000\n",
+      "5,35,0.000001,1000000,0\n5,35,100000,0.000001,100000\n34.999,35,0.000001,1000000,100000\n",
+      "0,89.99,100000,0.000001,0.000001\n89.99,0,1,1,1\n",
+      "5,35,1,1,1e-9\n10,35,1,1,1e-9\n",
+      "35,35,1,1,1\n5,35,1,1,0\n",
+      "5,35,0.000001,1000000,1e-9\n5,35,100000,0.000001,0\n",
+  };
+  for (std::size_t i = 0; i < tables.size(); ++i) {
+    const std::string csv = write("x" + std::to_string(i) + ".csv", std::string(kHeader) + tables[i]);
+    const auto r = run("calibrate fit --table '" + csv + "' --out '" + path("x.json") + "' --bootstrap 100");
+    EXPECT_TRUE(r.code == 0 || r.code == 2) << tables[i] << r.err;
+    EXPECT_EQ(r.err.find("internal error"), std::string::npos) << tables[i] << r.err;
+    EXPECT_EQ(r.out.find("nan"), std::string::npos) << r.out;
+    fs::remove(path("x.json"));
+  }
+}
+
+TEST_F(CalibrateCli, TheShippedCalibrationIsReproducedFromItsTables) {
+  // data/calibration/default.json: the grain-floor fit of the four shipped tables (2000
+  // resamples, seed 1, LD_LBFGS; its provenance).
+  const std::string d = std::string(SMEAR_SOURCE_DIR) + "/data/calibration/";
+  const auto r = run("calibrate fit --table '" + d + "default-cases.csv' --table '" + d +
+                     "small-cases.csv' --table '" + d + "small-seed2-cases.csv' --table '" + d +
+                     "small-seed3-cases.csv' --grain-floor --out '" + path("cal.json") + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto got = nlohmann::json::parse(slurp(path("cal.json")));
+  const auto shipped = nlohmann::json::parse(slurp(d + "default.json"));
+  EXPECT_EQ(got["n_cases"], shipped["n_cases"]);
+  for (const char* key : {"k", "r2", "rmse", "grain_floor_diameters"})
+    EXPECT_NEAR(got[key].get<double>(), shipped[key].get<double>(), 1e-9 * std::abs(shipped[key].get<double>()))
+        << key;
+  for (const char* key : {"k_ci95", "grain_floor_diameters_ci95"})
+    for (int i = 0; i < 2; ++i)
+      EXPECT_NEAR(got[key][i].get<double>(), shipped[key][i].get<double>(), 1e-9) << key;
 }

@@ -391,3 +391,110 @@ TEST(CalibrateGrainFloor, MissingDiameterConfoundedOrTooFewAreReported) {
   cases[3].grain_diameter_m = -1.0;
   EXPECT_EQ(cal::fit_k(cases).status, cal::FitStatus::invalid_input);
 }
+
+// ---- degenerate data and the corners of the input ranges ----------------------------------
+
+TEST(CalibrateFitK, OneValueOfVOverLfHasNoRSquaredAndNoInterval) {
+  // Three identical cases (their mean thickness is not exactly one of them in floating point,
+  // which made R² = -1.1e4 before): k is a ratio, R² undefined, no interval.
+  std::vector<cal::SmearCase> cases(3, cal::SmearCase{5, 35, 0.1, 0.6, 0.1, "same"});
+  auto s = cal::fit_k(cases);
+  ASSERT_TRUE(s.ok()) << s.full_report();
+  EXPECT_NEAR(s.k, 0.1 / cal::eq5_regressor_m(cases[0]), 1e-9 * s.k);
+  EXPECT_TRUE(std::isnan(s.r2));
+  EXPECT_FALSE(s.has_interval);
+  EXPECT_EQ(s.bootstrap_samples, 0);
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_NE(s.warnings[0].find("every case has the same V/Lf"), std::string::npos) << s.warnings[0];
+  EXPECT_NE(s.brief_report().find("(no interval)"), std::string::npos) << s.brief_report();
+  EXPECT_NE(s.brief_report().find("R² undefined"), std::string::npos);
+  EXPECT_EQ(s.full_report().find("nan"), std::string::npos) << s.full_report();
+  // Different thicknesses at the one V/Lf, and V = 0 cases beside it: still only a ratio.
+  cases[1].smear_thickness_mean_m = 0.2;
+  cases.push_back({40, 35, 0.1, 0.6, 0.0, "no V"});
+  s = cal::fit_k(cases);
+  ASSERT_TRUE(s.ok());
+  EXPECT_FALSE(s.has_interval);
+  EXPECT_NE(s.warnings.at(0).find("every case with V/Lf > 0 has the same V/Lf"), std::string::npos);
+  // Equal thicknesses at different V/Lf: R² undefined (SStot = 0), the interval is real.
+  auto flat = synthetic_cases(1.0, 0.0, 1, 10);
+  for (auto& c : flat) c.smear_thickness_mean_m = 0.01;
+  s = cal::fit_k(flat);
+  ASSERT_TRUE(s.ok());
+  EXPECT_TRUE(std::isnan(s.r2));
+  EXPECT_TRUE(s.has_interval);
+  EXPECT_NE(s.warnings.at(0).find("every measured thickness is the same"), std::string::npos);
+  // No bootstrap: no interval, and nothing else is lost.
+  cal::FitOptions o;
+  o.bootstrap_samples = 0;
+  s = cal::fit_k(synthetic_cases(1.3, 0.01, 3), o);
+  ASSERT_TRUE(s.ok());
+  EXPECT_FALSE(s.has_interval);
+  EXPECT_TRUE(std::isfinite(s.r2));
+  EXPECT_TRUE(s.warnings.empty());
+  EXPECT_TRUE(cal::fit_k(synthetic_cases(1.3, 0.01, 3)).has_interval);
+}
+
+TEST(CalibrateFitK, UnderflowAndOverflowOfVOverLfSayWhy) {
+  auto cases = synthetic_cases(1.0, 0.0, 1, 4);
+  for (auto& c : cases) c.clay_thickness_m = 1e-300;  // Tc² underflows: V/Lf = 0
+  auto s = cal::fit_k(cases);
+  EXPECT_EQ(s.status, cal::FitStatus::degenerate);
+  EXPECT_NE(s.message.find("Tc²/Lf underflows"), std::string::npos) << s.message;
+  EXPECT_EQ(s.message.find("every case has phi_clay >= phi_sand"), std::string::npos) << s.message;
+  cases = synthetic_cases(1.0, 0.0, 1, 4);
+  cases[2].clay_thickness_m = 1e300;  // Tc² overflows
+  s = cal::fit_k(cases);
+  EXPECT_EQ(s.status, cal::FitStatus::invalid_input);
+  EXPECT_NE(s.message.find("case 2 (s2): V/Lf"), std::string::npos) << s.message;
+  EXPECT_NE(s.message.find("overflows"), std::string::npos) << s.message;
+  // Thicknesses that k would need to exceed its upper bound for: named, not "success".
+  cases = synthetic_cases(1.0, 0.0, 1, 4);
+  for (auto& c : cases) c.smear_thickness_mean_m *= 1e9;
+  s = cal::fit_k(cases);
+  EXPECT_EQ(s.status, cal::FitStatus::degenerate);
+  EXPECT_NE(s.message.find("upper bound"), std::string::npos) << s.message;
+}
+
+TEST(CalibrateFitK, CasesAnywhereInTheInputRangesNeverFailTheOptimizer) {
+  // The ranges of CASES.csv (docs/calibration.md): φ in [0, 90), Tc in [1e-6, 1e5] m, Lf in
+  // [1e-6, 1e6] m, T̄cs 0 or [1e-9, 1e5] m, d̄ in (0, 1] m; log-uniform draws, seeded. NLopt
+  // stops far from the optimum on such data without the rescaled retry and the exact check.
+  gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng_set(rng, 11);
+  auto log_uniform = [&](double lo, double hi) {
+    return std::exp(std::log(lo) + (std::log(hi) - std::log(lo)) * gsl_rng_uniform(rng));
+  };
+  int fitted = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    std::vector<cal::SmearCase> cases;
+    const int n = 3 + static_cast<int>(gsl_rng_uniform_int(rng, 5));
+    for (int i = 0; i < n; ++i) {
+      cal::SmearCase c;
+      c.phi_clay_deg = 89.9 * gsl_rng_uniform(rng);
+      c.phi_sand_deg = 89.9 * gsl_rng_uniform(rng);
+      c.clay_thickness_m = log_uniform(1e-6, 1e5);
+      c.fault_trace_length_m = log_uniform(1e-6, 1e6);
+      c.smear_thickness_mean_m = gsl_rng_uniform(rng) < 0.2 ? 0.0 : log_uniform(1e-9, 1e5);
+      c.grain_diameter_m = log_uniform(1e-6, 1.0);
+      cases.push_back(c);
+    }
+    for (bool floor : {false, true}) {
+      cal::FitOptions o;
+      o.grain_floor = floor;
+      o.bootstrap_samples = 100;
+      const auto s = cal::fit_k(cases, o);
+      ASSERT_NE(s.status, cal::FitStatus::optimizer_failure) << trial << " " << s.full_report();
+      ASSERT_NE(s.status, cal::FitStatus::invalid_input) << trial << " " << s.full_report();
+      if (!s.ok()) continue;
+      ++fitted;
+      EXPECT_TRUE(std::isfinite(s.k) && s.k > 0.0);
+      if (!floor) {
+        EXPECT_NEAR(s.k, std::min(s.k_closed_form, o.upper_bound), 1e-4 * s.k) << trial;
+      }
+      EXPECT_EQ(s.brief_report().find("nan"), std::string::npos) << s.brief_report();
+    }
+  }
+  gsl_rng_free(rng);
+  EXPECT_GT(fitted, 100);
+}

@@ -52,7 +52,7 @@ std::vector<std::size_t> missing_cases(const BatchLayout& layout, const std::vec
 }
 
 PoolReport run_pool(const std::vector<std::size_t>& todo, const PoolOptions& options,
-                    const RunCaseFn& run_case, const ProgressFn& progress) {
+                    const RunCaseFn& run_case, const ProgressFn& progress, const StopFn& stop) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   PoolReport report;
@@ -64,6 +64,7 @@ PoolReport run_pool(const std::vector<std::size_t>& todo, const PoolOptions& opt
                                                      todo.size()));
   auto worker = [&] {
     for (;;) {
+      if (stop && stop()) return;
       const std::size_t k = next.fetch_add(1);
       if (k >= todo.size()) return;
       const std::size_t index = todo[k];
@@ -107,6 +108,7 @@ PoolReport run_pool(const std::vector<std::size_t>& todo, const PoolOptions& opt
     for (std::size_t w = 0; w < workers; ++w) threads.emplace_back(worker);
     for (auto& t : threads) t.join();
   }
+  report.not_started = todo.size() - report.outcomes.size();
   report.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   return report;
 }

@@ -57,7 +57,7 @@ FitSummary fit_csp_constant(const std::vector<SmearProfile>& profiles, const Fit
     s.message = "no profile stations given";
     return s;
   }
-  FitSummary fitted = detail::fit_proportional(obs, options);
+  FitSummary fitted = detail::fit_proportional(obs, options, false, "Tc²(1/d_fw + 1/d_hw)");
   fitted.model = s.model;
   return fitted;
 }

@@ -1,5 +1,6 @@
 #include "smear/calibrate/fit.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <nlopt.h>
@@ -66,13 +67,21 @@ std::string FitSummary::brief_report() const {
   os << std::setprecision(4);
   const char* name = model.rfind("Eq. 1", 0) == 0 ? "c" : "k";
   if (ok()) {
-    os << name << " = " << k << " [" << k_ci95[0] << ", " << k_ci95[1] << "] ("
-       << confidence * 100.0 << "%)";
-    if (grain_floor)
-      os << ", f = " << floor_diameters << " [" << floor_ci95[0] << ", " << floor_ci95[1]
-         << "] mean grain diameters";
-    os << ", R² = " << r2 << ", rmse = " << rmse << " m, n = " << n_cases
-       << ": success";
+    os << name << " = " << k;
+    if (has_interval)
+      os << " [" << k_ci95[0] << ", " << k_ci95[1] << "] (" << confidence * 100.0 << "%)";
+    else
+      os << " (no interval)";
+    if (grain_floor) {
+      os << ", f = " << floor_diameters;
+      if (has_interval) os << " [" << floor_ci95[0] << ", " << floor_ci95[1] << "]";
+      os << " mean grain diameters";
+    }
+    if (std::isfinite(r2))
+      os << ", R² = " << r2;
+    else
+      os << ", R² undefined";
+    os << ", rmse = " << rmse << " m, n = " << n_cases << ": success";
   } else {
     os << model << ": " << to_string(status) << ": " << message;
   }
@@ -85,6 +94,7 @@ std::string FitSummary::full_report() const {
   os << "Fit of " << model << "\n";
   os << "  " << brief_report() << "\n";
   if (!message.empty() && ok()) os << "  note: " << message << "\n";
+  for (const auto& w : warnings) os << "  warning: " << w << "\n";
   os << "  algorithm: NLopt " << algorithm << ", result " << optimizer_result << "\n";
   if (grain_floor)
     os << "  closed form (normal equations): k " << k_closed_form << ", f " << floor_closed_form
@@ -140,10 +150,39 @@ FitSummary fit_k(const std::vector<SmearCase>& cases, const FitOptions& options)
       s.message = os.str();
       return s;
     }
-    obs.push_back({eq5_regressor_m(cases[i]), cases[i].smear_thickness_mean_m, cases[i].id,
+    const double x = eq5_regressor_m(cases[i]);
+    if (!std::isfinite(x)) {
+      s.status = FitStatus::invalid_input;
+      std::ostringstream os;
+      os << "case " << i << (cases[i].id.empty() ? "" : " (" + cases[i].id + ")")
+         << ": V/Lf = [cot θc - cot θs]·Tc²/Lf overflows (clay_thickness_m "
+         << cases[i].clay_thickness_m << ", fault_trace_length_m " << cases[i].fault_trace_length_m
+         << ")";
+      s.message = os.str();
+      return s;
+    }
+    obs.push_back({x, cases[i].smear_thickness_mean_m, cases[i].id,
                    options.grain_floor ? cases[i].grain_diameter_m : 0.0});
   }
-  FitSummary fitted = detail::fit_proportional(obs, options, options.grain_floor);
+  // Every V/Lf 0 although some case has φc < φs: Tc²/Lf underflowed, which the message of
+  // the general check (every case has φc >= φs) would misstate.
+  const bool all_zero = std::all_of(obs.begin(), obs.end(), [](const auto& o) { return o.x == 0.0; });
+  const auto mechanical = std::find_if(cases.begin(), cases.end(), [](const SmearCase& c) {
+    return c.phi_clay_deg < c.phi_sand_deg;
+  });
+  if (!obs.empty() && all_zero && mechanical != cases.end()) {
+    const std::size_t i = static_cast<std::size_t>(mechanical - cases.begin());
+    std::ostringstream os;
+    os << "every V/Lf = [cot θc - cot θs]·Tc²/Lf is 0 in double precision although case " << i
+       << (cases[i].id.empty() ? "" : " (" + cases[i].id + ")") << " has phi_clay < phi_sand: "
+       << "Tc²/Lf underflows (clay_thickness_m " << cases[i].clay_thickness_m
+       << ", fault_trace_length_m " << cases[i].fault_trace_length_m << "); the constant is "
+       << "undetermined";
+    s.status = FitStatus::degenerate;
+    s.message = os.str();
+    return s;
+  }
+  FitSummary fitted = detail::fit_proportional(obs, options, options.grain_floor, "V/Lf");
   fitted.model = s.model;
   return fitted;
 }

@@ -6,8 +6,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <chrono>
+#include <csignal>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -16,6 +18,39 @@
 extern char** environ;
 
 namespace smear::calibrate {
+
+namespace {
+
+// What the stop handlers record: lock-free atomics, so the handler is async-signal-safe.
+std::atomic<int> g_stop_signal{0};
+std::atomic<unsigned> g_stop_count{0};  // how many stop signals arrived (each is forwarded)
+std::atomic<bool> g_handlers_installed{false};
+static_assert(std::atomic<int>::is_always_lock_free && std::atomic<unsigned>::is_always_lock_free);
+
+extern "C" void record_stop_signal(int sig) {
+  g_stop_signal.store(sig);
+  g_stop_count.fetch_add(1);
+}
+
+}  // namespace
+
+void install_stop_handlers() {
+  if (g_handlers_installed.exchange(true)) return;
+  struct sigaction sa {};
+  sa.sa_handler = &record_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+int stop_signal() { return g_stop_signal.load(); }
+
+std::string signal_name(int signal) {
+  if (signal == SIGINT) return "SIGINT";
+  if (signal == SIGTERM) return "SIGTERM";
+  return "signal " + std::to_string(signal);
+}
 
 ProcessResult run_process(const std::vector<std::string>& argv, const ProcessOptions& options) {
   using Clock = std::chrono::steady_clock;
@@ -43,6 +78,13 @@ ProcessResult run_process(const std::vector<std::string>& argv, const ProcessOpt
   for (auto& s : args) argp.push_back(s.data());
   argp.push_back(nullptr);
 
+  const bool stoppable = g_handlers_installed.load();
+  if (stoppable && stop_signal() != 0) {
+    result.stop_signal = stop_signal();
+    result.error = "not started: stopped by " + signal_name(result.stop_signal);
+    return result;
+  }
+
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   const std::string log = options.log_file.string();
@@ -50,35 +92,65 @@ ProcessResult run_process(const std::vector<std::string>& argv, const ProcessOpt
     posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     posix_spawn_file_actions_adddup2(&actions, 1, 2);
   }
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  if (options.own_process_group) {
+    // Its own process group, SIGINT/SIGTERM at their defaults (an ignored disposition would be
+    // inherited) and nothing blocked (a thread's mask would be inherited too).
+    sigset_t none, defaults;
+    sigemptyset(&none);
+    sigemptyset(&defaults);
+    sigaddset(&defaults, SIGINT);
+    sigaddset(&defaults, SIGTERM);
+    posix_spawnattr_setpgroup(&attr, 0);
+    posix_spawnattr_setsigmask(&attr, &none);
+    posix_spawnattr_setsigdefault(&attr, &defaults);
+    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK |
+                                        POSIX_SPAWN_SETSIGDEF);
+  }
   const auto t0 = Clock::now();
   pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argp[0], &actions, nullptr, argp.data(), envp.data());
+  const int rc = posix_spawn(&pid, argp[0], &actions, &attr, argp.data(), envp.data());
   posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attr);
   if (rc != 0) {
     result.error = "could not start " + argv[0] + ": " + std::strerror(rc);
     return result;
   }
   result.started = true;
+  // Signals go to the child's process group when it has one (reaching its own children).
+  const pid_t target = options.own_process_group ? -pid : pid;
 
   int status = 0;
-  if (options.timeout_s <= 0.0) {
+  if (options.timeout_s <= 0.0 && !stoppable) {
     while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
     }
   } else {
     bool term_sent = false;
     Clock::time_point term_time;
+    unsigned forwarded = 0;  // stop signals sent on so far (one arriving before the start too)
     for (;;) {
       const pid_t w = waitpid(pid, &status, WNOHANG);
       if (w == pid) break;
       if (w < 0 && errno != EINTR) break;
+      if (stoppable) {
+        const unsigned received = g_stop_count.load();
+        if (received != forwarded) {
+          result.stop_signal = stop_signal();
+          kill(target, result.stop_signal);
+          forwarded = received;
+        }
+      }
       const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
-      if (!term_sent && elapsed > options.timeout_s) {
-        kill(pid, SIGTERM);
+      if (options.timeout_s <= 0.0) {
+        // no limit: only stop signals to forward
+      } else if (!term_sent && elapsed > options.timeout_s) {
+        kill(target, SIGTERM);
         term_sent = true;
         term_time = Clock::now();
         result.timed_out = true;
       } else if (term_sent && Clock::now() - term_time > std::chrono::seconds(5)) {
-        kill(pid, SIGKILL);
+        kill(target, SIGKILL);
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
@@ -91,6 +163,10 @@ ProcessResult run_process(const std::vector<std::string>& argv, const ProcessOpt
 
 std::string describe(const ProcessResult& r) {
   if (!r.started) return r.error;
+  if (r.stop_signal != 0 && !r.timed_out)
+    return "stopped by " + signal_name(r.stop_signal) + " (forwarded to it; " +
+           (r.signal != 0 ? "killed by signal " + std::to_string(r.signal)
+                          : "exit code " + std::to_string(r.exit_code)) + ")";
   if (r.timed_out) return "timed out after " + std::to_string(static_cast<long>(r.wall_s)) + " s";
   if (r.signal != 0)
     return "killed by signal " + std::to_string(r.signal) + " (" + strsignal(r.signal) + ")";

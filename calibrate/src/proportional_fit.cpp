@@ -11,6 +11,8 @@
 #include <limits>
 #include <memory>
 #include <nlopt.hpp>
+#include <sstream>
+#include <stdexcept>
 
 namespace smear::calibrate::detail {
 namespace {
@@ -61,6 +63,7 @@ struct MinimizeResult {
   double a = 0.0, b = 0.0;
   double cost = 0.0;
   std::string result;  // NLopt result name, or the exception text
+  bool usage_error = false;  // NLopt refused the algorithm or its settings (invalid_argument)
 };
 
 MinimizeResult minimize(Objective& objective, nlopt::algorithm algorithm, const FitOptions& o,
@@ -98,10 +101,134 @@ MinimizeResult minimize(Objective& objective, nlopt::algorithm algorithm, const 
     out.result = std::string("forced stop: ") + e.what();
   } catch (const std::bad_alloc&) {
     out.result = "out of memory";
+  } catch (const std::invalid_argument& e) {
+    out.result = e.what();
+    out.usage_error = true;
   } catch (const std::exception& e) {
     out.result = e.what();
   }
   return out;
+}
+
+/// The exact minimiser of the objective within the bounds (a convex quadratic: the normal
+/// equations when their solution is inside the box, else the best 1-D solution along an
+/// edge), used to check what NLopt returns.
+struct ExactSolution {
+  double a = 0.0, b = 0.0, cost = 0.0;
+};
+/// Weighted second moments Σ w·u·v of the observations' x, y, z (the objective's weights).
+struct Moments {
+  double xx = 0.0, xy = 0.0, yy = 0.0, zz = 0.0, xz = 0.0, zy = 0.0;
+};
+Moments weighted_moments(const Objective& objective) {
+  Moments m;
+  for (std::size_t i = 0; i < objective.obs->size(); ++i) {
+    const double w = objective.weight ? (*objective.weight)[i] : 1.0;
+    const Observation& ob = (*objective.obs)[i];
+    m.xx += w * ob.x * ob.x;
+    m.xy += w * ob.x * ob.y;
+    m.yy += w * ob.y * ob.y;
+    m.zz += w * ob.z * ob.z;
+    m.xz += w * ob.x * ob.z;
+    m.zy += w * ob.z * ob.y;
+  }
+  return m;
+}
+
+ExactSolution exact_solution(Objective& objective, const FitOptions& o) {
+  const Moments m = weighted_moments(objective);
+  const double sxx = m.xx, sxy = m.xy, szz = m.zz, sxz = m.xz, szy = m.zy;
+  const double fub = o.floor_upper_bound;
+  auto best_a = [&](double b) {
+    return sxx > 0.0 ? std::clamp((sxy - b * sxz) / sxx, o.lower_bound, o.upper_bound) : o.lower_bound;
+  };
+  auto best_b = [&](double a) { return szz > 0.0 ? std::clamp((szy - a * sxz) / szz, 0.0, fub) : 0.0; };
+  std::vector<std::array<double, 2>> candidates;
+  if (!objective.with_z) {
+    candidates.push_back({best_a(0.0), 0.0});
+  } else {
+    const double det = sxx * szz - sxz * sxz;
+    if (det > 0.0) {
+      const double a = (sxy * szz - szy * sxz) / det, b = (sxx * szy - sxz * sxy) / det;
+      if (a >= o.lower_bound && a <= o.upper_bound && b >= 0.0 && b <= fub) candidates.push_back({a, b});
+    }
+    for (double a : {o.lower_bound, o.upper_bound}) candidates.push_back({a, best_b(a)});
+    for (double b : {0.0, fub}) candidates.push_back({best_a(b), b});
+  }
+  const int evaluations = objective.evaluations;  // the check is not NLopt's work
+  ExactSolution best;
+  for (std::size_t c = 0; c < candidates.size(); ++c) {
+    const double cost = objective(candidates[c].data(), nullptr);
+    if (c == 0 || cost < best.cost) best = {candidates[c][0], candidates[c][1], cost};
+  }
+  objective.evaluations = evaluations;
+  return best;
+}
+
+/// Whether NLopt's answer is the exact minimiser: the same parameters to 1e-4, or (with z,
+/// where k and f may trade off along a flat valley) the same cost.
+bool agrees(const MinimizeResult& r, const ExactSolution& e, bool with_z) {
+  auto close = [](double u, double v, double floor) {
+    return std::abs(u - v) <= 1e-4 * std::max(std::abs(u), std::abs(v)) + floor;
+  };
+  if (close(r.a, e.a, 0.0) && (!with_z || close(r.b, e.b, 1e-8))) return true;
+  return with_z && r.cost <= e.cost * (1.0 + 1e-9) + 1e-300;
+}
+
+/// minimize(), checked against the exact minimiser. Where NLopt fails or stops elsewhere on
+/// badly scaled data (within the input ranges V/Lf spans 1e-34 to 1e16 m, so the start at
+/// k = 1 can be 1e20 times off and the gradient vanish there), a second try in units where x
+/// and z have the size of y: x' = cx·x, z' = cz·z, fitting a' = a/cx and b' = b/cz within the
+/// bounds scaled alike; where that does not reach it either (cases whose regressors differ by
+/// 1e40, the least-squares answer then lying below the rounding of the cost), the exact
+/// minimiser is returned and the result says so. Data NLopt handles as they are take the first
+/// path only, so their results do not change. Only an algorithm NLopt refuses
+/// (invalid_argument, e.g. AUGLAG without a local optimiser) is a failure.
+MinimizeResult minimize_scaled(Objective& objective, nlopt::algorithm algorithm, const FitOptions& o,
+                               double start_a, double start_b) {
+  MinimizeResult first = minimize(objective, algorithm, o, start_a, start_b);
+  if (first.usage_error) return first;
+  const ExactSolution exact = exact_solution(objective, o);
+  if (first.ok && agrees(first, exact, objective.with_z)) return first;
+  std::string why = first.ok ? "stopped (" + first.result + ") away from the least-squares solution"
+                             : first.result;
+  auto use_exact = [&] {
+    MinimizeResult e;
+    e.ok = true;
+    e.a = exact.a;
+    e.b = exact.b;
+    e.cost = exact.cost;
+    e.result = "exact least-squares solution (NLopt " + why + ")";
+    return e;
+  };
+  const Moments m = weighted_moments(objective);
+  const double sxx = m.xx, syy = m.yy, szz = m.zz;
+  const double cx = sxx > 0.0 && syy > 0.0 ? std::sqrt(syy / sxx) : 1.0;
+  const double cz = szz > 0.0 && syy > 0.0 ? std::sqrt(syy / szz) : 1.0;
+  if (!(std::isfinite(cx) && cx > 0.0 && std::isfinite(cz) && cz > 0.0)) return use_exact();
+  std::vector<Observation> scaled = *objective.obs;
+  for (auto& ob : scaled) {
+    ob.x *= cx;
+    ob.z *= cz;
+  }
+  Objective second = objective;
+  second.obs = &scaled;
+  second.evaluations = 0;
+  FitOptions so = o;
+  so.lower_bound = o.lower_bound / cx;
+  so.upper_bound = o.upper_bound / cx;
+  so.floor_upper_bound = o.floor_upper_bound / cz;
+  MinimizeResult r = minimize(second, algorithm, so, std::clamp(1.0, so.lower_bound, so.upper_bound),
+                              std::clamp(1.0, 0.0, so.floor_upper_bound));
+  objective.evaluations += second.evaluations;
+  r.a = std::clamp(r.a * cx, o.lower_bound, o.upper_bound);
+  r.b = std::clamp(r.b * cz, 0.0, o.floor_upper_bound);
+  if (!r.ok || !agrees(r, exact, objective.with_z)) {
+    why += "; rescaled: " + (r.ok ? "stopped (" + r.result + ") away from it too" : r.result);
+    return use_exact();
+  }
+  r.result += " (rescaled; first try: " + why + ")";
+  return r;
 }
 
 /// Percentile interval at `confidence` of sorted estimates.
@@ -112,9 +239,17 @@ std::array<double, 2> percentile_interval(std::vector<double>& e, double confide
           gsl_stats_quantile_from_sorted_data(e.data(), 1, e.size(), 1.0 - tail)};
 }
 
+std::string number_text(double v) {
+  std::ostringstream os;
+  os.precision(4);
+  os << v;
+  return os.str();
+}
+
 }  // namespace
 
-FitSummary fit_proportional(const std::vector<Observation>& obs, const FitOptions& o, bool with_z) {
+FitSummary fit_proportional(const std::vector<Observation>& obs, const FitOptions& o, bool with_z,
+                            const std::string& x_name) {
   const auto t0 = Clock::now();
   FitSummary s;
   s.algorithm = o.algorithm;
@@ -156,6 +291,20 @@ FitSummary fit_proportional(const std::vector<Observation>& obs, const FitOption
                 "cannot be told apart";
     return s;
   }
+  // Through the origin, one value of x > 0 (every case alike, or one parameter set repeated)
+  // fixes the constant as a ratio, mean(y)/x, but tests nothing: R² is undefined, and every
+  // bootstrap resample is the same data, so there is no interval either.
+  // Cases at x = 0 (V = 0) are predicted 0 whatever the constant, so they do not count.
+  bool single_x = false;
+  if (!with_z) {
+    double x_min = std::numeric_limits<double>::infinity(), x_max = 0.0;
+    for (const auto& ob : obs) {
+      if (ob.x == 0.0) continue;
+      x_min = std::min(x_min, ob.x);
+      x_max = std::max(x_max, ob.x);
+    }
+    single_x = x_max - x_min <= 1e-9 * x_max;
+  }
   s.k_closed_form = with_z ? (sxy * szz - szy * sxz) / det : sxy / sxx;
   if (with_z) s.floor_closed_form = (sxx * szy - sxz * sxy) / det;
 
@@ -170,7 +319,7 @@ FitSummary fit_proportional(const std::vector<Observation>& obs, const FitOption
   s.initial_cost = objective(start, nullptr);
   objective.evaluations = 0;
   const auto t_fit = Clock::now();
-  const MinimizeResult main = minimize(objective, algorithm, o, start[0], start[1]);
+  const MinimizeResult main = minimize_scaled(objective, algorithm, o, start[0], start[1]);
   s.timings.fit_s = seconds_since(t_fit);
   s.evaluations = objective.evaluations;
   s.optimizer_result = main.result;
@@ -204,13 +353,39 @@ FitSummary fit_proportional(const std::vector<Observation>& obs, const FitOption
     s.residuals.push_back(std::move(r));
   }
   s.rmse = std::sqrt(ss_res / static_cast<double>(obs.size()));
-  s.r2 = ss_tot > 0.0 ? 1.0 - ss_res / ss_tot : nan;
+  // SStot at the rounding level of y (identical measurements whose mean is not exactly one
+  // of them) is 0: R² would be noise (R² = -1e4 was seen for three identical runs).
+  const bool constant_y = !(ss_tot > 1e-24 * syy);
+  s.r2 = single_x || constant_y ? nan : 1.0 - ss_res / ss_tot;
+  double x_single = 0.0;
+  for (const auto& ob : obs) x_single = std::max(x_single, ob.x);
+  if (single_x)
+    s.warnings.push_back(std::string(s.n_zero_regressor > 0 ? "every case with " + x_name + " > 0"
+                                                           : "every case") +
+                         " has the same " + x_name + " (" + number_text(x_single) +
+                         " m): the constant is only the ratio of the mean measured thickness to it, "
+                         "R² is undefined and no confidence interval is given; cases at two or more " +
+                         x_name + " values are needed to test the model");
+  else if (constant_y)
+    s.warnings.push_back("every measured thickness is the same (" + number_text(obs.front().y) +
+                         " m): R² (1 - SSres/SStot) is undefined, SStot being 0");
 
+  if (s.k >= o.upper_bound * (1.0 - 1e-9)) {
+    s.status = FitStatus::degenerate;
+    s.message = "the fitted constant reached its upper bound " + number_text(o.upper_bound) +
+                " (closed form " + number_text(s.k_closed_form) + "): the measured thicknesses are "
+                "far larger than " + x_name + " allows; check the units (metres) of the inputs";
+    s.timings.total_s = seconds_since(t0);
+    return s;
+  }
   if (!(s.k > 0.0)) {
     s.status = FitStatus::degenerate;
     s.message = with_z ? "the fitted k is 0: the grain floor alone explains the measured smears"
-                       : "the fitted constant is 0: no case shows a smear (every measured "
-                         "thickness is 0)";
+                : syy > 0.0 ? "the fitted constant is 0: every case with " + x_name +
+                                  " > 0 has a measured thickness of 0 (the smears measured are "
+                                  "all at " + x_name + " = 0)"
+                            : std::string("the fitted constant is 0: no case shows a smear (every "
+                                          "measured thickness is 0)");
     s.timings.total_s = seconds_since(t0);
     return s;
   }
@@ -218,7 +393,7 @@ FitSummary fit_proportional(const std::vector<Observation>& obs, const FitOption
   // Percentile bootstrap over the observations.
   s.k_ci95 = {s.k, s.k};
   s.floor_ci95 = {s.floor_diameters, s.floor_diameters};
-  if (o.bootstrap_samples > 0) {
+  if (o.bootstrap_samples > 0 && !single_x) {
     const auto t_boot = Clock::now();
     std::unique_ptr<gsl_rng, decltype(&gsl_rng_free)> rng(gsl_rng_alloc(gsl_rng_mt19937),
                                                          &gsl_rng_free);
@@ -247,7 +422,7 @@ FitSummary fit_proportional(const std::vector<Observation>& obs, const FitOption
       if (!(bxx > 0.0)) continue;  // a resample of V = 0 cases only: undetermined, redraw
       if (with_z && !(bxx * bzz - bxz * bxz > 1e-10 * bxx * bzz)) continue;  // k, f confounded
       objective.scale = byy > 0.0 ? byy : 1.0;
-      const MinimizeResult b = minimize(objective, algorithm, o, s.k, s.floor_diameters);
+      const MinimizeResult b = minimize_scaled(objective, algorithm, o, s.k, s.floor_diameters);
       if (!b.ok) {
         failure = b.result;
         break;
@@ -268,6 +443,10 @@ FitSummary fit_proportional(const std::vector<Observation>& obs, const FitOption
       s.k_bootstrap_sd = gsl_stats_sd(estimates.data(), 1, estimates.size());
       s.k_ci95 = percentile_interval(estimates, o.confidence);
       if (with_z) s.floor_ci95 = percentile_interval(floors, o.confidence);
+      s.has_interval = true;
+    } else {
+      s.warnings.push_back("fewer than 2 bootstrap resamples could be fitted: no confidence "
+                           "interval is given");
     }
     if (estimates.size() < static_cast<std::size_t>(o.bootstrap_samples))
       s.message = "only " + std::to_string(estimates.size()) + " of " +

@@ -20,8 +20,8 @@ struct Observation {
 /// Fits `a` in y = a·x, or (with_z) `a` and `b` in y = a·x + b·z, b in [0,
 /// options.floor_upper_bound]. Expects validated options and finite observations (x, z >= 0,
 /// y >= 0); checks the count and degeneracy itself. Fills every field of the summary but
-/// `model` (b goes to floor_diameters).
+/// `model` (b goes to floor_diameters). `x_name` names x in messages ("V/Lf").
 FitSummary fit_proportional(const std::vector<Observation>& obs, const FitOptions& options,
-                            bool with_z = false);
+                            bool with_z = false, const std::string& x_name = "the regressor");
 
 }  // namespace smear::calibrate::detail

@@ -4,11 +4,17 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -23,6 +29,7 @@
 #include "smear/analytic/smear_thickness.hpp"
 #include "support/calibrate_io.hpp"
 #include "support/json_input.hpp"
+#include "support/predict_extras.hpp"
 #include "support/sdem_case.hpp"
 #include "data_dirs.hpp"
 
@@ -44,12 +51,66 @@ std::string duration_text(double s) {
   return os.str();
 }
 
+/// An output of `option` must not be the input `input` (named `input_option`): writing it
+/// would replace what the run reads. Both paths are named.
+void refuse_output_over_input(const std::string& option, const std::string& output,
+                              const std::string& input_option, const std::string& input) {
+  if (!output.empty() && !input.empty() && same_file(output, input))
+    throw InputError(option + " " + output + ": is also an input of this run (" + input_option +
+                     " " + input + "): choose another path");
+}
+
+/// An output file of `option` (--out, --plot of `calibrate fit`): not empty, in a directory
+/// that exists and where a file can be created, and not itself a directory.
+void require_output_file(const std::string& option, const std::string& path) {
+  if (path.empty()) throw InputError(option + ": the output path is empty");
+  fs::path parent = fs::path(path).parent_path();
+  if (parent.empty()) parent = ".";
+  std::error_code ec;
+  if (!fs::is_directory(parent, ec))
+    throw InputError(option + " " + path + ": directory " + parent.string() + " does not exist");
+  if (fs::is_directory(path, ec))
+    throw InputError(option + " " + path + ": is a directory (give a file name)");
+  require_creatable_output(option, path);
+}
+
+/// The batch directory that `calibrate plan --out` creates (or fills): not empty, not an
+/// existing file, under a directory in which it can be created, and with no file where
+/// cases/, runs/ or logs/ go. Found before anything is written.
+void require_batch_directory(const std::string& out) {
+  if (out.empty()) throw InputError("--out: the batch directory path is empty");
+  std::error_code ec;
+  const fs::file_status st = fs::status(out, ec);
+  if (fs::exists(st) && !fs::is_directory(st))
+    throw InputError("--out " + out + ": exists and is not a directory (a batch is a directory; "
+                     "choose a new path)");
+  fs::path existing = fs::absolute(out, ec).lexically_normal();
+  while (!fs::exists(existing, ec) && existing.has_parent_path() && existing != existing.parent_path())
+    existing = existing.parent_path();
+  if (!fs::is_directory(existing, ec))
+    throw InputError("--out " + out + ": " + existing.string() + " is not a directory");
+  // A real probe (access() says yes to root everywhere, /proc included).
+  const fs::path probe = existing / (".smear-plan-probe-" + std::to_string(::getpid()));
+  std::FILE* f = std::fopen(probe.c_str(), "wb");
+  if (f == nullptr)
+    throw InputError("--out " + out + ": cannot create files in " + existing.string() + " (" +
+                     std::strerror(errno) + ")");
+  std::fclose(f);
+  fs::remove(probe, ec);
+  for (const char* sub : {"cases", "runs", "logs"}) {
+    const fs::path p = fs::path(out) / sub;
+    if (fs::exists(p, ec) && !fs::is_directory(p, ec))
+      throw InputError("--out " + out + ": " + p.string() + " exists and is not a directory");
+  }
+}
+
 // ---------------------------------------------------------------- plan
 struct PlanOptions {
   std::string sweep, out;
 };
 
 void run_plan(const PlanOptions& o) {
+  require_batch_directory(o.out);
   const SweepInput sweep = load_sweep_file(o.sweep, data_dirs());
   const cal::SweepPlan plan = cal::plan_sweep(sweep.base, sweep.spec);
   if (!plan.ok()) throw InputError(o.sweep + ": " + plan.error);
@@ -67,9 +128,20 @@ void run_plan(const PlanOptions& o) {
     load_sdem_case(JsonNode::parse(text, "cases/" + c.id + ".json"));
     documents.emplace_back(c.id, text);
   }
-  fs::create_directories(o.out + "/cases");
-  fs::create_directories(o.out + "/runs");
-  fs::create_directories(o.out + "/logs");
+  // No file written may be one that is read (a sweep or base case kept inside the batch).
+  std::vector<std::string> outputs{layout.manifest().string(), layout.sbatch().string()};
+  for (const auto& [id, text] : documents) outputs.push_back(layout.case_file(id).string());
+  for (const auto& f : outputs) {
+    refuse_output_over_input("--out", f, "SWEEP.json", o.sweep);
+    refuse_output_over_input("--out", f, "base case", sweep.base_case_file);
+  }
+  try {
+    fs::create_directories(o.out + "/cases");
+    fs::create_directories(o.out + "/runs");
+    fs::create_directories(o.out + "/logs");
+  } catch (const fs::filesystem_error& e) {
+    throw InputError("--out " + o.out + ": cannot create the batch directories: " + e.code().message());
+  }
 
   BatchManifest m;
   m.name = sweep.name;
@@ -122,6 +194,19 @@ void write_failure(const cal::BatchLayout& layout, const std::string& id, const 
 }
 
 void run_batch(const RunOptions& o) {
+  if (o.batch.empty()) throw InputError("batch directory: the path is empty");
+  if (!(o.timeout_s >= 0.0 && o.timeout_s <= 1e7))  // CLI11's range check lets NaN through
+    throw InputError("--timeout " + format_value(o.timeout_s) + ": must be in [0, 1e7] s (0: no limit)");
+  if (!o.runner.empty()) {
+    std::error_code ec;
+    if (!fs::exists(o.runner, ec))
+      throw InputError("--runner " + o.runner + ": no such file");
+    if (!fs::is_regular_file(o.runner, ec))
+      throw InputError("--runner " + o.runner + ": not a regular file (give an executable program)");
+    if (::access(o.runner.c_str(), X_OK) != 0)
+      throw InputError("--runner " + o.runner + ": not executable (" + std::strerror(errno) +
+                       "; chmod +x it)");
+  }
   const cal::BatchLayout layout{fs::path(o.batch)};
   const BatchManifest m = load_manifest(layout);
   std::string err;
@@ -154,6 +239,9 @@ void run_batch(const RunOptions& o) {
   }
   fs::create_directories(layout.root / "runs");
   fs::create_directories(layout.root / "logs");
+  // SIGINT/SIGTERM from here on: forwarded to the running cases (each in a process group of
+  // its own), which are waited for; no new case starts; then exit 128 + the signal.
+  cal::install_stop_handlers();
 
   auto run_case = [&](std::size_t i) {
     const std::string& id = ids[i];
@@ -163,6 +251,7 @@ void run_batch(const RunOptions& o) {
     po.log_file = layout.log_file(id);
     po.environment = {{"OMP_NUM_THREADS", std::to_string(threads)}};
     po.timeout_s = o.timeout_s;
+    po.own_process_group = true;
     const cal::ProcessResult r = cal::run_process(argv, po);
     cal::CaseOutcome out;
     out.wall_s = r.wall_s;
@@ -170,6 +259,9 @@ void run_batch(const RunOptions& o) {
     if (r.ok() && fs::is_regular_file(layout.result_file(id), ec)) {
       out.ok = true;
       fs::remove(layout.failure_file(id), ec);
+    } else if (r.stop_signal != 0) {
+      // Stopped, not failed: no failed/<id>.json; the next `calibrate run` does it again.
+      out.error = r.started ? cal::describe(r) : r.error;
     } else {
       out.error = r.ok() ? "exited 0 but wrote no " + layout.result_file(id).string() : cal::describe(r);
       write_failure(layout, id, out, cal::file_tail(layout.log_file(id), 1500));
@@ -177,13 +269,31 @@ void run_batch(const RunOptions& o) {
     return out;
   };
   auto progress = [&](const cal::PoolProgress& p) {
+    const bool stopped = !p.last.ok && cal::stop_signal() != 0;
+    const std::string what = p.last.ok ? " done"
+                             : stopped ? " " + p.last.error
+                                       : " FAILED (" + p.last.error + ")";
     std::cerr << "calibrate run: [" << p.finished << "/" << p.total << "] " << ids[p.last_index]
-              << (p.last.ok ? " done" : " FAILED (" + p.last.error + ")") << " in "
-              << duration_text(p.last.wall_s) << "; " << p.failed << " failed; elapsed "
-              << duration_text(p.elapsed_s) << ", about " << duration_text(p.remaining_s)
-              << " left\n";
+              << what << " in " << duration_text(p.last.wall_s);
+    if (stopped)
+      std::cerr << "; elapsed " << duration_text(p.elapsed_s) << "\n";
+    else
+      std::cerr << "; " << p.failed << " failed; elapsed " << duration_text(p.elapsed_s)
+                << ", about " << duration_text(p.remaining_s) << " left\n";
   };
-  const cal::PoolReport report = cal::run_pool(todo, {o.jobs}, run_case, progress);
+  const cal::PoolReport report = cal::run_pool(todo, {o.jobs}, run_case, progress,
+                                               [] { return cal::stop_signal() != 0; });
+  if (const int sig = cal::stop_signal(); sig != 0) {
+    std::cerr << "calibrate run: stopped by " << cal::signal_name(sig)
+              << ": it was passed on to the running cases and they were waited for; "
+              << report.succeeded << " done, " << report.not_started
+              << " not started; `smear calibrate run " << o.batch
+              << "` does the cases without a result (an interrupted `smear sdem run --resume` "
+                 "goes on from its last checkpoint)\n";
+    std::cerr.flush();
+    std::cout.flush();
+    std::exit(128 + sig);
+  }
   std::cerr << "calibrate run: " << report.succeeded << " done, " << report.failed << " failed in "
             << duration_text(report.wall_s) << "\n";
   if (report.failed > 0) {
@@ -204,21 +314,52 @@ struct FitCliOptions {
   int bootstrap = 2000;
   long long seed = 1;
   std::vector<std::string> notes;
+  bool plot_given = false, friction_given = false;  // given on the command line, maybe as ""
 };
+
+/// Fewest bootstrap resamples for a percentile interval (0: none): with fewer, the 2.5 % tails
+/// of a 95 % interval hold a resample or two.
+constexpr int kMinBootstrap = 100;
 
 void run_fit(const FitCliOptions& o) {
   if (o.batch.empty() == o.tables.empty())
     throw InputError("give either a batch directory or --table CASES.csv (one or more tables), "
                      "not both");
+  for (const auto& t : o.tables)
+    if (t.empty()) throw InputError("--table: the path is empty");
+  if (o.plot_given && o.plot.empty()) throw InputError("--plot: the output path is empty");
+  if (o.friction_given && o.measured_friction.empty())
+    throw InputError("--measured-friction: the path is empty");
+  if (o.out.empty()) throw InputError("--out: the output path is empty");
   if (!o.plot.empty() && !figures::Canvas::supported(o.plot))
     throw InputError("--plot " + o.plot + ": unsupported format (use .png, .svg or .pdf)");
-  for (const auto& [opt, p] : {std::pair<std::string, std::string>{"--out", o.out}, {"--plot", o.plot}}) {
-    if (p.empty()) continue;
-    fs::path parent = fs::path(p).parent_path();
-    std::error_code ec;
-    if (!parent.empty() && !fs::is_directory(parent, ec))
-      throw InputError(opt + " " + p + ": directory " + parent.string() + " does not exist");
+  if (o.bootstrap != 0 && o.bootstrap < kMinBootstrap)
+    throw InputError("--bootstrap " + std::to_string(o.bootstrap) + ": give 0 (no interval) or at least " +
+                     std::to_string(kMinBootstrap) + " resamples (a 95% percentile interval from fewer "
+                     "rests on one or two resamples in each tail)");
+  if (o.bootstrap == 0 && !o.plot.empty())
+    throw InputError("--plot " + o.plot + ": the figure draws the interval of k, and --bootstrap 0 "
+                     "gives none: drop --plot or give --bootstrap >= " + std::to_string(kMinBootstrap));
+  // Outputs: two different files, neither of them an input, both writable; all found before
+  // anything is read or computed.
+  if (!o.plot.empty() && same_file(o.out, o.plot))
+    throw InputError("--out " + o.out + " and --plot " + o.plot + " are the same file: give two paths");
+  std::optional<BatchManifest> manifest;
+  std::vector<std::pair<std::string, std::string>> inputs_read;  // (option, path)
+  for (const auto& t : o.tables) inputs_read.emplace_back("--table", t);
+  if (!o.measured_friction.empty()) inputs_read.emplace_back("--measured-friction", o.measured_friction);
+  if (!o.batch.empty()) {
+    const cal::BatchLayout layout{fs::path(o.batch)};
+    manifest = load_manifest(layout);
+    inputs_read.emplace_back("batch manifest", layout.manifest().string());
+    for (const auto& c : manifest->cases)
+      inputs_read.emplace_back("result of case " + c.id, layout.result_file(c.id).string());
   }
+  for (const auto& [opt, out] : {std::pair<std::string, std::string>{"--out", o.out}, {"--plot", o.plot}})
+    for (const auto& [what, in] : inputs_read) refuse_output_over_input(opt, out, what, in);
+  require_output_file("--out", o.out);
+  if (!o.plot.empty()) require_output_file("--plot", o.plot);
+
   cal::FitOptions options;
   options.algorithm = o.algorithm;
   options.bootstrap_samples = o.bootstrap;
@@ -250,7 +391,7 @@ void run_fit(const FitCliOptions& o) {
     provenance["source"] = o.tables.size() > 1 ? "tables" : "table";
   } else {
     const cal::BatchLayout layout{fs::path(o.batch)};
-    const BatchManifest m = load_manifest(layout);
+    const BatchManifest& m = *manifest;
     ojson inputs = ojson::array(), missing = ojson::array(), excluded = ojson::array();
     std::error_code ec;
     for (const auto& c : m.cases) {
@@ -349,6 +490,11 @@ void run_fit(const FitCliOptions& o) {
     throw InputError(where + ": cannot fit k: " + std::string(cal::to_string(fit.status)) + ": " +
                      fit.message);
   }
+  if (!o.plot.empty() && (!fit.has_interval || !std::isfinite(fit.r2)))
+    throw InputError("--plot " + o.plot + ": the figure needs R² and the interval of k, and this fit "
+                     "has " + (std::isfinite(fit.r2) ? "no interval" : "no R²") + " (" +
+                     (fit.warnings.empty() ? std::string("see above") : fit.warnings.front()) +
+                     "): nothing written; fit without --plot");
   std::optional<cal::FitSummary> csp;
   if (!profiles.empty()) {
     csp = cal::fit_csp_constant(profiles, options);
@@ -357,6 +503,17 @@ void run_fit(const FitCliOptions& o) {
   const ojson doc = calibration_to_json(fit, cases, assigned.empty() ? nullptr : &assigned,
                                          measured_lf.empty() ? nullptr : &measured_lf,
                                          csp ? &*csp : nullptr, options, provenance);
+  // calibration.json goes to a temporary first and into place after the figure, so a failure
+  // of either leaves neither.
+  AtomicOutput json_out(o.out);
+  {
+    const std::string text = doc.dump(2) + "\n";
+    std::ofstream f(json_out.tmp(), std::ios::binary | std::ios::trunc);
+    if (!f) throw std::runtime_error(o.out + ": cannot open for writing");
+    f.write(text.data(), static_cast<std::streamsize>(text.size()));
+    f.flush();
+    if (!f) throw std::runtime_error(o.out + ": write failed");
+  }
   if (!o.plot.empty()) {
     figures::CalibrationPlotInput pin;
     pin.cases = cases;
@@ -372,7 +529,13 @@ void run_fit(const FitCliOptions& o) {
     }
     figures::draw_calibration_plot(o.plot, pin);
   }
-  write_file_atomic(o.out, doc.dump(2) + "\n");
+  try {
+    json_out.commit();
+  } catch (...) {
+    std::error_code ec;
+    if (!o.plot.empty()) fs::remove(o.plot, ec);  // no figure without its calibration.json
+    throw;
+  }
   std::cout << fit.brief_report() << "\n";
   if (csp && csp->ok()) std::cout << "CSP (Eq. 1): " << csp->brief_report() << "\n";
   std::cout << "wrote " << o.out << (o.plot.empty() ? "" : " and " + o.plot) << "\n";
@@ -417,8 +580,9 @@ void add_calibrate_command(CLI::App& root) {
               "fit T_cs = k*V/Lf + f*d (d: each run's mean particle diameter) instead of Eq. 5 "
               "through the origin; k is then free of the simulations' grain-size floor");
   f->add_option("--out", fit->out, "calibration.json to write (CONTRACTS.md §B)")->required();
-  f->add_option("--plot", fit->plot, "Fig. 4-style figure (.png, .svg, .pdf)");
-  f->add_option("--bootstrap", fit->bootstrap, "bootstrap resamples for k_ci95")
+  auto* plot_opt = f->add_option("--plot", fit->plot, "Fig. 4-style figure (.png, .svg, .pdf)");
+  f->add_option("--bootstrap", fit->bootstrap,
+                "bootstrap resamples for k_ci95: 0 (no interval) or 100 to 10000000")
       ->check(CLI::Range(0, 10000000));
   f->add_option("--seed", fit->seed, "seed of the bootstrap")->check(CLI::Range(0LL, (1LL << 62)));
   f->add_option("--algorithm", fit->algorithm, "NLopt algorithm (LD_LBFGS, LD_MMA, LN_COBYLA, ...)");
@@ -426,10 +590,14 @@ void add_calibrate_command(CLI::App& root) {
   f->add_option("--lf", fit->lf,
                 "Lf of SDEM results: \"measured\" (result.json, default) or \"model\" "
                 "((throw + Tc)/sin dip, as smear predict)");
-  f->add_option("--measured-friction", fit->measured_friction,
+  auto* friction_opt = f->add_option("--measured-friction", fit->measured_friction,
                 "JSON of biaxially measured friction angles per assigned angle (SDEM.md §5); "
                 "Eq. 5 then uses the measured angles");
-  f->callback([fit] { run_fit(*fit); });
+  f->callback([fit, plot_opt, friction_opt] {
+    fit->plot_given = plot_opt->count() > 0;
+    fit->friction_given = friction_opt->count() > 0;
+    run_fit(*fit);
+  });
 }
 
 CommandRegistration registration{"calibrate", 30, &add_calibrate_command};

@@ -21,6 +21,23 @@ using ojson = nlohmann::ordered_json;
 
 namespace {
 
+// Physical ranges of a fit case, the same for a CASES.csv row and a result.json
+// (docs/calibration.md, "CASES.csv"). Bounded so that V/Lf = [cot θc − cot θs]·Tc²/Lf can
+// neither overflow nor underflow to 0 and the fit stays well scaled: Tc from 1 µm to
+// 100 km, Lf from 1 µm to 1000 km, a smear of 0 (none) or 1 nm to 100 km, grains of at
+// most 1 m.
+const Range kAngleDeg = Range::half_open(0, 90);
+const Range kClayThicknessM = Range::closed(1e-6, 1e5);
+const Range kTraceLengthM = Range::closed(1e-6, 1e6);
+const Range kSmearThicknessM = Range::closed(0, 1e5);
+constexpr double kMinSmearM = 1e-9;  // a smear thinner than 1 nm is none: give 0
+const Range kGrainDiameterM = Range::closed(0, 1);
+
+/// The message for a measured smear thickness in (0, 1 nm), or "" when it is in range.
+std::string smear_below_floor(double v) {
+  if (!(v > 0.0 && v < kMinSmearM)) return {};
+  return format_value(v) + " m is below 1e-09 m (1 nm): give 0 for no smear";
+}
 
 std::vector<fs::path> preset_dirs(const DataDirs& dirs) {
   std::vector<fs::path> out;
@@ -333,11 +350,13 @@ LoadedResult load_result_file(const std::string& path, const std::string& id) {
     r.usable = false;
     return r;
   }
-  c.phi_clay_deg = root.number("phi_clay_deg", Range::half_open(0, 90));
-  c.phi_sand_deg = root.number("phi_sand_deg", Range::half_open(0, 90));
-  c.clay_thickness_m = root.number("clay_thickness_m", Range::positive());
-  c.fault_trace_length_m = root.number("fault_trace_length_m", Range::positive());
-  c.smear_thickness_mean_m = root.number("smear_thickness_mean_m", Range::non_negative());
+  c.phi_clay_deg = root.number("phi_clay_deg", kAngleDeg);
+  c.phi_sand_deg = root.number("phi_sand_deg", kAngleDeg);
+  c.clay_thickness_m = root.number("clay_thickness_m", kClayThicknessM);
+  c.fault_trace_length_m = root.number("fault_trace_length_m", kTraceLengthM);
+  c.smear_thickness_mean_m = root.number("smear_thickness_mean_m", kSmearThicknessM);
+  if (const std::string why = smear_below_floor(c.smear_thickness_mean_m); !why.empty())
+    root.at("smear_thickness_mean_m").fail(why);
   r.throw_m = root.number_or("throw_m", 0.0, Range::non_negative());
   if (auto in = root.find("input"); in && in->is_object()) {
     if (auto f = in->find("fault"); f && f->is_object() && f->has("dip_deg"))
@@ -345,8 +364,8 @@ LoadedResult load_result_file(const std::string& path, const std::string& id) {
     // d̄ of the run, from its particle size distribution (for the grain-floor fit)
     if (auto pa = in->find("particles"); pa && pa->is_object() && pa->has("radius_min_m") &&
                                           pa->has("radius_max_m")) {
-      const double rmin = pa->number("radius_min_m", Range::positive());
-      const double rmax = pa->number("radius_max_m", Range::closed(rmin, 1e308));
+      const double rmin = pa->number("radius_min_m", Range::open_closed(0, 0.5 * kGrainDiameterM.hi));
+      const double rmax = pa->number("radius_max_m", Range::closed(rmin, 0.5 * kGrainDiameterM.hi));
       const auto d = sdem::size_distribution_from_string(
           pa->choice_or("size_distribution", "inverse_square", {"inverse_square", "uniform"}));
       c.grain_diameter_m = 2.0 * sdem::mean_radius_m(d, rmin, rmax);
@@ -406,6 +425,9 @@ std::vector<std::string> split_csv_line(const std::string& line) {
 }  // namespace
 
 std::vector<calibrate::SmearCase> load_cases_csv(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec))
+    throw InputError(path + ": is a directory, not a CSV file (give the table's file)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot read the file");
   const std::vector<std::string> required{"phi_clay_deg", "phi_sand_deg", "clay_thickness_m",
@@ -454,7 +476,7 @@ std::vector<calibrate::SmearCase> load_cases_csv(const std::string& path) {
     if (cells.size() != header.size())
       throw InputError(where + ": " + std::to_string(cells.size()) + " fields, the header has " +
                        std::to_string(header.size()));
-    auto number = [&](const std::string& name, const Range& range) {
+    auto number = [&](const std::string& name, const Range& range, const char* unit) {
       const std::string& text = cells[column[name]];
       const std::string at = where + ", column " + name + ": ";
       if (text.empty()) throw InputError(at + "empty (a number is required)");
@@ -467,16 +489,20 @@ std::vector<calibrate::SmearCase> load_cases_csv(const std::string& path) {
       }
       if (used != text.size() || used == 0) throw InputError(at + "\"" + text + "\" is not a number");
       if (!std::isfinite(v)) throw InputError(at + "\"" + text + "\" is not a finite number");
-      if (!range.contains(v)) throw InputError(at + format_value(v) + " is outside " + range.describe());
+      if (!range.contains(v))
+        throw InputError(at + format_value(v) + " is outside " + range.describe() + " " + unit);
       return v;
     };
     calibrate::SmearCase c;
-    c.phi_clay_deg = number("phi_clay_deg", Range::half_open(0, 90));
-    c.phi_sand_deg = number("phi_sand_deg", Range::half_open(0, 90));
-    c.clay_thickness_m = number("clay_thickness_m", Range::positive());
-    c.fault_trace_length_m = number("fault_trace_length_m", Range::positive());
-    c.smear_thickness_mean_m = number("smear_thickness_mean_m", Range::non_negative());
-    if (column.count("grain_diameter_m")) c.grain_diameter_m = number("grain_diameter_m", Range::non_negative());
+    c.phi_clay_deg = number("phi_clay_deg", kAngleDeg, "deg");
+    c.phi_sand_deg = number("phi_sand_deg", kAngleDeg, "deg");
+    c.clay_thickness_m = number("clay_thickness_m", kClayThicknessM, "m");
+    c.fault_trace_length_m = number("fault_trace_length_m", kTraceLengthM, "m");
+    c.smear_thickness_mean_m = number("smear_thickness_mean_m", kSmearThicknessM, "m");
+    if (const std::string why = smear_below_floor(c.smear_thickness_mean_m); !why.empty())
+      throw InputError(where + ", column smear_thickness_mean_m: " + why);
+    if (column.count("grain_diameter_m"))
+      c.grain_diameter_m = number("grain_diameter_m", kGrainDiameterM, "m");
     c.id = id_col != no_id ? cells[id_col] : "row" + std::to_string(row);
     cases.push_back(std::move(c));
   }
@@ -511,13 +537,14 @@ ojson calibration_to_json(const calibrate::FitSummary& k_fit,
   ojson j;
   j["schema"] = "smear-calibration/1";
   j["k"] = k_fit.k;
-  j["k_ci95"] = {k_fit.k_ci95[0], k_fit.k_ci95[1]};
-  if (std::isfinite(k_fit.r2)) j["r2"] = k_fit.r2;
+  if (k_fit.has_interval) j["k_ci95"] = {k_fit.k_ci95[0], k_fit.k_ci95[1]};
+  if (std::isfinite(k_fit.r2)) j["r2"] = k_fit.r2;  // absent when undefined (provenance.fit.warnings)
   j["rmse"] = k_fit.rmse;
   j["n_cases"] = k_fit.n_cases;
   if (k_fit.grain_floor) {
     j["grain_floor_diameters"] = k_fit.floor_diameters;
-    j["grain_floor_diameters_ci95"] = {k_fit.floor_ci95[0], k_fit.floor_ci95[1]};
+    if (k_fit.has_interval)
+      j["grain_floor_diameters_ci95"] = {k_fit.floor_ci95[0], k_fit.floor_ci95[1]};
   }
   ojson list = ojson::array();
   for (std::size_t i = 0; i < cases.size() && i < k_fit.residuals.size(); ++i) {
@@ -546,7 +573,7 @@ ojson calibration_to_json(const calibrate::FitSummary& k_fit,
   j["cases"] = list;
   if (csp_fit && csp_fit->ok()) {
     j["csp_c"] = csp_fit->k;
-    j["csp_c_ci95"] = {csp_fit->k_ci95[0], csp_fit->k_ci95[1]};
+    if (csp_fit->has_interval) j["csp_c_ci95"] = {csp_fit->k_ci95[0], csp_fit->k_ci95[1]};
   }
   std::ostringstream method;
   if (k_fit.grain_floor)
@@ -554,15 +581,22 @@ ojson calibration_to_json(const calibrate::FitSummary& k_fit,
               "(Egholm et al. 2008, Eq. 5, theta = 45 + phi/2 by Eq. 3, plus a grain floor: f "
               "mean particle diameters d of each run; docs/calibration.md) with NLopt "
            << options.algorithm << ", k >= 0, f >= 0; predictions use k alone (d is negligible "
-              "at field scale); k_ci95, grain_floor_diameters_ci95: percentile bootstrap over cases, ";
+              "at field scale); "
+           << (k_fit.has_interval ? "k_ci95, grain_floor_diameters_ci95: percentile bootstrap over cases, " : "");
   else
     method << "least squares through the origin of T_cs = k*[cot(theta_c) - cot(theta_s)]*Tc^2/Lf "
               "(Egholm et al. 2008, Eq. 5; theta = 45 + phi/2, Eq. 3) with NLopt "
-           << options.algorithm << "; k_ci95: percentile bootstrap over cases, ";
-  method << k_fit.bootstrap_samples << " resamples, GSL mt19937 seed " << options.seed;
+           << options.algorithm << "; "
+           << (k_fit.has_interval ? "k_ci95: percentile bootstrap over cases, " : "");
+  if (k_fit.has_interval)
+    method << k_fit.bootstrap_samples << " resamples, GSL mt19937 seed " << options.seed;
+  else
+    method << "no confidence interval ("
+           << (options.bootstrap_samples == 0 ? "--bootstrap 0" : "see provenance.fit.warnings") << ")";
   if (csp_fit && csp_fit->ok())
     method << "; csp_c: least squares of profile thickness = c*Tc^2*(1/d_fw + 1/d_hw) (Eq. 1 from "
-              "both cutoffs, d capped at Tc/2), bootstrap over stations";
+              "both cutoffs, d capped at Tc/2), "
+           << (csp_fit->has_interval ? "bootstrap over stations" : "no interval");
   j["method"] = method.str();
   ojson fit = {{"status", calibrate::to_string(k_fit.status)},
                {"algorithm", k_fit.algorithm},
@@ -581,6 +615,7 @@ ojson calibration_to_json(const calibrate::FitSummary& k_fit,
                  {"bootstrap", k_fit.timings.bootstrap_s},
                  {"total", k_fit.timings.total_s}}}};
   if (!k_fit.message.empty()) fit["note"] = k_fit.message;
+  if (!k_fit.warnings.empty()) fit["warnings"] = k_fit.warnings;
   provenance["fit"] = fit;
   if (csp_fit) {
     ojson csp = {{"status", calibrate::to_string(csp_fit->status)},
@@ -588,6 +623,7 @@ ojson calibration_to_json(const calibrate::FitSummary& k_fit,
     if (csp_fit->ok()) {
       csp["r2"] = std::isfinite(csp_fit->r2) ? ojson(csp_fit->r2) : ojson(nullptr);
       csp["rmse_m"] = csp_fit->rmse;
+      if (!csp_fit->warnings.empty()) csp["warnings"] = csp_fit->warnings;
     } else {
       csp["message"] = csp_fit->message;
     }

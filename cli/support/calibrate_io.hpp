@@ -104,6 +104,9 @@ enum class LfChoice { measured, model };
 /// fault_trace_length_m, smear_thickness_mean_m (any order; an "id" column is used as the
 /// label; other columns are ignored), then one case per line. Blank lines and lines
 /// starting with '#' are skipped. Errors name the file, the row, the line and the column.
+/// Ranges (the same for a result.json): angles [0, 90) deg, clay_thickness_m [1e-6, 1e5] m,
+/// fault_trace_length_m [1e-6, 1e6] m, smear_thickness_mean_m 0 or [1e-9, 1e5] m,
+/// grain_diameter_m [0, 1] m; a directory given as the table is named as one.
 std::vector<calibrate::SmearCase> load_cases_csv(const std::string& path);
 
 /// MEASURED_FRICTION.json: {"source": "...", "points": [{"assigned_deg": 5,
@@ -112,6 +115,8 @@ std::vector<calibrate::SmearCase> load_cases_csv(const std::string& path);
 calibrate::FrictionMap load_friction_map(const std::string& path);
 
 /// calibration.json (CONTRACTS.md §B) from the k fit (and the CSP fit when it succeeded).
+/// `k_ci95` (and the other intervals) only where the fit has one, `r2` only where it is
+/// defined; the fit's warnings go to provenance.fit.warnings.
 /// `assigned`, when given, holds the cases with their assigned angles (before a friction
 /// map); each case entry then carries both.
 /// `measured_lf`, when given, holds the measured Lf of each case (written beside the model Lf).

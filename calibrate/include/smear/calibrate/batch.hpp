@@ -77,18 +77,24 @@ struct PoolOptions {
 
 struct PoolReport {
   std::size_t succeeded = 0, failed = 0;
+  std::size_t not_started = 0;  ///< cases of `todo` not started because `stop` said so
   std::vector<std::pair<std::size_t, CaseOutcome>> outcomes;  ///< in order of completion
   double wall_s = 0.0;
 };
 
 using RunCaseFn = std::function<CaseOutcome(std::size_t case_index)>;
 using ProgressFn = std::function<void(const PoolProgress&)>;
+/// Asked before each case is started; once it returns true no further case is started (the
+/// running ones are waited for): how a stop signal ends a pool (process.hpp).
+using StopFn = std::function<bool()>;
 
 /// Runs `run_case` for every index in `todo` on `jobs` worker threads (each typically waits
 /// on a child process). A failing case (ok = false, or an exception from run_case, caught
 /// into its outcome) is recorded and the others go on. `progress` is called after each
-/// case, from one thread at a time.
+/// case, from one thread at a time. With `stop`, the cases not yet started when it turns
+/// true are skipped and counted in not_started.
 PoolReport run_pool(const std::vector<std::size_t>& todo, const PoolOptions& options,
-                    const RunCaseFn& run_case, const ProgressFn& progress = {});
+                    const RunCaseFn& run_case, const ProgressFn& progress = {},
+                    const StopFn& stop = {});
 
 }  // namespace smear::calibrate

@@ -93,8 +93,13 @@ struct FitSummary {
   std::string model;    ///< "Eq. 5 (k)" or "Eq. 1 (CSP c)"
   std::string algorithm;
   double k = 0.0;  ///< the fitted constant (k of Eq. 5; c of Eq. 1 for fit_csp_constant)
-  /// Percentile-bootstrap interval at FitOptions::confidence; {k, k} when no bootstrap ran.
+  /// Percentile-bootstrap interval at FitOptions::confidence; {k, k} when there is none
+  /// (has_interval false).
   std::array<double, 2> k_ci95{0.0, 0.0};
+  /// True when k_ci95 (and floor_ci95) come from a bootstrap of at least 2 resamples. False
+  /// with bootstrap_samples 0, and when every case has the same regressor (the resamples are
+  /// then all the same data, and a zero-width "interval" would be no uncertainty at all).
+  bool has_interval = false;
   double confidence = 0.95;
   double k_bootstrap_sd = 0.0;  ///< standard deviation of the bootstrap estimates
   double k_closed_form = 0.0;   ///< Σxy/Σx², the exact least-squares answer, as a check
@@ -106,7 +111,9 @@ struct FitSummary {
   std::array<double, 2> floor_ci95{0.0, 0.0};
   double floor_closed_form = 0.0;
   /// Coefficient of determination 1 − SSres/SStot with SStot about the mean of y (so a
-  /// through-origin model can score below 0); NaN when every y is equal.
+  /// through-origin model can score below 0). NaN when it is undefined: every y equal
+  /// (SStot 0 up to rounding), or fewer than 2 distinct regressors in a fit through the
+  /// origin (the data then fix k as a ratio but test nothing); `warnings` says which.
   double r2 = 0.0;
   double rmse = 0.0;  ///< √(SSres/n) [m]
   std::size_t n_cases = 0;
@@ -118,11 +125,14 @@ struct FitSummary {
   int bootstrap_samples = 0;  ///< resamples that were fitted
   int bootstrap_evaluations = 0;
   std::string optimizer_result;  ///< NLopt's result code name, e.g. "XTOL_REACHED"
+  /// What a user must know about a successful fit: R² undefined and why, no interval and why.
+  std::vector<std::string> warnings;
   FitTimings timings;
 
   bool ok() const { return status == FitStatus::success; }
   /// One line: "k = 1.23 [1.10, 1.35] (95%), R² = 0.97, rmse = 1.2e-3 m, n = 20: success"
-  /// (with a grain floor, ", f = 1.6 [1.4, 1.8] d̄" after the interval of k).
+  /// (with a grain floor, ", f = 1.6 [1.4, 1.8] d̄" after the interval of k; "(no interval)"
+  /// and "R² undefined" where there is none).
   std::string brief_report() const;
   /// Several lines: the brief report, options used, costs, evaluations, timings, residuals.
   std::string full_report() const;
@@ -131,8 +141,11 @@ struct FitSummary {
 /// Fits k of Eq. 5 to measured cases by least squares (NLopt), with a bootstrap interval.
 /// Inputs: cases with φc, φs [deg], Tc, Lf, T̄cs [m] (and d̄ [m] for the grain floor).
 /// Output: k (dimensionless; with options.grain_floor also f, in diameters) and its
-/// statistics. Degenerate inputs (fewer than min_cases cases, every V = 0, NaN or negative
-/// thickness, Lf <= 0) give a status and message, never an exception.
+/// statistics. Degenerate inputs (fewer than min_cases cases, every V = 0 or V/Lf
+/// underflowing to 0, a V/Lf that overflows, NaN or negative thickness, Lf <= 0, a k at
+/// FitOptions::upper_bound) give a status and message, never an exception. Every case at
+/// the same V/Lf, or every thickness the same, is a success with R² undefined (NaN) and a
+/// warning; the former also without an interval.
 FitSummary fit_k(const std::vector<SmearCase>& cases, const FitOptions& options = {});
 
 /// The closed-form least-squares slope through the origin, Σ xi·T̄cs,i / Σ xi² with

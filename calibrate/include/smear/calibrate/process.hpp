@@ -1,5 +1,7 @@
 // Starting one child process and waiting for it (POSIX posix_spawn + waitpid): what the
-// batch runner's callback uses to run `smear sdem run` for a case.
+// batch runner's callback uses to run `smear sdem run` for a case. A runner that must not
+// leave its children behind when it is stopped installs the stop handlers below: SIGINT
+// and SIGTERM are then forwarded to the running children, which are waited for.
 #pragma once
 
 #include <filesystem>
@@ -16,6 +18,12 @@ struct ProcessOptions {
   std::vector<std::pair<std::string, std::string>> environment;
   /// Wall-clock limit [s]; the child gets SIGTERM, then SIGKILL 5 s later. 0: no limit.
   double timeout_s = 0.0;
+  /// Start the child in a process group of its own (process group id = its pid), with
+  /// SIGINT and SIGTERM at their default actions and no signal blocked, so that a forwarded
+  /// stop signal reaches it and whatever it starts (a wrapper script's children). Use it
+  /// together with install_stop_handlers(): a terminal's Ctrl-C then reaches the child only
+  /// through the parent.
+  bool own_process_group = false;
 };
 
 struct ProcessResult {
@@ -23,13 +31,31 @@ struct ProcessResult {
   int exit_code = -1;     ///< the exit status when it exited normally, else -1
   int signal = 0;         ///< the signal that ended it, else 0
   bool timed_out = false;
+  /// The stop signal (SIGINT or SIGTERM, see install_stop_handlers) that was forwarded to
+  /// the child while it ran, or that kept it from being started; 0: none.
+  int stop_signal = 0;
   double wall_s = 0.0;
   std::string error;  ///< why it could not start
   bool ok() const { return started && exit_code == 0 && !timed_out; }
 };
 
-/// Runs argv[0] (a path, not searched in PATH) with argv[1..] and waits for it.
+/// Runs argv[0] (a path, not searched in PATH) with argv[1..] and waits for it. After
+/// install_stop_handlers(), a stop signal received before the start keeps the child from
+/// being started (started false), and each one received while it runs is sent on to it (to
+/// its process group with own_process_group); the child is still waited for.
 ProcessResult run_process(const std::vector<std::string>& argv, const ProcessOptions& options = {});
+
+/// From now on SIGINT and SIGTERM do not end this process: they are recorded (see
+/// stop_signal) and run_process forwards them to its running children. The caller starts no
+/// new work once stop_signal() is set and exits, by convention with 128 + the signal, after
+/// its children are done. Idempotent; async-signal-safe handlers (sigaction, SA_RESTART).
+void install_stop_handlers();
+
+/// The last SIGINT or SIGTERM received since install_stop_handlers(); 0 if none.
+int stop_signal();
+
+/// "SIGINT", "SIGTERM", else "signal N".
+std::string signal_name(int signal);
 
 /// "exit code 3", "killed by signal 9 (Killed)", "timed out after 60 s", "could not start ...".
 std::string describe(const ProcessResult& r);
