@@ -495,6 +495,11 @@ TEST_F(CalibrateCli, OutputsThatAreInputsAreRefusedBeforeAnyWork) {
   EXPECT_NE(r.err.find("--out " + csv + ": is also an input of this run (--table " + csv),
             std::string::npos) << r.err;
   EXPECT_EQ(slurp(csv), text);  // the input is untouched
+  // The same table twice would count its cases twice.
+  r = run("calibrate fit --table '" + csv + "' --table '" + csv + "' --out '" + path("twice.json") + "'");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("is given twice"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(path("twice.json")));
   // The same file by another spelling, and --plot over the table.
   r = run("calibrate fit --table '" + csv + "' --out '" + path("cal.json") + "' --plot '" +
           path(".") + "/./sc2.csv'");

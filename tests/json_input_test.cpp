@@ -44,6 +44,12 @@ TEST(JsonInput, DeeplyNestedDocumentIsRefusedNotACrash) {
   EXPECT_EQ(error_of([&] { JsonNode::parse(ok, "ok.json"); }), "");
 }
 
+TEST(JsonInput, NulByteIsNotTheEndOfTheDocument) {
+  const std::string text = std::string(R"({"throw_m": 1})") + '\0' + "garbage";
+  EXPECT_EQ(error_of([&] { JsonNode::parse(text, "f.json"); }),
+            "f.json: not valid JSON: a NUL byte at offset 14");
+}
+
 TEST(JsonInput, UnknownKeyIsNamed) {
   auto root = JsonNode::parse(R"({"throw_m":1,"thorw":2})", "f.json");
   std::string msg = error_of([&] { root.allow_only({"throw_m", "dip_deg"}); });

@@ -351,6 +351,13 @@ TEST_F(PredictCli, OutputThroughASymlinkAndIntoSpecialFiles) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(fs::is_symlink(fs::symlink_status(link)));
   EXPECT_TRUE(nlohmann::json::accept(slurp(target)));
+  // a dangling link: its target is created and the link kept
+  const auto dangling = dir_ / "dangling.json", missing = dir_ / "not-yet.json";
+  fs::create_symlink(missing, dangling);
+  r = run("predict --strat '" + s + "' --fault '" + f + "' --uncalibrated --out '" + dangling.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dangling)));
+  EXPECT_TRUE(nlohmann::json::accept(slurp(missing)));
   if (fs::is_character_file("/dev/full")) {
     r = run("predict --strat '" + s + "' --fault '" + f + "' --uncalibrated --out /dev/full");
     EXPECT_EQ(r.code, 1);

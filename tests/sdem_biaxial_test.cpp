@@ -210,6 +210,9 @@ TEST(SdemSettleCli, WritesStateVtpAndSummary) {
     EXPECT_NE(f, nullptr) << name;
     if (f) std::fclose(f);
   }
+  // the config as one of the outputs is refused, not overwritten
+  std::filesystem::copy_file(cfg, dir + "/settle.json", std::filesystem::copy_options::overwrite_existing);
+  EXPECT_EQ(std::system((exe + " sdem settle " + dir + "/settle.json --out " + dir + " 2>/dev/null").c_str()) >> 8, 2);
   // unknown key -> exit code 2
   {
     std::FILE* f = std::fopen(cfg.c_str(), "w");

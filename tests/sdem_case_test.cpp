@@ -125,6 +125,9 @@ TEST(SdemCase, TimeStepAboveTheStabilityLimitIsRefused) {
   EXPECT_EQ(msg.rfind("c.json: engine.time_step_s: 0.0001 s is above the stability limit 6.13996e-05 s", 0), 0u)
       << msg;
   EXPECT_EQ(error_of(with_step("5e-5")), "");
+  // and more than 10,000 steps per contact period (1e-300 s never advanced) is refused too
+  EXPECT_NE(error_of(with_step("1e-300")).find("is below 1e-4 of the stability limit"), std::string::npos);
+  EXPECT_EQ(error_of(with_step("6.2e-9")), "");
 }
 
 }  // namespace

@@ -343,6 +343,15 @@ TEST(SdemRun, OutputProblemsExitTwoBeforeTheRun) {
   touch(file_ckpt / "checkpoint");
   EXPECT_EQ(run("sdem run " + kTiny + " --out " + file_ckpt.string() + " --resume", log), 2) << slurp(log);
   EXPECT_NE(slurp(log).find("is not a directory"), std::string::npos) << slurp(log);
+  // a case file named like one of the run's outputs inside --out is not overwritten
+  const fs::path od = root / "case-inside";
+  fs::create_directories(od);
+  fs::copy_file(kTiny, od / "result.json");
+  const std::string before = slurp(od / "result.json");
+  EXPECT_EQ(run("sdem run " + (od / "result.json").string() + " --out " + od.string() + " --threads 1", log), 2)
+      << slurp(log);
+  EXPECT_NE(slurp(log).find("the case file is a file this run writes or removes"), std::string::npos) << slurp(log);
+  EXPECT_EQ(slurp(od / "result.json"), before);
 }
 
 TEST(SdemRun, ProgressComesInEveryPhaseFromTheWallClockWithAnHonestTimeLeft) {

@@ -325,8 +325,13 @@ void run_fit(const FitCliOptions& o) {
   if (o.batch.empty() == o.tables.empty())
     throw InputError("give either a batch directory or --table CASES.csv (one or more tables), "
                      "not both");
-  for (const auto& t : o.tables)
-    if (t.empty()) throw InputError("--table: the path is empty");
+  for (std::size_t i = 0; i < o.tables.size(); ++i) {
+    if (o.tables[i].empty()) throw InputError("--table: the path is empty");
+    // the same cases twice would be counted twice and narrow the interval (found by helper qa)
+    for (std::size_t j = 0; j < i; ++j)
+      if (same_file(o.tables[i], o.tables[j]))
+        throw InputError("--table " + o.tables[i] + " is given twice (also as " + o.tables[j] + ")");
+  }
   if (o.plot_given && o.plot.empty()) throw InputError("--plot: the output path is empty");
   if (o.friction_given && o.measured_friction.empty())
     throw InputError("--measured-friction: the path is empty");

@@ -46,8 +46,14 @@ void run_settle(const SettleArgs& a) {
                      (ec ? ": " + ec.message() : std::string(" (a file is in the way)")));
   // every output checked before the settling run (found by helper qa: OUT/state.vtp being a
   // directory failed after the run, with state.ckpt left behind)
-  for (const char* name : {"state.ckpt", "state.vtp", "walls.vtp", "settle.json"})
-    require_writable_output("--out", (std::filesystem::path(a.out) / name).string());
+  for (const char* name : {"state.ckpt", "state.vtp", "walls.vtp", "settle.json"}) {
+    const std::string path = (std::filesystem::path(a.out) / name).string();
+    require_writable_output("--out", path);
+    std::error_code eq;
+    if (std::filesystem::equivalent(a.config, path, eq))
+      throw InputError(a.config + ": the config is also an output of this run (" + path +
+                       "); copy it elsewhere or choose another --out");
+  }
   sdem::ParticleState s = sdem::generate_packing(c.packing);
   std::cerr << "sdem settle: " << s.size() << " particles in a " << c.packing.box_width_m
             << " m wide box\n";

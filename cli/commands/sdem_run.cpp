@@ -45,6 +45,7 @@ struct RunOptions {
 
 std::string hms(double s) {
   if (!std::isfinite(s) || s < 0) return "?";
+  if (s > 3.6e8) return "more than 100000h";  // lround would overflow
   long t = long(std::lround(s));
   char buf[32];
   if (t >= 3600) std::snprintf(buf, sizeof buf, "%ldh%02ldm", t / 3600, (t / 60) % 60);
@@ -193,6 +194,19 @@ void run_command(const RunOptions& o) {
   std::error_code ec;
   const fs::path dir(o.out);
   const fs::path ckpt = dir / "checkpoint";
+  {
+    // The case file must not be one of the files this run writes or removes (found by
+    // helper qa: `sdem run OD/result.json --out OD` replaced the case with the result).
+    const fs::path case_abs = fs::weakly_canonical(o.case_file, ec);
+    const fs::path dir_abs = fs::weakly_canonical(dir, ec);
+    const std::string name = case_abs.filename().string();
+    const bool output_name = is_previous_result(name) || is_writer_temporary(name);
+    const fs::path in_ckpt = case_abs.lexically_relative(dir_abs / "checkpoint");
+    const bool inside_ckpt = !in_ckpt.empty() && *in_ckpt.begin() != "..";
+    if ((case_abs.parent_path() == dir_abs && output_name) || (inside_ckpt && !o.resume))
+      throw InputError(o.case_file + ": the case file is a file this run writes or removes in --out " +
+                       o.out + "; copy it elsewhere or choose another --out");
+  }
   const std::string case_text = loaded.input.dump();
   const bool have_driver_state = fs::exists(fs::symlink_status(ckpt / "driver.txt", ec));
   if (o.resume) {
@@ -206,8 +220,9 @@ void run_command(const RunOptions& o) {
       throw InputError("--resume: " + (ckpt / "case.json").string() +
                        " is missing or unreadable, so the checkpoint cannot be checked against " +
                        o.case_file + "; run again without --resume to start from the beginning");
-    if (!f) std::cerr << "smear sdem run: note: no checkpoint in " << ckpt.string()
-                      << ", starting from the beginning\n";
+    if (!f || !have_driver_state)
+      std::cerr << "smear sdem run: note: no checkpoint in " << ckpt.string()
+                << (f ? " (case.json but no driver.txt)" : "") << ", starting from the beginning\n";
   }
   // leftovers of a killed run: the writers' temporaries (never a finished file)
   remove_files_matching(dir, is_writer_temporary);

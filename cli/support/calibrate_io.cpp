@@ -360,7 +360,7 @@ LoadedResult load_result_file(const std::string& path, const std::string& id) {
   r.throw_m = root.number_or("throw_m", 0.0, Range::non_negative());
   if (auto in = root.find("input"); in && in->is_object()) {
     if (auto f = in->find("fault"); f && f->is_object() && f->has("dip_deg"))
-      r.dip_deg = f->number("dip_deg", Range::open_closed(0, 90));
+      r.dip_deg = f->number("dip_deg", Range::closed(20, 90));  // as CASE.json allows (sdem_case.cpp)
     // d̄ of the run, from its particle size distribution (for the grain-floor fit)
     if (auto pa = in->find("particles"); pa && pa->is_object() && pa->has("radius_min_m") &&
                                           pa->has("radius_max_m")) {

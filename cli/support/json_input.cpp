@@ -152,6 +152,10 @@ JsonNode JsonNode::load_file(const std::string& file) {
 }
 
 JsonNode JsonNode::parse(std::string_view text, const std::string& file) {
+  // The parser would stop at a NUL byte and ignore what follows it (found by helper qa).
+  if (const auto nul = text.find('\0'); nul != std::string_view::npos) {
+    throw InputError(file + ": not valid JSON: a NUL byte at offset " + std::to_string(nul));
+  }
   auto root = std::make_shared<nlohmann::json>();
   try {
     *root = nlohmann::json::parse(text.begin(), text.end(), nullptr, true, false);
@@ -372,9 +376,12 @@ AtomicOutput::AtomicOutput(std::string final_path) : final_(std::move(final_path
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::path target(final_);
-  if (fs::is_symlink(fs::symlink_status(target, ec))) {
-    const fs::path resolved = fs::weakly_canonical(target, ec);
-    if (!ec) target = resolved;
+  // Follow symbolic links by hand (weakly_canonical leaves a dangling link itself, which
+  // the rename would then replace): at most 40 hops, like the kernel.
+  for (int hop = 0; hop < 40 && fs::is_symlink(fs::symlink_status(target, ec)); ++hop) {
+    const fs::path next = fs::read_symlink(target, ec);
+    if (ec) break;
+    target = next.is_absolute() ? next : target.parent_path() / next;
   }
   const fs::file_status st = fs::status(target, ec);
   direct_ = !ec && fs::exists(st) && !fs::is_regular_file(st) && !fs::is_directory(st);

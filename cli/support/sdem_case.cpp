@@ -157,6 +157,14 @@ LoadedSdemCase load_sdem_case(const JsonNode& root) {
     const double m_min = c.density_kg_m3 * c.engine.density_scaling * 3.14159265358979323846 *
                          c.radius_min_m * c.radius_min_m;
     const double limit = std::sqrt(m_min / c.normal_stiffness_pa);
+    if (c.engine.time_step_s < 1e-4 * limit) {
+      // more than 10,000 steps per contact period: the run would barely advance (1e-300
+      // ran forever, found by helper qa)
+      root.at("engine").at("time_step_s").fail(
+          format_value(c.engine.time_step_s) + " s is below 1e-4 of the stability limit " +
+          format_value(limit) + " s: allowed [" + format_value(1e-4 * limit) + ", " +
+          format_value(limit) + "], or 0 to derive it");
+    }
     if (c.engine.time_step_s > limit) {
       root.at("engine").at("time_step_s").fail(
           format_value(c.engine.time_step_s) + " s is above the stability limit " +
