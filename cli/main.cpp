@@ -58,6 +58,9 @@ int main(int argc, char** argv) {
   } catch (const InputError& e) {
     std::cerr << "smear: error: " << e.what() << "\n";
     return 2;
+  } catch (const OutputError& e) {
+    std::cerr << "smear: error: " << e.what() << "\n";
+    return 1;
   } catch (const std::bad_alloc&) {
     std::cerr << "smear: internal error: out of memory\n";
     return 1;

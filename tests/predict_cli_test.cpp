@@ -361,9 +361,15 @@ TEST_F(PredictCli, OutputThroughASymlinkAndIntoSpecialFiles) {
   if (fs::is_character_file("/dev/full")) {
     r = run("predict --strat '" + s + "' --fault '" + f + "' --uncalibrated --out /dev/full");
     EXPECT_EQ(r.code, 1);
-    EXPECT_NE(r.err.find("/dev/full: write failed"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("smear: error: /dev/full: write failed"), std::string::npos) << r.err;
     EXPECT_TRUE(fs::is_character_file("/dev/full"));
   }
+}
+
+TEST_F(PredictCli, ADirectoryAsInputIsNamedAsSuch) {
+  const auto r = run("predict --strat '" + dir_.string() + "' --fault '" + write("f.json", kFault) + "' --uncalibrated");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("is a directory, not a JSON file"), std::string::npos) << r.err;
 }
 
 TEST_F(PredictCli, UnknownCommandWordIsNamed) {

@@ -143,6 +143,8 @@ std::string Range::describe() const {
 }
 
 JsonNode JsonNode::load_file(const std::string& file) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) throw InputError(file + ": is a directory, not a JSON file");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file + ": cannot open file for reading");
   std::ostringstream buf;
@@ -345,10 +347,10 @@ void write_file_atomic(const std::string& path, std::string_view content) {
   AtomicOutput out(path);
   {
     std::ofstream f(out.tmp(), std::ios::binary | std::ios::trunc);
-    if (!f) throw std::runtime_error(path + ": cannot open for writing");
+    if (!f) throw OutputError(path + ": cannot open for writing");
     f.write(content.data(), static_cast<std::streamsize>(content.size()));
     f.flush();
-    if (!f) throw std::runtime_error(path + ": write failed");
+    if (!f) throw OutputError(path + ": write failed");
   }
   out.commit();
 }
@@ -409,17 +411,17 @@ void AtomicOutput::commit() {
   if (direct_) {
     std::ifstream in(tmp_, std::ios::binary);
     std::ofstream out(target_, std::ios::binary);
-    if (!in || !out) throw std::runtime_error(final_ + ": cannot open for writing");
+    if (!in || !out) throw OutputError(final_ + ": cannot open for writing");
     char buf[1 << 16];
     while (in.read(buf, sizeof buf) || in.gcount() > 0) out.write(buf, in.gcount());
     out.flush();
-    if (!out) throw std::runtime_error(final_ + ": write failed");
+    if (!out) throw OutputError(final_ + ": write failed");
     committed_ = true;
     return;
   }
   std::error_code ec;
   std::filesystem::rename(tmp_, target_, ec);
-  if (ec) throw std::runtime_error(final_ + ": cannot move output into place: " + ec.message());
+  if (ec) throw OutputError(final_ + ": cannot move output into place: " + ec.message());
   committed_ = true;
 }
 

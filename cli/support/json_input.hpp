@@ -24,6 +24,13 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// An output could not be written (disk full, a device refusing data): exit 1 like an
+/// internal failure, but reported as what it is rather than as "internal error".
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// `v` with `significant_digits` significant digits (%g style), as messages show numbers.
 std::string format_value(double v, int significant_digits = 6);
 
