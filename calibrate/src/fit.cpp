@@ -117,6 +117,13 @@ std::string FitSummary::full_report() const {
   return os.str();
 }
 
+namespace {
+/// "case i" or "case i (id)", as the messages name a case.
+std::string case_label(std::size_t i, const SmearCase& c) {
+  return "case " + std::to_string(i) + (c.id.empty() ? "" : " (" + c.id + ")");
+}
+}  // namespace
+
 FitSummary fit_k(const std::vector<SmearCase>& cases, const FitOptions& options) {
   FitSummary s;
   s.model = options.grain_floor ? "Eq. 5 + grain floor (k, f)" : "Eq. 5 (k)";
@@ -135,15 +142,13 @@ FitSummary fit_k(const std::vector<SmearCase>& cases, const FitOptions& options)
     const std::string problem = validate_case(cases[i]);
     if (!problem.empty()) {
       s.status = FitStatus::invalid_input;
-      s.message = "case " + std::to_string(i) +
-                  (cases[i].id.empty() ? "" : " (" + cases[i].id + ")") + ": " + problem;
+      s.message = case_label(i, cases[i]) + ": " + problem;
       return s;
     }
     if (options.grain_floor && !(cases[i].grain_diameter_m > 0.0)) {
       s.status = FitStatus::invalid_input;
       std::ostringstream os;
-      os << "case " << i << (cases[i].id.empty() ? "" : " (" + cases[i].id + ")")
-         << ": grain_diameter_m is " << cases[i].grain_diameter_m
+      os << case_label(i, cases[i]) << ": grain_diameter_m is " << cases[i].grain_diameter_m
          << "; the fit with a grain floor needs the mean particle diameter (> 0) of every case "
             "(a table's grain_diameter_m column, or input.particles radius_min_m/radius_max_m "
             "in an SDEM result.json)";
@@ -154,8 +159,7 @@ FitSummary fit_k(const std::vector<SmearCase>& cases, const FitOptions& options)
     if (!std::isfinite(x)) {
       s.status = FitStatus::invalid_input;
       std::ostringstream os;
-      os << "case " << i << (cases[i].id.empty() ? "" : " (" + cases[i].id + ")")
-         << ": V/Lf = [cot θc - cot θs]·Tc²/Lf overflows (clay_thickness_m "
+      os << case_label(i, cases[i]) << ": V/Lf = [cot θc - cot θs]·Tc²/Lf overflows (clay_thickness_m "
          << cases[i].clay_thickness_m << ", fault_trace_length_m " << cases[i].fault_trace_length_m
          << ")";
       s.message = os.str();
@@ -173,8 +177,8 @@ FitSummary fit_k(const std::vector<SmearCase>& cases, const FitOptions& options)
   if (!obs.empty() && all_zero && mechanical != cases.end()) {
     const std::size_t i = static_cast<std::size_t>(mechanical - cases.begin());
     std::ostringstream os;
-    os << "every V/Lf = [cot θc - cot θs]·Tc²/Lf is 0 in double precision although case " << i
-       << (cases[i].id.empty() ? "" : " (" + cases[i].id + ")") << " has phi_clay < phi_sand: "
+    os << "every V/Lf = [cot θc - cot θs]·Tc²/Lf is 0 in double precision although "
+       << case_label(i, cases[i]) << " has phi_clay < phi_sand: "
        << "Tc²/Lf underflows (clay_thickness_m " << cases[i].clay_thickness_m
        << ", fault_trace_length_m " << cases[i].fault_trace_length_m << "); the constant is "
        << "undetermined";

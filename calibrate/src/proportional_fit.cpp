@@ -116,15 +116,16 @@ MinimizeResult minimize(Objective& objective, nlopt::algorithm algorithm, const 
 struct ExactSolution {
   double a = 0.0, b = 0.0, cost = 0.0;
 };
-/// Weighted second moments Σ w·u·v of the observations' x, y, z (the objective's weights).
+/// Second moments Σ w·u·v of the observations' x, y, z, weighted by `weight` (resample
+/// counts; none: every weight 1).
 struct Moments {
   double xx = 0.0, xy = 0.0, yy = 0.0, zz = 0.0, xz = 0.0, zy = 0.0;
 };
-Moments weighted_moments(const Objective& objective) {
+Moments weighted_moments(const std::vector<Observation>& obs, const std::vector<double>* weight) {
   Moments m;
-  for (std::size_t i = 0; i < objective.obs->size(); ++i) {
-    const double w = objective.weight ? (*objective.weight)[i] : 1.0;
-    const Observation& ob = (*objective.obs)[i];
+  for (std::size_t i = 0; i < obs.size(); ++i) {
+    const double w = weight ? (*weight)[i] : 1.0;
+    const Observation& ob = obs[i];
     m.xx += w * ob.x * ob.x;
     m.xy += w * ob.x * ob.y;
     m.yy += w * ob.y * ob.y;
@@ -136,7 +137,7 @@ Moments weighted_moments(const Objective& objective) {
 }
 
 ExactSolution exact_solution(Objective& objective, const FitOptions& o) {
-  const Moments m = weighted_moments(objective);
+  const Moments m = weighted_moments(*objective.obs, objective.weight);
   const double sxx = m.xx, sxy = m.xy, szz = m.zz, sxz = m.xz, szy = m.zy;
   const double fub = o.floor_upper_bound;
   auto best_a = [&](double b) {
@@ -201,7 +202,7 @@ MinimizeResult minimize_scaled(Objective& objective, nlopt::algorithm algorithm,
     e.result = "exact least-squares solution (NLopt " + why + ")";
     return e;
   };
-  const Moments m = weighted_moments(objective);
+  const Moments m = weighted_moments(*objective.obs, objective.weight);
   const double sxx = m.xx, syy = m.yy, szz = m.zz;
   const double cx = sxx > 0.0 && syy > 0.0 ? std::sqrt(syy / sxx) : 1.0;
   const double cz = szz > 0.0 && syy > 0.0 ? std::sqrt(syy / szz) : 1.0;
@@ -266,16 +267,10 @@ FitSummary fit_proportional(const std::vector<Observation>& obs, const FitOption
                 " and the uncertainty";
     return s;
   }
-  double sxx = 0.0, sxy = 0.0, syy = 0.0, szz = 0.0, sxz = 0.0, szy = 0.0;
-  for (const auto& ob : obs) {
-    sxx += ob.x * ob.x;
-    sxy += ob.x * ob.y;
-    syy += ob.y * ob.y;
-    szz += ob.z * ob.z;
-    sxz += ob.x * ob.z;
-    szy += ob.z * ob.y;
-    if (ob.x == 0.0) ++s.n_zero_regressor;
-  }
+  const Moments m = weighted_moments(obs, nullptr);
+  const double sxx = m.xx, sxy = m.xy, syy = m.yy, szz = m.zz, sxz = m.xz, szy = m.zy;
+  s.n_zero_regressor = static_cast<std::size_t>(
+      std::count_if(obs.begin(), obs.end(), [](const Observation& ob) { return ob.x == 0.0; }));
   if (!(sxx > 0.0)) {
     s.status = FitStatus::degenerate;
     s.message = "every regressor is 0 (for Eq. 5: every case has phi_clay >= phi_sand, so "

@@ -60,20 +60,6 @@ void refuse_output_over_input(const std::string& option, const std::string& outp
                      " " + input + "): choose another path");
 }
 
-/// An output file of `option` (--out, --plot of `calibrate fit`): not empty, in a directory
-/// that exists and where a file can be created, and not itself a directory.
-void require_output_file(const std::string& option, const std::string& path) {
-  if (path.empty()) throw InputError(option + ": the output path is empty");
-  fs::path parent = fs::path(path).parent_path();
-  if (parent.empty()) parent = ".";
-  std::error_code ec;
-  if (!fs::is_directory(parent, ec))
-    throw InputError(option + " " + path + ": directory " + parent.string() + " does not exist");
-  if (fs::is_directory(path, ec))
-    throw InputError(option + " " + path + ": is a directory (give a file name)");
-  require_creatable_output(option, path);
-}
-
 /// The batch directory that `calibrate plan --out` creates (or fills): not empty, not an
 /// existing file, under a directory in which it can be created, and with no file where
 /// cases/, runs/ or logs/ go. Found before anything is written.
@@ -362,8 +348,8 @@ void run_fit(const FitCliOptions& o) {
   }
   for (const auto& [opt, out] : {std::pair<std::string, std::string>{"--out", o.out}, {"--plot", o.plot}})
     for (const auto& [what, in] : inputs_read) refuse_output_over_input(opt, out, what, in);
-  require_output_file("--out", o.out);
-  if (!o.plot.empty()) require_output_file("--plot", o.plot);
+  require_writable_output("--out", o.out);
+  if (!o.plot.empty()) require_writable_output("--plot", o.plot);
 
   cal::FitOptions options;
   options.algorithm = o.algorithm;
@@ -511,14 +497,7 @@ void run_fit(const FitCliOptions& o) {
   // calibration.json goes to a temporary first and into place after the figure, so a failure
   // of either leaves neither.
   AtomicOutput json_out(o.out);
-  {
-    const std::string text = doc.dump(2) + "\n";
-    std::ofstream f(json_out.tmp(), std::ios::binary | std::ios::trunc);
-    if (!f) throw std::runtime_error(o.out + ": cannot open for writing");
-    f.write(text.data(), static_cast<std::streamsize>(text.size()));
-    f.flush();
-    if (!f) throw std::runtime_error(o.out + ": write failed");
-  }
+  json_out.write(doc.dump(2) + "\n");
   if (!o.plot.empty()) {
     figures::CalibrationPlotInput pin;
     pin.cases = cases;

@@ -82,15 +82,8 @@ std::string progress_text(const sdem::SandboxProgress& p) {
   return std::string(line) + ", " + time_left_text(p);
 }
 
-/// A temporary of the atomic writers (AtomicOutput: ".NAME.tmp-PID") or of the probe below.
-bool is_writer_temporary(const std::string& name) {
-  const auto at = name.rfind(".tmp-");
-  if (name.size() < 2 || name[0] != '.' || at == std::string::npos || at < 2 || at + 5 >= name.size())
-    return false;
-  for (std::size_t k = at + 5; k < name.size(); ++k)
-    if (!std::isdigit(static_cast<unsigned char>(name[k]))) return false;
-  return true;
-}
+/// A temporary of the atomic writers (and of the output probe).
+bool is_writer_temporary(const std::string& name) { return AtomicOutput::is_temporary_name(name); }
 
 /// A snapshot output: snapshot-K-throw-XX.Xcm.vtp or snapshot-K-throw-XX.Xcm-FIELD.png.
 bool is_snapshot_output(const std::string& name) {
@@ -151,15 +144,8 @@ void check_output_dir(const RunOptions& o) {
   if (o.resume && fs::exists(fs::symlink_status(ckpt, ec)) && !fs::is_directory(ckpt, ec))
     throw InputError("--resume: " + ckpt.string() + " is not a directory, so it holds no checkpoint; "
                      "run again without --resume to start from the beginning");
-  // the writers' own temporary name, so a probe left by a kill is removed like theirs
-  const fs::path probe = dir / (".result.json.tmp-" + std::to_string(::getpid()));
-  bool writable = false;
-  {
-    std::ofstream f(probe, std::ios::binary | std::ios::trunc);
-    writable = f.good();
-  }
-  fs::remove(probe, ec);
-  if (!writable) throw InputError("--out " + o.out + ": cannot create files in this directory");
+  // the probe is the writers' own temporary name, so one left by a kill is removed like theirs
+  require_creatable_output("--out", (dir / "result.json").string());
 }
 
 void draw_profile(const sdem::SandboxResult& r, const std::string& path) {

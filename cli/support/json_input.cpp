@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -345,14 +346,16 @@ bool JsonNode::boolean_or(const std::string& key, bool fallback) const {
 
 void write_file_atomic(const std::string& path, std::string_view content) {
   AtomicOutput out(path);
-  {
-    std::ofstream f(out.tmp(), std::ios::binary | std::ios::trunc);
-    if (!f) throw OutputError(path + ": cannot open for writing");
-    f.write(content.data(), static_cast<std::streamsize>(content.size()));
-    f.flush();
-    if (!f) throw OutputError(path + ": write failed");
-  }
+  out.write(content);
   out.commit();
+}
+
+void AtomicOutput::write(std::string_view content) const {
+  std::ofstream f(tmp_, std::ios::binary | std::ios::trunc);
+  if (!f) throw OutputError(final_ + ": cannot open for writing");
+  f.write(content.data(), static_cast<std::streamsize>(content.size()));
+  f.flush();
+  if (!f) throw OutputError(final_ + ": write failed");
 }
 
 void require_writable_output(const std::string& option, const std::string& path) {
@@ -364,7 +367,12 @@ void require_writable_output(const std::string& option, const std::string& path)
   if (!fs::is_directory(parent, ec)) {
     throw InputError(option + " " + path + ": directory " + parent.string() + " does not exist");
   }
-  if (fs::is_directory(path, ec)) throw InputError(option + " " + path + ": is a directory");
+  if (fs::is_directory(path, ec))
+    throw InputError(option + " " + path + ": is a directory (give a file name)");
+  require_creatable_output(option, path);
+}
+
+void require_creatable_output(const std::string& option, const std::string& path) {
   AtomicOutput probe(path);  // its destructor removes the probe file
   std::FILE* f = std::fopen(probe.tmp().c_str(), "wb");
   if (f == nullptr) {
@@ -398,6 +406,15 @@ AtomicOutput::AtomicOutput(std::string final_path) : final_(std::move(final_path
     if (ec) dir = "/tmp";
   }
   tmp_ = (dir / name).string();
+}
+
+bool AtomicOutput::is_temporary_name(const std::string& name) {
+  const auto at = name.rfind(".tmp-");
+  if (name.size() < 2 || name[0] != '.' || at == std::string::npos || at < 2 || at + 5 >= name.size())
+    return false;
+  for (std::size_t k = at + 5; k < name.size(); ++k)
+    if (!std::isdigit(static_cast<unsigned char>(name[k]))) return false;
+  return true;
 }
 
 AtomicOutput::~AtomicOutput() {

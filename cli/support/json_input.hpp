@@ -133,6 +133,11 @@ void write_file_atomic(const std::string& path, std::string_view content);
 /// directory, and a file can be created in that directory.
 void require_writable_output(const std::string& option, const std::string& path);
 
+/// The last of those checks alone: InputError (exit 2) naming `option` unless a file can be
+/// created next to `path` (a read-only directory is bad usage, found before any work). The
+/// probe is the AtomicOutput temporary name and is removed again.
+void require_creatable_output(const std::string& option, const std::string& path);
+
 /// RAII temporary path beside `final_path` for writers that need a file name (Cairo, VTK):
 /// write to tmp(), then commit() renames it into place; otherwise it is removed.
 /// A symbolic link is followed (the file it points to is replaced, the link kept). A path
@@ -146,6 +151,10 @@ class AtomicOutput {
   AtomicOutput(const AtomicOutput&) = delete;
   AtomicOutput& operator=(const AtomicOutput&) = delete;
   const std::string& tmp() const { return tmp_; }
+  /// Whether `file_name` (no directory) has the form of a temporary: ".NAME.tmp-PID".
+  static bool is_temporary_name(const std::string& file_name);
+  /// Writes `content` to tmp() (OutputError when it cannot be opened or written).
+  void write(std::string_view content) const;
   void commit();
 
  private:

@@ -1,9 +1,7 @@
 #include "support/predict_extras.hpp"
 
-#include <cerrno>
 #include <chrono>
 #include <cstdio>
-#include <cstring>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -11,6 +9,7 @@
 
 #include "figures/canvas.hpp"
 #include "figures/profile_plot.hpp"
+#include "support/prediction_output.hpp"
 
 namespace smear::cli {
 namespace {
@@ -18,11 +17,6 @@ namespace {
 /// Memory the Monte-Carlo keeps per sample and series (8 bytes a value); runs needing more
 /// than this are refused as bad usage rather than swapping.
 constexpr double kMaxSampleMemoryBytes = 4.0 * 1024 * 1024 * 1024;
-
-nlohmann::ordered_json number(double v) {
-  if (v == 0.0) v = 0.0;  // -0.0 (e.g. an input "throw_m": -0.0) is written as 0.0
-  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
-}
 
 }  // namespace
 
@@ -34,16 +28,6 @@ bool same_file(const std::string& a, const std::string& b) {
     if (!ec) return same;
   }
   return fs::absolute(a, ec).lexically_normal() == fs::absolute(b, ec).lexically_normal();
-}
-
-void require_creatable_output(const std::string& option, const std::string& path) {
-  AtomicOutput probe(path);  // its destructor removes the probe file
-  std::FILE* f = std::fopen(probe.tmp().c_str(), "wb");
-  if (f == nullptr) {
-    throw InputError(option + " " + path + ": cannot create a file in its directory (" +
-                     std::strerror(errno) + ")");
-  }
-  std::fclose(f);
 }
 
 void add_predict_extras(CLI::App& cmd, PredictExtras& extras) {
@@ -71,14 +55,7 @@ LoadedModel load_predict_model(const PredictExtras& extras, const std::string& s
     if (!figures::Canvas::supported(extras.plot)) {
       throw InputError("--plot " + extras.plot + ": unsupported figure format (use .png, .svg or .pdf)");
     }
-    namespace fs = std::filesystem;
-    fs::path parent = fs::path(extras.plot).parent_path();
-    if (parent.empty()) parent = ".";
-    std::error_code ec;
-    if (!fs::is_directory(parent, ec)) {
-      throw InputError("--plot " + extras.plot + ": directory " + parent.string() + " does not exist");
-    }
-    require_creatable_output("--plot", extras.plot);
+    require_writable_output("--plot", extras.plot);
   }
   const JsonNode strat_root = JsonNode::load_file(strat_path);
   const JsonNode fault_root = JsonNode::load_file(fault_path);
@@ -143,19 +120,19 @@ std::optional<analytic::PredictionDistribution> add_probabilistic_keys(
                              prediction.beds[i].name + "'");
     }
     auto& b = beds[i];
-    b["p10_smear_thickness_mean_m"] = number(d.beds[i].smear_thickness_mean_m.p10);
-    b["p50_smear_thickness_mean_m"] = number(d.beds[i].smear_thickness_mean_m.p50);
-    b["p90_smear_thickness_mean_m"] = number(d.beds[i].smear_thickness_mean_m.p90);
-    b["probability_continuous"] = number(d.beds[i].probability_continuous);
+    b["p10_smear_thickness_mean_m"] = json_number(d.beds[i].smear_thickness_mean_m.p10);
+    b["p50_smear_thickness_mean_m"] = json_number(d.beds[i].smear_thickness_mean_m.p50);
+    b["p90_smear_thickness_mean_m"] = json_number(d.beds[i].smear_thickness_mean_m.p90);
+    b["probability_continuous"] = json_number(d.beds[i].probability_continuous);
   }
   auto& stations = doc["stations"];
   if (stations.size() != d.stations.size()) {
     throw std::logic_error("probabilistic stations do not match the base prediction");
   }
   for (std::size_t i = 0; i < d.stations.size(); ++i) {
-    stations[i]["p10_sgr_pct"] = number(d.stations[i].sgr_pct.p10);
-    stations[i]["p50_sgr_pct"] = number(d.stations[i].sgr_pct.p50);
-    stations[i]["p90_sgr_pct"] = number(d.stations[i].sgr_pct.p90);
+    stations[i]["p10_sgr_pct"] = json_number(d.stations[i].sgr_pct.p10);
+    stations[i]["p50_sgr_pct"] = json_number(d.stations[i].sgr_pct.p50);
+    stations[i]["p90_sgr_pct"] = json_number(d.stations[i].sgr_pct.p90);
   }
   nlohmann::ordered_json u;
   u["samples"] = d.samples;
@@ -175,8 +152,8 @@ std::optional<analytic::PredictionDistribution> add_probabilistic_keys(
     nlohmann::ordered_json o;
     o["input"] = in.label;
     o["distribution"] = in.distribution.describe();
-    o["mean"] = number(in.distribution.mean());
-    o["sd"] = number(std::sqrt(in.distribution.variance()));
+    o["mean"] = json_number(in.distribution.mean());
+    o["sd"] = json_number(std::sqrt(in.distribution.variance()));
     inputs.push_back(std::move(o));
   }
   u["inputs"] = std::move(inputs);

@@ -61,9 +61,4 @@ void write_predict_plot(const PredictExtras& extras, const LoadedModel& model,
 /// absolute, normalised path).
 bool same_file(const std::string& a, const std::string& b);
 
-/// Throws InputError (exit 2) naming `option` unless a file can be created next to `path`
-/// (a read-only or unwritable directory is bad usage, found before any work is done). The
-/// probe is the AtomicOutput temporary name and is removed again.
-void require_creatable_output(const std::string& option, const std::string& path);
-
 }  // namespace smear::cli

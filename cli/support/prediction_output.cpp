@@ -5,58 +5,53 @@
 #include <stdexcept>
 
 namespace smear::cli {
-namespace {
-
-/// JSON has no NaN or infinity: such values are written as null.
-nlohmann::ordered_json number(double v) {
+nlohmann::ordered_json json_number(double v) {
   if (v == 0.0) v = 0.0;  // -0.0 (e.g. an input "throw_m": -0.0) is written as 0.0
   return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
 }
-
-}  // namespace
 
 nlohmann::ordered_json prediction_to_json(const analytic::Prediction& p,
                                           const analytic::Fault& fault) {
   nlohmann::ordered_json j;
   j["schema"] = "smear-prediction/1";
   j["calibrated"] = p.calibration.calibrated;
-  j["k"] = number(p.calibration.k);
+  j["k"] = json_number(p.calibration.k);
   nlohmann::ordered_json cal;
   cal["source"] = p.calibration.calibrated ? p.calibration.source : "none (k = 1)";
   if (p.calibration.k_ci95) {
-    cal["k_ci95"] = {number((*p.calibration.k_ci95)[0]), number((*p.calibration.k_ci95)[1])};
+    cal["k_ci95"] = {json_number((*p.calibration.k_ci95)[0]), json_number((*p.calibration.k_ci95)[1])};
   }
-  if (p.calibration.r2) cal["r2"] = number(*p.calibration.r2);
+  if (p.calibration.r2) cal["r2"] = json_number(*p.calibration.r2);
   if (p.calibration.n_cases) cal["n_cases"] = *p.calibration.n_cases;
   if (p.calibration.r2 && *p.calibration.r2 < 0.5) {
     cal["warning"] = "the calibration fits its cases poorly (R2 < 0.5): treat k, and so "
                      "smear_thickness_mean_m, as provisional (docs/calibration.md)";
   }
   if (!p.calibration.method.empty()) cal["method"] = p.calibration.method;
-  cal["csp_c"] = number(p.calibration.csp_c);
+  cal["csp_c"] = json_number(p.calibration.csp_c);
   j["calibration"] = std::move(cal);
-  j["throw_m"] = number(fault.throw_m);
-  j["dip_deg"] = number(p.dip_deg);
+  j["throw_m"] = json_number(fault.throw_m);
+  j["dip_deg"] = json_number(p.dip_deg);
   j["dip_source"] = p.dip_from_sand ? "theta_sand (Eq. 3)" : "input";
-  j["ssf_critical"] = number(fault.ssf_critical);
+  j["ssf_critical"] = json_number(fault.ssf_critical);
 
   auto beds = nlohmann::ordered_json::array();
   for (const auto& b : p.beds) {
     nlohmann::ordered_json o;
     o["name"] = b.name;
-    o["theta_clay_deg"] = number(b.theta_clay_deg);
-    o["theta_sand_deg"] = number(b.theta_sand_deg);
-    o["unstable_volume_m2"] = number(b.unstable_volume_m2);
-    o["fault_trace_length_m"] = number(b.fault_trace_length_m);
-    o["smear_thickness_mean_m"] = number(b.smear_thickness_mean_m);
-    o["ssf"] = number(b.ssf);
+    o["theta_clay_deg"] = json_number(b.theta_clay_deg);
+    o["theta_sand_deg"] = json_number(b.theta_sand_deg);
+    o["unstable_volume_m2"] = json_number(b.unstable_volume_m2);
+    o["fault_trace_length_m"] = json_number(b.fault_trace_length_m);
+    o["smear_thickness_mean_m"] = json_number(b.smear_thickness_mean_m);
+    o["ssf"] = json_number(b.ssf);
     o["continuous"] = b.continuous;
-    o["phi_clay_deg"] = number(b.phi_clay_deg);
-    o["phi_sand_deg"] = number(b.phi_sand_deg);
-    o["clay_thickness_m"] = number(b.clay_thickness_m);
-    o["bed_throw_m"] = number(b.throw_m);
-    o["footwall_cutoff_top_m"] = number(b.footwall_cutoff_top_m);
-    o["hanging_wall_cutoff_base_m"] = number(b.hanging_wall_cutoff_base_m);
+    o["phi_clay_deg"] = json_number(b.phi_clay_deg);
+    o["phi_sand_deg"] = json_number(b.phi_sand_deg);
+    o["clay_thickness_m"] = json_number(b.clay_thickness_m);
+    o["bed_throw_m"] = json_number(b.throw_m);
+    o["footwall_cutoff_top_m"] = json_number(b.footwall_cutoff_top_m);
+    o["hanging_wall_cutoff_base_m"] = json_number(b.hanging_wall_cutoff_base_m);
     if (!b.note.empty()) o["note"] = b.note;
     beds.push_back(std::move(o));
   }
@@ -65,14 +60,14 @@ nlohmann::ordered_json prediction_to_json(const analytic::Prediction& p,
   auto stations = nlohmann::ordered_json::array();
   for (const auto& s : p.stations) {
     nlohmann::ordered_json o;
-    o["depth_m"] = number(s.depth_m);
-    o["distance_m"] = number(s.distance_m);
-    o["sgr_pct"] = number(s.sgr_pct);
-    o["csp"] = number(s.csp);
-    o["smear_thickness_m"] = number(s.smear_thickness_m);
+    o["depth_m"] = json_number(s.depth_m);
+    o["distance_m"] = json_number(s.distance_m);
+    o["sgr_pct"] = json_number(s.sgr_pct);
+    o["csp"] = json_number(s.csp);
+    o["smear_thickness_m"] = json_number(s.smear_thickness_m);
     o["juxtaposition"] = analytic::to_string(s.juxtaposition);
-    o["afpd_bar"] = number(s.afpd_bar);
-    o["column_height_m"] = number(s.column_height_m);
+    o["afpd_bar"] = json_number(s.afpd_bar);
+    o["column_height_m"] = json_number(s.column_height_m);
     stations.push_back(std::move(o));
   }
   j["stations"] = std::move(stations);

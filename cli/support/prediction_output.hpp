@@ -10,6 +10,10 @@
 
 namespace smear::cli {
 
+/// A number as the result documents write it: NaN and infinities (JSON has none) as null,
+/// -0.0 as 0.0.
+nlohmann::ordered_json json_number(double v);
+
 /// The result document, schema "smear-prediction/1": calibrated, k, calibration, dip_deg,
 /// beds[], stations[], notes[] (docs/predict.md lists every key).
 nlohmann::ordered_json prediction_to_json(const analytic::Prediction& p,

@@ -1074,8 +1074,7 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
     SplitMix64 rng{d.rng};
     while (true) {
       // snapshots due at this throw
-      while (d.next_snapshot < c.snapshot_throws_m.size() &&
-             slip_now() * std::sin(dip) >= c.snapshot_throws_m[d.next_snapshot] - 1e-9) {
+      while (d.next_snapshot < snapshots_due_at(c, throw_after(c, d.fault_steps, dt))) {
         const auto snapshot_start = Clock::now();
         d.snapshots.push_back(take_snapshot(d.next_snapshot));
         ++d.next_snapshot;
@@ -1147,9 +1146,7 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
       report(false);
       // never checkpoint where a snapshot is due next: it reads the stresses of the last
       // step, which a checkpoint does not carry
-      const bool snapshot_due =
-          d.next_snapshot < c.snapshot_throws_m.size() &&
-          slip_now() * std::sin(dip) >= c.snapshot_throws_m[d.next_snapshot] - 1e-9;
+      const bool snapshot_due = d.next_snapshot < snapshots_due_at(c, throw_after(c, d.fault_steps, dt));
       if (!snapshot_due && d.fault_steps < total_fault_steps) maybe_checkpoint();
     }
     d.phase = 2;
