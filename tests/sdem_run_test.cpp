@@ -94,6 +94,23 @@ TEST(SdemRun, TinyRunWritesResultSnapshotsAndResumesAfterKill) {
   EXPECT_TRUE(fs::exists(a / "snapshot-2-throw-05.0cm-speed.png"));
   EXPECT_TRUE(fs::exists(a / "snapshot-2-throw-05.0cm-stress.png"));
   EXPECT_NE(slurp(a.string() + ".log").find("time left"), std::string::npos);
+  // the fault's dip through each of the case's three layers, with Eq. 3's 45° + φ/2 beside it
+  const auto& dips = ra["final"]["fault_dip_by_layer"];
+  ASSERT_EQ(dips.size(), 3u);
+  for (const auto& d : dips) {
+    EXPECT_NEAR(d["eq3_dip_deg"].get<double>(), 45.0 + 0.5 * d["friction_angle_deg"].get<double>(), 1e-12);
+    for (const std::string prefix : {"", "active_"}) {
+      if (d[prefix + "rows"].get<int>() >= 3) {
+        EXPECT_GT(d[prefix + "dip_deg"].get<double>(), 0.0);
+        EXPECT_LT(d[prefix + "dip_deg"].get<double>(), 180.0);
+      } else {
+        EXPECT_TRUE(d[prefix + "dip_deg"].is_null());
+      }
+    }
+  }
+  EXPECT_EQ(dips[1]["lithology"], "clay");
+  for (const auto& snap : ra["snapshots"]) EXPECT_EQ(snap["fault_dip_by_layer"].size(), 3u);  // rows 0 before a fault
+  EXPECT_EQ(ra["snapshots"][0]["fault_dip_by_layer"][0]["rows"], 0);
 
   // 2. a second run killed with SIGKILL at a random point after its first checkpoint
   const fs::path b = scratch("tiny-b");
@@ -243,6 +260,17 @@ TEST(SdemRun, CorruptOrMismatchedCheckpointOnResumeExitsTwoNamingTheFile) {
   expect_refused("settled height < 0", driver_edit("settled_height_m", "-0x1p+0"), "settled_height_m");
   expect_refused("settled height huge", driver_edit("settled_height_m", "0x1p+60"), "settled_height_m");
   expect_refused("engine file outside", driver_edit("engine_file", "../../../x"), "engine_file");
+  {
+    // a snapshot line: 19 statistics, then the layer count and 8 fault-dip values per layer
+    std::string stats = "0x0p+0 10";
+    for (int k = 0; k < 8; ++k) stats += " 0x0p+0";
+    stats += " 0 0x0p+0 0x0p+0 0x0p+0 0 0x0p+0 0x0p+0 0x0p+0 0x0p+0";
+    expect_refused("fault dips short of the layer count",
+                   driver_edit("snapshot", stats + " 3 0x1p+6 5 0x0p+0 0x0p+0"), "snapshot");
+    expect_refused("fault dip out of range",
+                   driver_edit("snapshot", stats + " 1 0x1.9p+7 5 0x0p+0 0x0p+0 0x1p+6 5 0x0p+0 0x0p+0"),
+                   "fault dip");
+  }
   expect_refused("engine file renamed", driver_edit("engine_file", "engine-999.ckpt"), "engine_file");
   expect_refused("fault steps beyond the end", driver_edit("fault_steps", "99999999"), "driver.txt");
   expect_refused("snapshot index", driver_edit("next_snapshot", "3"), "next_snapshot");

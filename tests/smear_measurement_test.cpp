@@ -135,3 +135,115 @@ TEST(SmearMeasurement, NoSourceBedAndBadMask) {
 }
 
 }  // namespace
+
+namespace {
+
+// A normal fault that refracts: it dips 60° through the top and bottom "sand" layers and
+// 45° through the "clay" between (y ∈ [0.1, 0.2] m), i.e. Eq. 3 for φ = 30° and 0°. Its
+// centre line passes through (0.35, 0) and bends at the layer boundaries; the hanging
+// wall (right of it) has moved 2 cm down a 60° dip, the footwall not at all.
+double refracted_fault_x(double y) {
+  const double c60 = 1.0 / std::tan(60.0 * 3.14159265358979323846 / 180.0);
+  const double c45 = 1.0;
+  if (y <= 0.1) return 0.35 - y * c60;
+  if (y <= 0.2) return 0.35 - 0.1 * c60 - (y - 0.1) * c45;
+  return 0.35 - 0.1 * c60 - 0.1 * c45 - (y - 0.2) * c60;
+}
+
+struct LayeredFault {
+  ParticleState state;
+  std::vector<int> layer;
+  std::vector<std::uint8_t> source;
+  FaultHint hint;
+};
+
+LayeredFault make_refracted_fault(double r = 0.001) {
+  LayeredFault L;
+  const double dip = 60.0 * 3.14159265358979323846 / 180.0;
+  const double slip = 0.02 / std::sin(dip);
+  L.hint = {slip * std::cos(dip), -slip * std::sin(dip), 0.1};
+  const double dy = r * std::sqrt(3.0);
+  int row = 0;
+  for (double y = r; y < 0.3; y += dy, ++row)
+    for (double x = r + (row % 2) * r; x < 0.6; x += 2 * r) {
+      const int layer = y > 0.2 ? 0 : (y > 0.1 ? 1 : 2);  // top to bottom
+      L.state.push_back(x, y, r, static_cast<std::uint16_t>(layer), 0);
+      const bool hanging = x > refracted_fault_x(y);
+      L.state.ux.back() = hanging ? L.hint.hanging_wall_ux_m : 0.0;
+      L.state.uy.back() = hanging ? L.hint.hanging_wall_uy_m : 0.0;
+      L.layer.push_back(layer);
+      L.source.push_back(layer == 1 ? 1 : 0);
+    }
+  return L;
+}
+
+}  // namespace
+
+TEST(FaultDipByLayer, ReadsTheRefractionOfAKinkedFault) {
+  const auto L = make_refracted_fault();
+  const auto m = measure_smear(L.state, L.source, L.hint);
+  ASSERT_GE(m.trace.size(), 20u);
+  const auto dips = fault_dip_by_layer(L.state, m.trace, L.layer, 3);
+  ASSERT_EQ(dips.size(), 3u);
+  const double expected[3] = {60.0, 45.0, 60.0};
+  for (int l = 0; l < 3; ++l) {
+    EXPECT_EQ(dips[l].layer, l);
+    EXPECT_GE(dips[l].rows, 10u) << "layer " << l;
+    EXPECT_NEAR(dips[l].dip_deg, expected[l], 2.0) << "layer " << l;
+    EXPECT_GE(dips[l].y_top_m, dips[l].y_base_m);
+  }
+  // every trace point belongs to the layer it lies in (the footwall side holds that layer)
+  EXPECT_GT(dips[0].y_base_m, 0.2 - 0.01);
+  EXPECT_LT(dips[2].y_top_m, 0.1 + 0.01);
+}
+
+TEST(FaultDipByLayer, StraightFaultReadsTheSameDipInEveryLayer) {
+  // the 65° fault of make_layout: every layer the trace crosses reads 65°
+  auto L = make_layout([](double) { return 0.01; });
+  const auto m = measure_smear(L.state, L.source, L.hint);
+  std::vector<int> layer(L.state.size());
+  for (std::size_t i = 0; i < layer.size(); ++i) layer[i] = L.state.y[i] > 0.15 ? 0 : 1;
+  const auto dips = fault_dip_by_layer(L.state, m.trace, layer, 2);
+  for (const auto& d : dips) {
+    EXPECT_GE(d.rows, 10u);
+    EXPECT_NEAR(d.dip_deg, 65.0, 1.5);
+  }
+}
+
+TEST(FaultDipByLayer, ATraceLeaningOverTheFootwallReadsAbove90) {
+  // mirror the layout in x about its centre: the hanging wall (moved) is still on the right,
+  // but the boundary now climbs to the right, i.e. leans back over the footwall
+  auto L = make_refracted_fault();
+  LayeredFault M;
+  M.hint = L.hint;
+  for (std::size_t i = 0; i < L.state.size(); ++i) {
+    const double x = 0.6 - L.state.x[i], y = L.state.y[i];
+    M.state.push_back(x, y, L.state.radius[i], L.state.material[i], 0);
+    const bool hanging = x > 0.6 - refracted_fault_x(y);
+    M.state.ux.back() = hanging ? M.hint.hanging_wall_ux_m : 0.0;
+    M.state.uy.back() = hanging ? M.hint.hanging_wall_uy_m : 0.0;
+    M.layer.push_back(L.layer[i]);
+    M.source.push_back(L.source[i]);
+  }
+  const auto m = measure_smear(M.state, M.source, M.hint);
+  const auto dips = fault_dip_by_layer(M.state, m.trace, M.layer, 3);
+  const double expected[3] = {120.0, 135.0, 120.0};
+  for (int l = 0; l < 3; ++l) EXPECT_NEAR(dips[l].dip_deg, expected[l], 2.0) << "layer " << l;
+}
+
+TEST(FaultDipByLayer, TooShortATraceAndBadInput) {
+  const auto L = make_refracted_fault(0.002);
+  // no trace: nothing measured, but one entry per layer
+  auto dips = fault_dip_by_layer(L.state, {}, L.layer, 3);
+  ASSERT_EQ(dips.size(), 3u);
+  for (const auto& d : dips) {
+    EXPECT_EQ(d.rows, 0u);
+    EXPECT_EQ(d.dip_deg, 0.0);
+  }
+  // particles without a layer (negative) are ignored: with none, no layer is found
+  std::vector<int> none(L.state.size(), -1);
+  const auto m = measure_smear(L.state, L.source, L.hint);
+  for (const auto& d : fault_dip_by_layer(L.state, m.trace, none, 3)) EXPECT_EQ(d.rows, 0u);
+  EXPECT_THROW(fault_dip_by_layer(L.state, m.trace, std::vector<int>(3, 0), 3), std::invalid_argument);
+  EXPECT_TRUE(fault_dip_by_layer(L.state, m.trace, L.layer, 0).empty());
+}

@@ -261,12 +261,35 @@ void run_command(const RunOptions& o) {
     const double xc = c.fault_x_m - 0.5 * h / std::tan(dip) + 0.5 * s.stats.throw_m / std::tan(dip);
     style.window = {xc - 0.45 * h, xc + 0.45 * h, std::max(-s.stats.throw_m, 0.1 * h - s.stats.throw_m), h};
     style.width_pt = 0.78 * o.picture_width_pt;
+    // over the close-ups: a trace, and Eq. 3's dip through the middle of each layer it
+    // crosses, labelled with the dip measured there
+    auto overlay = [&](const std::vector<sdem::TracePoint>& trace, const std::vector<sdem::LayerFaultDip>& dips) {
+      style.trace.clear();
+      style.guides.clear();
+      for (const auto& p : trace) style.trace.emplace_back(p.x_m, p.y_m);
+      for (const auto& fd : dips) {
+        if (fd.rows < 3 || fd.layer < 0 || static_cast<std::size_t>(fd.layer) >= c.layers.size()) continue;
+        const double eq3 = 45.0 + 0.5 * c.layers[static_cast<std::size_t>(fd.layer)].friction_angle_deg;
+        const double theta = eq3 * 3.14159265358979323846 / 180.0;
+        const double ym = 0.5 * (fd.y_top_m + fd.y_base_m);
+        const double xm = sdem::trace_x_at(trace, ym);
+        char label[160];
+        std::snprintf(label, sizeof label, "%s: dip %.0f\u00b0, Eq. 3: %.1f\u00b0 (dashed)",
+                      c.layers[static_cast<std::size_t>(fd.layer)].name.c_str(), fd.dip_deg, eq3);
+        style.guides.push_back({xm + (ym - fd.y_base_m) / std::tan(theta), fd.y_base_m,
+                                xm - (fd.y_top_m - ym) / std::tan(theta), fd.y_top_m, label});
+      }
+    };
     style.field = SnapshotField::speed;
     style.title = std::string(title) + ": fault zone, particle speed";
+    overlay(s.stats.active_trace, s.stats.active_fault_dips);  // the plane slipping now
     draw_particle_snapshot(*s.state, *s.walls, *s.source_mask, style, base.string() + "-zone-speed.png");
     style.field = SnapshotField::material;
     style.title = std::string(title) + ": fault zone";
+    overlay(s.stats.smear.trace, s.stats.fault_dips);  // where the offset is
     draw_particle_snapshot(*s.state, *s.walls, *s.source_mask, style, base.string() + "-zone-material.png");
+    style.trace.clear();
+    style.guides.clear();
     style.field = SnapshotField::mean_stress;
     style.title = std::string(title) + ": fault zone, mean stress p";
     draw_particle_snapshot(*s.state, *s.walls, *s.source_mask, style, base.string() + "-zone-stress.png");

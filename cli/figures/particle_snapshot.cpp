@@ -39,7 +39,10 @@ void draw_particle_snapshot(const sdem::ParticleState& s, const std::vector<sdem
     }
     if (n == 0) w = {0, 1, 0, 1};
   }
-  const double ml = 55, mr = 20, mt = 28, mb = style.field == SnapshotField::material ? 45 : 80;
+  std::size_t caption_lines = 0;  // the guides' labels, one line each under the picture
+  for (const auto& g : style.guides) caption_lines += g.label.empty() ? 0 : 1;
+  const double mb_base = style.field == SnapshotField::material ? 45 : 80;
+  const double ml = 55, mr = 20, mt = 28, mb = mb_base + (caption_lines ? 12.0 * double(caption_lines) + 6 : 0);
   const double pw = style.width_pt - ml - mr;
   const double ph = pw * (w.y_hi - w.y_lo) / (w.x_hi - w.x_lo);
   Canvas canvas(path, style.width_pt, ph + mt + mb);
@@ -94,6 +97,25 @@ void draw_particle_snapshot(const sdem::ParticleState& s, const std::vector<sdem
     cairo_stroke(cr);
   }
   panel.unclip();
+  // overlays: dark on the material colours, light on viridis
+  const bool on_field = style.field != SnapshotField::material;
+  const Color trace_color = on_field ? Color{1, 1, 1, 1} : palette::black;
+  const Color guide_color = on_field ? Color{0.98, 0.55, 0.10, 1} : Color{0.10, 0.35, 0.85, 1};
+  if (!style.trace.empty()) {
+    std::vector<double> tx, ty;
+    for (const auto& [x, y] : style.trace) {
+      tx.push_back(100 * x);
+      ty.push_back(100 * y);
+    }
+    panel.line(tx, ty, trace_color, 1.8);
+  }
+  double caption_y = mt + ph + mb_base + 8;
+  for (const auto& g : style.guides) {
+    panel.line({100 * g.x0, 100 * g.x1}, {100 * g.y0, 100 * g.y1}, guide_color, 2.0, true);
+    if (g.label.empty()) continue;
+    canvas.text(0.5 * style.width_pt, caption_y, g.label, 9, on_field ? palette::black : guide_color, 0.5);
+    caption_y += 12;
+  }
   panel.draw_axes(false);
   if (style.field == SnapshotField::speed)
     canvas.colorbar(ml + 0.25 * pw, mt + ph + 40, 0.5 * pw, 10, lo, hi, "particle speed [cm/s]");

@@ -32,6 +32,16 @@ struct SnapshotStyle {
   /// Colour range of speed/stress pictures; hi <= lo = from the data (0 .. 99th percentile of the
   /// speed, 0 .. 95th of p).
   double lo = 0, hi = 0;
+  /// Overlays [m], drawn over the discs: the measured fault trace (a solid line, black on
+  /// material pictures, white on field pictures) and dashed guide segments (blue / orange),
+  /// e.g. Eq. 3's dip 45° + φ/2 through each layer the trace crosses; the guides' labels
+  /// are written under the picture, one line each.
+  std::vector<std::pair<double, double>> trace;
+  struct Guide {
+    double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    std::string label;
+  };
+  std::vector<Guide> guides;
 };
 
 /// Draws one snapshot to `path` (.png/.svg/.pdf). `source_mask` marks source-bed particles

@@ -3,7 +3,23 @@
 
 namespace smear::cli {
 
-nlohmann::json sdem_snapshot_json(const sdem::SandboxSnapshotStats& s) {
+nlohmann::json sdem_snapshot_json(const sdem::SandboxSnapshotStats& s, const sdem::SandboxCase& c) {
+  // per layer: Eq. 3's dip beside the dips along the displacement and the velocity traces
+  nlohmann::json dips = nlohmann::json::array();
+  for (std::size_t l = 0; l < s.fault_dips.size() && l < c.layers.size(); ++l) {
+    const auto& layer = c.layers[l];
+    nlohmann::json e = {{"layer", layer.name},
+                        {"lithology", layer.lithology == sdem::Lithology::clay ? "clay" : "sand"},
+                        {"friction_angle_deg", layer.friction_angle_deg},
+                        {"eq3_dip_deg", 45.0 + 0.5 * layer.friction_angle_deg}};
+    auto put = [&](const sdem::LayerFaultDip& d, const std::string& prefix) {
+      e[prefix + "dip_deg"] = d.rows >= 3 ? nlohmann::json(d.dip_deg) : nlohmann::json(nullptr);
+      e[prefix + "rows"] = d.rows;
+    };
+    put(s.fault_dips[l], "");
+    if (l < s.active_fault_dips.size()) put(s.active_fault_dips[l], "active_");
+    dips.push_back(e);
+  }
   return {{"throw_m", s.throw_m},
           {"particles", s.particles},
           {"smear_status", sdem::to_string(s.smear.status)},
@@ -22,7 +38,8 @@ nlohmann::json sdem_snapshot_json(const sdem::SandboxSnapshotStats& s) {
           {"sand_fault_zone_porosity", s.sand_fault_zone_porosity},
           {"sand_far_porosity", s.sand_far_porosity},
           {"footwall_bed_near_thickness_m", s.footwall_bed_near_thickness_m},
-          {"footwall_bed_far_thickness_m", s.footwall_bed_far_thickness_m}};
+          {"footwall_bed_far_thickness_m", s.footwall_bed_far_thickness_m},
+          {"fault_dip_by_layer", dips}};
 }
 
 nlohmann::json sdem_result_json(const sdem::SandboxResult& r, const sdem::SandboxCase& c,
@@ -38,7 +55,7 @@ nlohmann::json sdem_result_json(const sdem::SandboxResult& r, const sdem::Sandbo
   nlohmann::json trace = nlohmann::json::array();
   for (const auto& p : r.smear.trace) trace.push_back({p.x_m, p.y_m});
   nlohmann::json snaps = nlohmann::json::array();
-  for (const auto& s : r.snapshots) snaps.push_back(sdem_snapshot_json(s));
+  for (const auto& s : r.snapshots) snaps.push_back(sdem_snapshot_json(s, c));
   return {
       {"schema", "smear-sdem-result/1"},
       {"name", c.name},
@@ -70,7 +87,7 @@ nlohmann::json sdem_result_json(const sdem::SandboxResult& r, const sdem::Sandbo
         {"hanging_wall", {r.smear.hanging_wall_cutoff_x_m, r.smear.hanging_wall_cutoff_y_m}}}},
       {"fault_trace", trace},
       {"snapshots", snaps},
-      {"final", sdem_snapshot_json(r.final_stats)},
+      {"final", sdem_snapshot_json(r.final_stats, c)},
       {"input", input}};
 }
 

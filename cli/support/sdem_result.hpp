@@ -13,6 +13,6 @@ nlohmann::json sdem_result_json(const sdem::SandboxResult& result, const sdem::S
                                 const nlohmann::json& input);
 
 /// One snapshot's statistics as JSON (also used in result.json "snapshots").
-nlohmann::json sdem_snapshot_json(const sdem::SandboxSnapshotStats& s);
+nlohmann::json sdem_snapshot_json(const sdem::SandboxSnapshotStats& s, const sdem::SandboxCase& c);
 
 }  // namespace smear::cli

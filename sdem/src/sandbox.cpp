@@ -163,7 +163,11 @@ void write_driver_state(const DriverState& d, const std::string& path) {
       << hexd(s.smear.fault_trace_length_m) << ' ' << hexd(s.smear.thickness_mean_m) << ' '
       << hexd(s.smear.thickness_min_m) << ' ' << int(s.smear.continuous) << ' '
       << hexd(s.clay_fault_zone_p_norm) << ' ' << hexd(s.clay_far_p_norm) << ' '
-      << hexd(s.sand_fault_zone_p_norm) << ' ' << hexd(s.sand_far_p_norm) << "\n";
+      << hexd(s.sand_fault_zone_p_norm) << ' ' << hexd(s.sand_far_p_norm) << ' ' << s.fault_dips.size();
+    for (std::size_t l = 0; l < s.fault_dips.size(); ++l)
+      for (const auto* fd : {&s.fault_dips[l], &s.active_fault_dips[l]})
+        o << ' ' << hexd(fd->dip_deg) << ' ' << fd->rows << ' ' << hexd(fd->y_top_m) << ' ' << hexd(fd->y_base_m);
+    o << "\n";
   }
   o << "end\n";
   const std::string tmp = path + ".tmp";
@@ -180,11 +184,17 @@ void write_driver_state(const DriverState& d, const std::string& path) {
   throw SandboxCheckpointError(path + ": " + what);
 }
 
-/// Reads one "snapshot ..." line (its words after the key): 15 numbers, or 19 with the
-/// normalised pressures (files from before those existed have 15).
+/// Reads one "snapshot ..." line (its words after the key): 15 numbers, 19 with the
+/// normalised pressures, or those 19, a layer count L and 8 numbers per layer (the fault
+/// dips along the displacement trace, then along the velocity trace: dip, rows, top,
+/// base). Files from before the pressures have 15, from before the dips 19.
 SandboxSnapshotStats parse_snapshot_line(const std::vector<std::string>& w,
                                          const std::function<void(const std::string&)>& bad) {
-  if (w.size() != 16 && w.size() != 20)
+  std::uint64_t dip_layers = 0;
+  if (w.size() > 20 && (!parse_u64(w[20], dip_layers) || dip_layers > 1000 || w.size() != 21 + 8 * dip_layers))
+    bad("snapshot: " + std::to_string(w.size() - 1) +
+        " values, expected 15, 19, or 20 + 8 per layer after a layer count");
+  if (w.size() != 16 && w.size() < 20)
     bad("snapshot: " + std::to_string(w.size() - 1) + " values, expected 15 or 19");
   SandboxSnapshotStats s;
   auto real = [&](std::size_t k, double& out) {
@@ -214,12 +224,26 @@ SandboxSnapshotStats parse_snapshot_line(const std::vector<std::string>& w,
   real(13, s.smear.thickness_mean_m);
   real(14, s.smear.thickness_min_m);
   s.smear.continuous = cont != 0;
-  if (w.size() == 20) {
+  if (w.size() >= 20) {
     real(16, s.clay_fault_zone_p_norm);
     real(17, s.clay_far_p_norm);
     real(18, s.sand_fault_zone_p_norm);
     real(19, s.sand_far_p_norm);
   }
+  for (std::size_t l = 0; l < dip_layers; ++l)
+    for (auto* list : {&s.fault_dips, &s.active_fault_dips}) {
+      LayerFaultDip fd;
+      fd.layer = static_cast<int>(l);
+      const std::size_t k = 21 + 8 * l + (list == &s.fault_dips ? 0 : 4);
+      std::uint64_t rows = 0;
+      real(k, fd.dip_deg);
+      if (!parse_u64(w[k + 1], rows)) bad("snapshot: fault-dip rows \"" + w[k + 1] + "\" is not an integer");
+      fd.rows = static_cast<std::size_t>(rows);
+      real(k + 2, fd.y_top_m);
+      real(k + 3, fd.y_base_m);
+      if (fd.dip_deg < 0 || fd.dip_deg >= 180) bad("snapshot: fault dip " + w[k] + " is outside [0, 180)");
+      list->push_back(fd);
+    }
   return s;
 }
 
@@ -591,8 +615,27 @@ void fault_zone_stats(const SandboxCase& c, const ParticleState& s,
   const double u2 = uhx * uhx + uhy * uhy;
   const int source_layer = c.source_layer();
   const double tc = source_layer >= 0 ? c.layers[source_layer].thickness_m : 0.1;
+  {
+    // the fault's dip through each layer (sediment, tagged past the last layer, has none);
+    // one entry per layer even without a trace (then rows = 0)
+    const int layers = static_cast<int>(c.layers.size());
+    std::vector<int> layer_of(s.size());
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      const int l = layer_of_tag(s.tag[i]);
+      layer_of[i] = l < layers ? l : -1;
+    }
+    out.fault_dips = fault_dip_by_layer(s, out.smear.trace, layer_of, layers);
+    // the active fault: the same row split with velocity over the basement's velocity
+    ParticleState v = s;
+    v.ux = s.vx;
+    v.uy = s.vy;
+    const FaultHint basement{c.fault_speed_m_s * std::cos(dip), -c.fault_speed_m_s * std::sin(dip), tc};
+    out.active_trace = measure_smear(v, src, basement, c.measurement).trace;
+    out.active_fault_dips = fault_dip_by_layer(s, out.active_trace, layer_of, layers);
+  }
   if (u2 <= 0 || out.smear.trace.empty()) return;
   const auto& trace = out.smear.trace;
+
   double clay_z = 0, clay_zn = 0, clay_f = 0, clay_fn = 0, sand_z = 0, sand_zn = 0, sand_f = 0,
          sand_fn = 0;
   double near_area = 0, far_area = 0;
@@ -1028,6 +1071,7 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
       cb.snapshot(snap);
     }
     SandboxSnapshotStats kept = stats;
+    kept.active_trace.clear();
     kept.smear.trace.clear();
     kept.smear.profile.clear();
     return kept;
@@ -1166,6 +1210,7 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
   r.final_stats.smear = r.smear;
   fault_zone_stats(c, st, mask, slip, d.settled_height_m, solid_fraction, r.final_stats);
   r.final_stats.smear.trace.clear();
+  r.final_stats.active_trace.clear();
   r.final_stats.smear.profile.clear();
   r.clay_thickness_m = tc;
   for (const auto& l : c.layers) {

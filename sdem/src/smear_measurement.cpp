@@ -300,4 +300,64 @@ SmearMeasurement measure_smear(const ParticleState& st, const std::vector<std::u
   return m;
 }
 
+std::vector<LayerFaultDip> fault_dip_by_layer(const ParticleState& st,
+                                              const std::vector<TracePoint>& trace,
+                                              const std::vector<int>& layer_of, int layers,
+                                              double window_m) {
+  if (layer_of.size() != st.size())
+    throw std::invalid_argument("fault_dip_by_layer: layer_of size differs from particle count");
+  std::vector<LayerFaultDip> out(static_cast<std::size_t>(std::max(layers, 0)));
+  for (int l = 0; l < layers; ++l) out[static_cast<std::size_t>(l)].layer = l;
+  if (trace.size() < 3 || layers <= 0 || st.size() == 0) return out;
+  double rmean = 0;
+  for (double r : st.radius) rmean += r;
+  rmean /= double(st.size());
+  const double window = window_m > 0 ? window_m : 4.0 * rmean;
+  // half the row spacing of the trace (its points are one per row, top to bottom)
+  std::vector<double> gaps;
+  for (std::size_t k = 1; k < trace.size(); ++k) gaps.push_back(std::fabs(trace[k - 1].y_m - trace[k].y_m));
+  std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
+  const double half_row = 0.5 * std::max(gaps[gaps.size() / 2], 2.0 * rmean);
+  // the layer of each trace point: most particle area just on its footwall side
+  std::vector<std::vector<const TracePoint*>> in_layer(out.size());
+  std::vector<double> area_of(out.size());
+  for (const auto& p : trace) {
+    std::fill(area_of.begin(), area_of.end(), 0.0);
+    for (std::size_t i = 0; i < st.size(); ++i) {
+      const int l = layer_of[i];
+      if (l < 0 || l >= layers) continue;
+      if (std::fabs(st.y[i] - p.y_m) > half_row) continue;
+      if (st.x[i] >= p.x_m || st.x[i] < p.x_m - window) continue;
+      area_of[static_cast<std::size_t>(l)] += st.radius[i] * st.radius[i];
+    }
+    const auto best = std::max_element(area_of.begin(), area_of.end());
+    if (*best > 0) in_layer[static_cast<std::size_t>(best - area_of.begin())].push_back(&p);
+  }
+  for (std::size_t l = 0; l < out.size(); ++l) {
+    const auto& pts = in_layer[l];
+    out[l].rows = pts.size();
+    if (pts.empty()) continue;
+    out[l].y_top_m = pts.front()->y_m;
+    out[l].y_base_m = pts.back()->y_m;
+    if (pts.size() < 3) continue;
+    double my = 0, mx = 0;
+    for (const auto* p : pts) {
+      my += p->y_m;
+      mx += p->x_m;
+    }
+    my /= double(pts.size());
+    mx /= double(pts.size());
+    double syy = 0, sxy = 0;
+    for (const auto* p : pts) {
+      syy += (p->y_m - my) * (p->y_m - my);
+      sxy += (p->y_m - my) * (p->x_m - mx);
+    }
+    if (syy <= 0) continue;
+    const double dx_dy = sxy / syy;
+    // from the horizontal on the hanging-wall side (+x): < 90° while x falls upwards
+    out[l].dip_deg = std::atan2(1.0, -dx_dy) * 180.0 / kPi;
+  }
+  return out;
+}
+
 }  // namespace smear::sdem

@@ -145,6 +145,14 @@ struct SandboxSnapshotStats {
   double sand_far_porosity = 0;
   double footwall_bed_near_thickness_m = 0;  ///< source bed thickness in the footwall next to the fault
   double footwall_bed_far_thickness_m = 0;   ///< ... far from it
+  /// The fault's dip through each layer (fault_dip_by_layer; one entry per layer of the
+  /// case, top to bottom), Eq. 3 predicting 45° + φ/2 of the layer: `fault_dips` along the
+  /// trace of the cumulative displacement (smear.trace: where the offset is),
+  /// `active_fault_dips` along the trace of the present velocity (active_trace: the same
+  /// split of each row with the particles' velocity over the basement's, i.e. the plane
+  /// that is slipping now).
+  std::vector<LayerFaultDip> fault_dips, active_fault_dips;
+  std::vector<TracePoint> active_trace;  ///< handed to the snapshot callback, not kept
   SmearMeasurement smear;
 };
 

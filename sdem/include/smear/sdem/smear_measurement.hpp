@@ -110,4 +110,36 @@ SmearMeasurement measure_smear(const ParticleState& state,
 /// Fault-trace x at height y by linear interpolation of the trace (clamped at its ends).
 double trace_x_at(const std::vector<TracePoint>& trace, double y_m);
 
+/// Dip of the fault trace where it crosses one layer.
+struct LayerFaultDip {
+  int layer = -1;
+  /// Dip [deg] from the horizontal, measured on the hanging-wall side (+x, the footwall on
+  /// the left as in measure_smear): below 90° for a normal fault dipping toward the hanging
+  /// wall, 90° vertical, above 90° where the trace leans back over the footwall; in (0, 180).
+  /// 0 when not measured (rows < 3).
+  double dip_deg = 0;
+  std::size_t rows = 0;  ///< trace points the fit used
+  /// Range of their heights [m] (0 when rows = 0).
+  double y_top_m = 0, y_base_m = 0;
+};
+
+/// The fault's dip layer by layer: the refraction that Egholm et al. (Eq. 3, Fig. 2D) read
+/// as θ = 45° + φ/2 of each layer (σ3 horizontal under gravity, so θ is the dip of a
+/// normal fault; a clay layer weaker than the sand around it bends the fault to a lower
+/// dip, the "contractional bend"). Each trace point is given the layer that holds most of
+/// the particle area just on the footwall side of it (x in [x_trace − window, x_trace),
+/// |y − y_trace| ≤ half the trace's row spacing; window 0 = 2 mean particle diameters), and
+/// a least-squares line x = a + b·y through each layer's points gives
+/// dip = atan2(1, −b) [deg]. Inputs: the state, a trace from measure_smear (top to bottom),
+/// layer_of[i] = the layer index of particle i (negative: none, e.g. sediment) and the
+/// number of layers. Returns one entry per layer 0..layers−1, in order; a layer the trace
+/// crosses at fewer than 3 points has rows < 3 and dip_deg 0. Throws std::invalid_argument
+/// if layer_of.size() != state.size().
+/// Example: tests/smear_measurement_test.cpp (a fault dipping 60° through sand and 45° in
+/// the clay between reads 60 / 45 / 60 ± 2°).
+std::vector<LayerFaultDip> fault_dip_by_layer(const ParticleState& state,
+                                              const std::vector<TracePoint>& trace,
+                                              const std::vector<int>& layer_of, int layers,
+                                              double window_m = 0.0);
+
 }  // namespace smear::sdem
