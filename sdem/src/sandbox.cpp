@@ -163,8 +163,10 @@ void write_driver_state(const DriverState& d, const std::string& path) {
       << hexd(s.smear.fault_trace_length_m) << ' ' << hexd(s.smear.thickness_mean_m) << ' '
       << hexd(s.smear.thickness_min_m) << ' ' << int(s.smear.continuous) << ' '
       << hexd(s.clay_fault_zone_p_norm) << ' ' << hexd(s.clay_far_p_norm) << ' '
-      << hexd(s.sand_fault_zone_p_norm) << ' ' << hexd(s.sand_far_p_norm) << ' ' << s.fault_dips.size();
-    for (std::size_t l = 0; l < s.fault_dips.size(); ++l)
+      << hexd(s.sand_fault_zone_p_norm) << ' ' << hexd(s.sand_far_p_norm);
+    const std::size_t dip_layers = std::min(s.fault_dips.size(), s.active_fault_dips.size());
+    o << ' ' << dip_layers;
+    for (std::size_t l = 0; l < dip_layers; ++l)
       for (const auto* fd : {&s.fault_dips[l], &s.active_fault_dips[l]})
         o << ' ' << hexd(fd->dip_deg) << ' ' << fd->rows << ' ' << hexd(fd->y_top_m) << ' ' << hexd(fd->y_base_m);
     o << "\n";
@@ -191,11 +193,11 @@ void write_driver_state(const DriverState& d, const std::string& path) {
 SandboxSnapshotStats parse_snapshot_line(const std::vector<std::string>& w,
                                          const std::function<void(const std::string&)>& bad) {
   std::uint64_t dip_layers = 0;
-  if (w.size() > 20 && (!parse_u64(w[20], dip_layers) || dip_layers > 1000 || w.size() != 21 + 8 * dip_layers))
+  const bool with_dips = w.size() > 20;
+  if ((w.size() != 16 && w.size() != 20 && !with_dips) ||
+      (with_dips && (!parse_u64(w[20], dip_layers) || dip_layers > 1000 || w.size() != 21 + 8 * dip_layers)))
     bad("snapshot: " + std::to_string(w.size() - 1) +
-        " values, expected 15, 19, or 20 + 8 per layer after a layer count");
-  if (w.size() != 16 && w.size() < 20)
-    bad("snapshot: " + std::to_string(w.size() - 1) + " values, expected 15 or 19");
+        " values, expected 15, 19, or 19 and a layer count L followed by 8 L fault-dip values");
   SandboxSnapshotStats s;
   auto real = [&](std::size_t k, double& out) {
     if (!parse_finite(w[k], out))
