@@ -20,6 +20,7 @@
 #include "figures/canvas.hpp"
 #include "support/models_example.hpp"
 #include "figures/contour.hpp"
+#include "figures/particle_snapshot.hpp"
 #include "figures/profile_plot.hpp"
 #include "figures/triangle_plot.hpp"
 #include "smear/analytic/prediction.hpp"
@@ -262,4 +263,62 @@ TEST(Canvas, LongHorizontalTextIsShrunkToStayOnTheCanvas) {
   fs::remove(path);
   EXPECT_EQ(edge, 0);     // nothing cut off at the edges
   EXPECT_GT(inside, 50);  // but the text is there
+}
+
+TEST(ParticleSnapshot, TraceAndEquation3GuidesAreDrawnAndTheirLabelsWrittenUnderThePicture) {
+  // four discs in the corners of a 30 cm square, a vertical trace through the middle and
+  // one guide; 300 pt wide: the panel is 225 pt square at (55, 28), 2 device pixels per pt
+  namespace fs = std::filesystem;
+  namespace fig = smear::cli::figures;
+  smear::sdem::ParticleState s;
+  for (double x : {0.01, 0.29})
+    for (double y : {0.01, 0.29}) s.push_back(x, y, 0.005, 0, 0);
+  fig::SnapshotStyle style;
+  style.width_pt = 300;
+  style.window = {0.0, 0.30, 0.0, 0.30};
+  const std::string plain = (fs::temp_directory_path() / ("snap_plain_" + std::to_string(::getpid()) + ".png")).string();
+  const std::string over = (fs::temp_directory_path() / ("snap_over_" + std::to_string(::getpid()) + ".png")).string();
+  fig::draw_particle_snapshot(s, {}, {}, style, plain);
+  style.trace = {{0.15, 0.25}, {0.15, 0.05}};
+  style.guides.push_back({0.05, 0.05, 0.25, 0.25, "clay: dip 90\u00b0, Eq. 3: 47.5\u00b0 (dashed)"});
+  style.guides.push_back({0.05, 0.05, 0.25, 0.25, "second line"});
+  fig::draw_particle_snapshot(s, {}, {}, style, over);
+  auto load = [](const std::string& f) {
+    cairo_surface_t* img = cairo_image_surface_create_from_png(f.c_str());
+    EXPECT_EQ(cairo_surface_status(img), CAIRO_STATUS_SUCCESS);
+    return img;
+  };
+  cairo_surface_t* a = load(plain);
+  cairo_surface_t* b = load(over);
+  // two caption lines: 2 × 12 pt + 6 pt more height, the same width
+  EXPECT_EQ(cairo_image_surface_get_width(a), cairo_image_surface_get_width(b));
+  EXPECT_EQ(cairo_image_surface_get_height(b) - cairo_image_surface_get_height(a), 2 * (2 * 12 + 6));
+  auto dark = [](cairo_surface_t* img, int x, int y) {
+    const unsigned char* p = cairo_image_surface_get_data(img) + y * cairo_image_surface_get_stride(img) + 4 * x;
+    return p[3] > 128 && p[0] < 100 && p[1] < 100 && p[2] < 100;
+  };
+  auto bluish = [](cairo_surface_t* img, int x, int y) {
+    const unsigned char* p = cairo_image_surface_get_data(img) + y * cairo_image_surface_get_stride(img) + 4 * x;
+    return p[0] > 150 && p[2] < 100;  // B high, R low
+  };
+  // the trace at (15 cm, 10 cm) -> (55 + 112.5, 28 + 150) pt
+  const int tx = 2 * (55 + 112), ty = 2 * (28 + 150);
+  int trace_dark = 0, plain_dark = 0;
+  for (int dx = -2; dx <= 2; ++dx) {
+    trace_dark += dark(b, tx + dx, ty);
+    plain_dark += dark(a, tx + dx, ty);
+  }
+  EXPECT_GT(trace_dark, 0);
+  EXPECT_EQ(plain_dark, 0);
+  // the guide: some blue pixels along the diagonal from (10, 10) to (20, 20) cm
+  int blue = 0;
+  for (int k = 0; k <= 100; ++k) {
+    const double x = 55 + 75 + 0.75 * k, y = 28 + 150 - 0.75 * k;  // pt
+    blue += bluish(b, int(2 * x), int(2 * y));
+  }
+  EXPECT_GT(blue, 10);
+  cairo_surface_destroy(a);
+  cairo_surface_destroy(b);
+  fs::remove(plain);
+  fs::remove(over);
 }
