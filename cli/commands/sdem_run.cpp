@@ -262,7 +262,7 @@ void run_command(const RunOptions& o) {
     style.window = {xc - 0.45 * h, xc + 0.45 * h, std::max(-s.stats.throw_m, 0.1 * h - s.stats.throw_m), h};
     style.width_pt = 0.78 * o.picture_width_pt;
     // over the close-ups: a trace, and Eq. 3's dip through the middle of each layer it
-    // crosses, labelled with the dip measured there
+    // crosses; the label (that layer's measured dip and Eq. 3's) goes under the picture
     auto overlay = [&](const std::vector<sdem::TracePoint>& trace, const std::vector<sdem::LayerFaultDip>& dips) {
       style.trace.clear();
       style.guides.clear();
