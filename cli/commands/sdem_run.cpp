@@ -28,6 +28,7 @@
 #include "support/json_input.hpp"
 #include "support/sdem_case.hpp"
 #include "support/sdem_result.hpp"
+#include "smear/analytic/mohr_coulomb.hpp"
 
 namespace smear::cli {
 namespace {
@@ -269,7 +270,7 @@ void run_command(const RunOptions& o) {
       for (const auto& p : trace) style.trace.emplace_back(p.x_m, p.y_m);
       for (const auto& fd : dips) {
         if (fd.rows < 3 || fd.layer < 0 || static_cast<std::size_t>(fd.layer) >= c.layers.size()) continue;
-        const double eq3 = 45.0 + 0.5 * c.layers[static_cast<std::size_t>(fd.layer)].friction_angle_deg;
+        const double eq3 = analytic::failure_plane_angle_deg(c.layers[static_cast<std::size_t>(fd.layer)].friction_angle_deg);
         const double theta = eq3 * 3.14159265358979323846 / 180.0;
         const double ym = 0.5 * (fd.y_top_m + fd.y_base_m);
         const double xm = sdem::trace_x_at(trace, ym);

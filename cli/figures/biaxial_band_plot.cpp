@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "figures/canvas.hpp"
+#include "smear/analytic/mohr_coulomb.hpp"
 
 namespace smear::cli::figures {
 namespace {
@@ -39,7 +40,7 @@ void draw_biaxial_band_plot(const std::string& path, const sdem::BiaxialOptions&
     p.set_labels("x [mm]", k == 0 ? "y [mm]" : "");
     char title[160];
     std::snprintf(title, sizeof title, "s3 %.0f kPa: band %.1f deg (45+phi/2 = %.1f)",
-                  r.confining_pa / 1e3, r.shear_band_angle_deg, 45.0 + 0.5 * o.friction_angle_deg);
+                  r.confining_pa / 1e3, r.shear_band_angle_deg, analytic::failure_plane_angle_deg(o.friction_angle_deg));
     p.set_title(title);
     p.draw_axes(false);
     std::vector<double> sorted = r.band_shear_strain;
@@ -52,7 +53,7 @@ void draw_biaxial_band_plot(const std::string& path, const sdem::BiaxialOptions&
       p.markers({r.band_x[i] * 1e3}, {r.band_y[i] * 1e3}, colormap_viridis(t), dot, false);
     }
     const double xc = 0.5 * (x0 + x1) * 1e3, yc = 0.5 * (y0 + y1) * 1e3, half = (y1 - y0) * 1e3;
-    const double coulomb = 45.0 + 0.5 * o.friction_angle_deg;
+    const double coulomb = analytic::failure_plane_angle_deg(o.friction_angle_deg);
     direction_line(p, xc, yc, coulomb, half, palette::orange, true);
     direction_line(p, xc, yc, 180.0 - coulomb, half, palette::orange, true);
     direction_line(p, xc, yc, r.shear_band_angle_deg, half, palette::black, false);

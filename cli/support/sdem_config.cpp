@@ -3,6 +3,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+#include "smear/analytic/mohr_coulomb.hpp"
 
 namespace smear::cli {
 
@@ -121,7 +122,7 @@ std::string biaxial_result_json(const sdem::BiaxialOptions& o,
                        {"method", "least squares q = p sin(phi) + c cos(phi) on peak (p, q)"}};
   }
   out["shear_band_angle_deg"] = band_mean / n;
-  out["shear_band_expected_deg"] = 45.0 + 0.5 * o.friction_angle_deg;
+  out["shear_band_expected_deg"] = analytic::failure_plane_angle_deg(o.friction_angle_deg);
   out["shear_band_method"] =
       "per-particle shear strain from the least-squares displacement gradient (band window, "
       "neighbours within 2.5 mean diameters); orientation scan for the 3-diameter band holding "

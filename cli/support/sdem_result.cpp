@@ -1,5 +1,6 @@
 // result.json writer of `smear sdem run` (sdem_result.hpp).
 #include "support/sdem_result.hpp"
+#include "smear/analytic/mohr_coulomb.hpp"
 
 namespace smear::cli {
 
@@ -11,7 +12,7 @@ nlohmann::json sdem_snapshot_json(const sdem::SandboxSnapshotStats& s, const sde
     nlohmann::json e = {{"layer", layer.name},
                         {"lithology", layer.lithology == sdem::Lithology::clay ? "clay" : "sand"},
                         {"friction_angle_deg", layer.friction_angle_deg},
-                        {"eq3_dip_deg", 45.0 + 0.5 * layer.friction_angle_deg}};
+                        {"eq3_dip_deg", analytic::failure_plane_angle_deg(layer.friction_angle_deg)}};
     auto put = [&](const sdem::LayerFaultDip& d, const std::string& prefix) {
       e[prefix + "dip_deg"] = d.rows >= 3 ? nlohmann::json(d.dip_deg) : nlohmann::json(nullptr);
       e[prefix + "rows"] = d.rows;
