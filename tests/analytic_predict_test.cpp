@@ -182,6 +182,52 @@ TEST(Predict, ReverseOffsetBedHasNoNegativeLengths) {
   EXPECT_NE(b.note.find("reverse offset"), std::string::npos);
 }
 
+TEST(Predict, ThickFootwallClayUsesOnlyTheSandInsideTheThrowWindow) {
+  // Growth fault, top offset 2, dip 60. FW: sand A 10 (φ30) | clay 20 (φ10) | sand B 30 (φ35);
+  // HW: sand A 10 (φ30) | clay 5 (φ10) | sand B 30 (φ25). FW clay [10,30], HW clay [12,17]:
+  // bed throw 2, window [10,17] (top of the FW cutoff to the base of the HW cutoff). In it the
+  // FW holds only clay and the HW 2 m of sand A above its clay, so φs = 30° (HW sand B, below
+  // the bed at 17-30 m opposite the thick FW clay, is outside the window): θs = 60°, θc = 50°,
+  // V = ½(cot 50° − cot 60°)(20² + 5²) = 55.621739, Lf = (2 + 5)/sin 60° = 8.082904,
+  // T = 6.881406, SSF = 2/12.5 = 0.16. (The window used to run to the FW clay base, 30 m,
+  // which averaged HW sand B in: φs 25.67°.)
+  Stratigraphy s;
+  s.footwall = {bed("sand A", 10, Lithology::sand, 30, 0.1), bed("clay", 20, Lithology::clay, 10, 0.8),
+                bed("sand B", 30, Lithology::sand, 35, 0.1)};
+  s.hanging_wall = {bed("sand A", 10, Lithology::sand, 30, 0.1),
+                    bed("clay", 5, Lithology::clay, 10, 0.8),
+                    bed("sand B", 30, Lithology::sand, 25, 0.1)};
+  Fault f = fault(2, 60.0, 5);
+  const auto p = predict(s, f, {});
+  ASSERT_EQ(p.beds.size(), 1u);
+  const auto& b = p.beds[0];
+  EXPECT_NEAR(b.throw_m, 2.0, 1e-12);
+  EXPECT_NEAR(b.phi_sand_deg, 30.0, 1e-9);
+  EXPECT_NEAR(b.theta_sand_deg, 60.0, 1e-9);
+  EXPECT_NEAR(b.unstable_volume_m2, 55.621739, 1e-6);
+  EXPECT_NEAR(b.fault_trace_length_m, 8.082904, 1e-6);
+  EXPECT_NEAR(b.smear_thickness_mean_m, 6.881406, 1e-6);
+  EXPECT_NEAR(b.ssf, 0.16, 1e-12);
+}
+
+TEST(Predict, ReverseOffsetAllClayBedGivesTheReverseNoteAndNoNegativeLength) {
+  // All clay, no sand to bound the bed: FW c1 10 | c2 10, HW c1 2 | c2 5, top offset 1, dip
+  // 90. FW c2 top 10, HW c2 top 3: bed throw −7 (reverse). Lf and SSF are 0, not −2 and
+  // −0.93, and the note names the reverse offset, not the missing friction contrast.
+  Stratigraphy s;
+  s.footwall = {bed("c1", 10, Lithology::clay, 10, 0.8), bed("c2", 10, Lithology::clay, 10, 0.8)};
+  s.hanging_wall = {bed("c1", 2, Lithology::clay, 10, 0.8), bed("c2", 5, Lithology::clay, 10, 0.8)};
+  Fault f = fault(1, 90.0, 5);
+  const auto p = predict(s, f, {});
+  ASSERT_EQ(p.beds.size(), 2u);
+  const auto& b = p.beds[1];
+  EXPECT_NEAR(b.throw_m, -7.0, 1e-12);
+  EXPECT_EQ(b.fault_trace_length_m, 0.0);
+  EXPECT_EQ(b.ssf, 0.0);
+  EXPECT_EQ(b.smear_thickness_mean_m, 0.0);
+  EXPECT_NE(b.note.find("reverse offset"), std::string::npos);
+}
+
 TEST(Predict, UnmatchedClayBedIsReportedNotSmeared) {
   Stratigraphy s;
   s.footwall = {bed("sand", 10, Lithology::sand, 35, 0.1),

@@ -228,29 +228,32 @@ Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibrat
     b.hanging_wall_cutoff_base_m = z4;
     b.phi_clay_deg = (lf.friction_angle_deg * t_fw + lh->friction_angle_deg * t_hw) / (t_fw + t_hw);
     b.theta_clay_deg = failure_plane_angle_deg(b.phi_clay_deg);
-    const double phi_sand = bounding_sand_friction_deg(
-        fw, hw, fw_layers, hw_layers, i, j, std::min(z1, z3), std::max(z4, fw.layer_base_m(i)));
+    // The bed's throw window (docs/models.md, choice 1): from the top of its footwall cutoff
+    // to the base of its hanging-wall cutoff, [z1, z4], for every thickness of either side.
+    const double phi_sand = bounding_sand_friction_deg(fw, hw, fw_layers, hw_layers, i, j,
+                                                       std::min(z1, z3), std::max(z1, z4));
+    const bool reverse = b.throw_m < 0.0;
     // Lf from the top of the footwall cutoff to the base of the hanging-wall cutoff:
     // (bed throw + hanging-wall thickness)/sin δ, = (throw + Tc)/sin δ when both walls match.
-    b.fault_trace_length_m = fault_trace_length_m(b.throw_m, t_hw, out.dip_deg);
-    b.ssf = shale_smear_factor(b.throw_m, b.clay_thickness_m);
+    // Lf and SSF of a negative separation mean nothing: reported as 0, not negative.
+    b.fault_trace_length_m = reverse ? 0.0 : fault_trace_length_m(b.throw_m, t_hw, out.dip_deg);
+    b.ssf = reverse ? 0.0 : shale_smear_factor(b.throw_m, b.clay_thickness_m);
+    const char* reverse_note =
+        "the hanging-wall cutoff lies above the footwall cutoff (reverse offset, bed_throw_m "
+        "< 0): not modelled, no smear (fault_trace_length_m and ssf reported as 0)";
     if (std::isnan(phi_sand)) {
       b.phi_sand_deg = b.phi_clay_deg;
       b.theta_sand_deg = b.theta_clay_deg;
-      b.note = "no non-clay layer bounds the bed: no friction contrast, no smear";
+      b.note = reverse ? reverse_note
+                       : "no non-clay layer bounds the bed: no friction contrast, no smear";
       out.beds.push_back(std::move(b));
       continue;
     }
     b.phi_sand_deg = phi_sand;
     b.theta_sand_deg = failure_plane_angle_deg(phi_sand);
     b.unstable_volume_m2 = unstable_clay_volume_m2(b.theta_clay_deg, b.theta_sand_deg, t_fw, t_hw);
-    if (b.throw_m < 0.0) {
-      // Lf and SSF of a negative separation mean nothing: reported as 0, not negative.
-      b.fault_trace_length_m = 0.0;
-      b.ssf = 0.0;
-      b.note =
-          "the hanging-wall cutoff lies above the footwall cutoff (reverse offset, bed_throw_m "
-          "< 0): not modelled, no smear (fault_trace_length_m and ssf reported as 0)";
+    if (reverse) {
+      b.note = reverse_note;
     } else if (b.throw_m == 0.0) {
       b.note = "the bed is not offset (throw 0): no slip has moved clay into the fault, no smear";
     } else if (b.unstable_volume_m2 <= 0.0 && b.phi_clay_deg < b.phi_sand_deg) {
