@@ -141,6 +141,32 @@ TEST_F(FiguresCli, TriangleBadInputIsExit2) {
   EXPECT_FALSE(fs::exists(path("t.png")));
 }
 
+TEST_F(FiguresCli, TriangleOutputThatCannotBeWrittenIsExit2BeforeAnyWork) {
+  // --out a directory, or in a directory that cannot be written: exit 2 naming --out (it was
+  // found only when the finished figure was moved into place: exit 1, "internal error").
+  fs::create_directories(path("d.png"));
+  auto r = run("triangle --strat " + example("stratigraphy.json") + " --max-throw 50 --out " +
+               path("d.png"));
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("is a directory"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
+  if (::geteuid() != 0) {  // root writes anywhere
+    fs::create_directories(path("ro"));
+    fs::permissions(path("ro"), fs::perms::owner_read | fs::perms::owner_exec);
+    r = run("triangle --strat " + example("stratigraphy.json") + " --max-throw 50 --out " +
+            path("ro/t.png"));
+    EXPECT_EQ(r.code, 2) << r.err;
+    fs::permissions(path("ro"), fs::perms::owner_all);
+  }
+  // an uncertain input names the probabilistic mode of smear predict, not an option of triangle
+  std::ofstream(path("u.json")) << R"({"layers": [{"thickness_m": {"dist": "uniform", "min": 5, "max": 10},
+    "lithology": "sand", "friction_angle_deg": 35}]})";
+  r = run("triangle --strat " + path("u.json") + " --max-throw 50 --out " + path("t.png"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("probabilistic mode of smear predict"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(path("t.png")));
+}
+
 // ---- the diagram's analytic pieces ---------------------------------------------------------
 
 using smear::test::models_example;

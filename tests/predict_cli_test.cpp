@@ -372,6 +372,26 @@ TEST_F(PredictCli, ADirectoryAsInputIsNamedAsSuch) {
   EXPECT_NE(r.err.find("is a directory, not a JSON file"), std::string::npos) << r.err;
 }
 
+TEST_F(PredictCli, EmptyOutputPathsAndBadSeedsAreRefused) {
+  // An empty --out/--csv/--plot used to mean "standard output" or "no file", silently; a
+  // negative or over-long seed wrapped round or saturated (found by helper qa).
+  const std::string base =
+      "predict --strat '" + example("stratigraphy.json") + "' --fault '" + example("fault.json") + "'";
+  for (const char* opt : {"--out", "--csv", "--plot"}) {
+    const auto r = run(base + " " + opt + " ''");
+    EXPECT_EQ(r.code, 2) << opt << ": " << r.err;
+    EXPECT_NE(r.err.find("the path is empty"), std::string::npos) << opt << ": " << r.err;
+    EXPECT_TRUE(r.out.empty()) << opt;
+  }
+  for (const char* seed : {"-1", "-5", "99999999999999999999999", "9007199254740992", "1.5", "x"}) {
+    const auto r = run(base + " --seed " + seed);
+    EXPECT_EQ(r.code, 2) << seed << ": " << r.err;
+    EXPECT_NE(r.err.find("9007199254740991"), std::string::npos) << seed << ": " << r.err;
+  }
+  EXPECT_EQ(run(base + " --seed 9007199254740991").code, 0);
+  EXPECT_EQ(run(base + " --seed 0").code, 0);
+}
+
 TEST_F(PredictCli, UnknownCommandWordIsNamed) {
   auto r = run("figures");
   EXPECT_EQ(r.code, 2);

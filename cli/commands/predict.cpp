@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "support/cli_checks.hpp"
 #include "support/json_input.hpp"
 #include "support/model_input.hpp"
 #include "support/predict_extras.hpp"  // issue 6 (helper geologist): --samples, --plot
@@ -106,8 +107,10 @@ void add_predict_command(CLI::App& root) {
                 "Use k = 1 (\"calibrated\": false) even if a default calibration exists")
       ->excludes(cal);
   cmd->add_option("--out", opts->out, "Write the JSON result here (default: standard output)")
+      ->check(kNonEmptyPath)
       ->type_name("R.json");
   cmd->add_option("--csv", opts->csv, "Also write the station table as CSV")
+      ->check(kNonEmptyPath)
       ->type_name("stations.csv");
   add_predict_extras(*cmd, opts->extras);  // issue 6: --samples, --seed, --threads, --plot
   cmd->footer(

@@ -8,6 +8,7 @@
 #include "commands.hpp"
 #include "figures/canvas.hpp"
 #include "figures/triangle_plot.hpp"
+#include "support/cli_checks.hpp"
 #include "support/json_input.hpp"
 #include "support/model_input.hpp"
 #include "support/uncertain_input.hpp"
@@ -28,12 +29,9 @@ void run_triangle(const TriangleOptions& o) {
   if (!figures::Canvas::supported(o.out)) {
     throw InputError("--out " + o.out + ": unsupported figure format (use .png, .svg or .pdf)");
   }
-  fs::path parent = fs::path(o.out).parent_path();
-  if (parent.empty()) parent = ".";
-  std::error_code ec;
-  if (!fs::is_directory(parent, ec)) {
-    throw InputError("--out " + o.out + ": directory " + parent.string() + " does not exist");
-  }
+  // Before any work: its directory exists and is writable, and it is not a directory (these
+  // used to surface only when the finished figure was moved into place, as exit 1).
+  require_writable_output("--out", o.out);
   if (!(o.max_throw_m > 0) || !std::isfinite(o.max_throw_m) || o.max_throw_m > 1e5) {
     std::ostringstream v;
     v << o.max_throw_m;

@@ -9,6 +9,7 @@
 
 #include "figures/canvas.hpp"
 #include "figures/profile_plot.hpp"
+#include "support/cli_checks.hpp"
 #include "support/prediction_output.hpp"
 
 namespace smear::cli {
@@ -38,6 +39,7 @@ void add_predict_extras(CLI::App& cmd, PredictExtras& extras) {
       ->check(CLI::Range(std::size_t{1}, std::size_t{100000000}))
       ->type_name("N");
   cmd.add_option("--seed", extras.seed, "Seed of the random streams (default 1); same seed, same output")
+      ->check(kSeed)
       ->type_name("S");
   cmd.add_option("--threads", extras.threads,
                  "Threads for --samples (default 1, 0 = all cores); the output does not depend on it")
@@ -46,6 +48,7 @@ void add_predict_extras(CLI::App& cmd, PredictExtras& extras) {
   cmd.add_option("--plot", extras.plot,
                  "Draw the along-fault profile (walls, SGR, CSP, smear thickness, continuity); "
                  "format by extension: .png, .svg, .pdf")
+      ->check(kNonEmptyPath)
       ->type_name("profile.png");
 }
 

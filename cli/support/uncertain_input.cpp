@@ -143,8 +143,8 @@ Distribution read_distribution(const JsonNode& node, const Range& range,
 const NumberReader& deterministic_number_reader() {
   static const NumberReader reader = [](const JsonNode& node, const Range& range) {
     if (node.is_object() && node.has("dist")) {
-      node.fail("a distribution needs the probabilistic mode: run smear predict with "
-                "--samples N (and optionally --seed S)");
+      node.fail("a distribution is only read in the probabilistic mode of smear predict "
+                "(--samples N, optionally --seed S); elsewhere give a plain number");
     }
     return node.as_number(range);
   };

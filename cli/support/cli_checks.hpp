@@ -1,0 +1,48 @@
+// Checks of command-line values shared by the sub-commands (CLI11 validators). A failed
+// check is a CLI::ValidationError, which main.cpp turns into exit code 2.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+namespace smear::cli {
+
+/// The largest seed a command takes: 2^53 − 1, so that the seed a result file records as a
+/// JSON number reads back as the same integer.
+inline constexpr std::uint64_t kMaxSeed = 9007199254740991ull;
+
+/// CLI11's Range lets NaN through (every comparison with it is false): options that are
+/// numbers must also be finite (found by helper qa: `--strain nan` silently meant the default).
+inline const CLI::Validator kFinite(
+    [](std::string& s) {
+      try {
+        std::size_t used = 0;
+        const double v = std::stod(s, &used);
+        if (used == s.size() && std::isfinite(v)) return std::string();
+      } catch (const std::exception&) {
+      }
+      return "value " + s + " is not a finite number";
+    },
+    "FINITE");
+
+/// A seed: decimal digits only, in [0, kMaxSeed]. An unsigned option alone takes "-1" as
+/// 2^64 − 1 and saturates a longer number without a word (found by helper qa).
+inline const CLI::Validator kSeed(
+    [](std::string& s) {
+      const std::string rule = "seed " + s + " is not an integer in [0, 9007199254740991]";
+      if (s.empty() || s.size() > 16 || s.find_first_not_of("0123456789") != std::string::npos)
+        return rule;
+      return std::stoull(s) <= kMaxSeed ? std::string() : rule;
+    },
+    "in [0 - 9007199254740991]");
+
+/// An output path given on the command line must not be empty: `--plot ""` used to mean
+/// "no figure" and `--out ""` standard output, silently (found by helper qa).
+inline const CLI::Validator kNonEmptyPath(
+    [](std::string& s) { return s.empty() ? std::string("the path is empty") : std::string(); },
+    "");
+
+}  // namespace smear::cli
