@@ -112,6 +112,28 @@ TEST(SdemCase, BadInputNamesPathAndRange) {
   EXPECT_NE(error_of("[1, 2]").find("expected an object"), std::string::npos);
 }
 
+TEST(SdemCase, LayerAndSnapshotCountsAndTheFaultSpeedHaveLimits) {
+  // 100,000 layers ran out of memory after the checkpoint folder was made, a million
+  // snapshots started writing 7 files each, and 1e-20 m/s "finished" at throw 0 (helper qa).
+  std::string layers = "\"layers\": [";
+  for (int i = 0; i < 101; ++i)
+    layers += std::string(i ? ", " : "") +
+              "{\"lithology\": \"sand\", \"thickness_m\": 0.003, \"friction_angle_deg\": 30}";
+  layers += "]";
+  const std::string many_layers =
+      std::string(kMinimal).substr(0, std::string(kMinimal).find("\"layers\"")) + layers +
+      std::string(kMinimal).substr(std::string(kMinimal).find("\"fault\"") - 4);
+  EXPECT_EQ(error_of(many_layers), "c.json: layers: 101 layers: allowed 1 to 100");
+  std::string snaps;
+  for (int i = 0; i < 1001; ++i) snaps += std::string(i ? ", " : "") + std::to_string(i * 1e-4);
+  EXPECT_EQ(error_of(replaced(kMinimal, "\"throw_m\": 0.2}",
+                              "\"throw_m\": 0.2}, \"snapshot_throws_m\": [" + snaps + "]")),
+            "c.json: snapshot_throws_m: 1001 snapshots: allowed 0 to 1000");
+  EXPECT_EQ(error_of(replaced(kMinimal, "\"speed_m_s\": 0.01", "\"speed_m_s\": 1e-20")),
+            "c.json: fault.speed_m_s: 1e-20 is outside [1e-06, 10]");
+  EXPECT_EQ(error_of(replaced(kMinimal, "\"speed_m_s\": 0.01", "\"speed_m_s\": 1e-6")), "");
+}
+
 TEST(SdemCase, EngineRangesAreTheEnginesAndTheContactLawsLoad) {
   const std::string fault = "\"throw_m\": 0.2}";
   auto with_engine = [&](const std::string& keys) {

@@ -232,13 +232,31 @@ TEST(SdemRun, CorruptOrMismatchedCheckpointOnResumeExitsTwoNamingTheFile) {
   ASSERT_FALSE(early_name.empty());
   ASSERT_NE(early_name, engine_name) << "no second checkpoint";
 
+  // Resuming the finished run itself does nothing: it says so, exits 0, runs no step and
+  // leaves the result as it was.
+  {
+    const fs::path done = root / "done";
+    fs::copy(pristine, done, fs::copy_options::recursive);
+    const std::string before = slurp(done / "result.json");
+    const fs::path log = done.string() + ".log";
+    ASSERT_EQ(run("sdem run " + tiny.string() + " --out " + done.string() +
+                      " --threads 1 --no-pictures --resume", log),
+              0)
+        << slurp(log);
+    EXPECT_NE(slurp(log).find("this run is finished, nothing to resume"), std::string::npos) << slurp(log);
+    EXPECT_EQ(slurp(log).find("steps/s"), std::string::npos) << "ran: " << slurp(log);
+    EXPECT_EQ(slurp(done / "result.json"), before);
+  }
+
   int tried = 0;
-  // `edit` spoils a copy of the finished run's checkpoint; the resume must exit 2 naming
-  // `file` and telling to run without --resume, before any simulation
+  // `edit` spoils a copy of the finished run's checkpoint, without its result.json (as if it
+  // had been stopped after its last checkpoint); the resume must exit 2 naming `file` and
+  // telling to run without --resume, before any simulation
   auto expect_refused = [&](const std::string& what, const std::function<void(const fs::path&)>& edit,
                             const std::string& file) {
     const fs::path dir = root / ("case-" + std::to_string(tried++));
     fs::copy(pristine, dir, fs::copy_options::recursive);
+    fs::remove(dir / "result.json");
     edit(dir / "checkpoint");
     const fs::path log = dir.string() + ".log";
     EXPECT_EQ(run("sdem run " + tiny.string() + " --out " + dir.string() +
@@ -308,6 +326,7 @@ TEST(SdemRun, CorruptOrMismatchedCheckpointOnResumeExitsTwoNamingTheFile) {
   // the untouched checkpoint resumes (to the same result), and leftovers of the writers go
   const fs::path good = root / "good";
   fs::copy(pristine, good, fs::copy_options::recursive);
+  fs::remove(good / "result.json");
   const std::vector<fs::path> leftovers{good / ".result.json.tmp-4242",
                                         good / ".snapshot-1-throw-02.0cm-stress.png.tmp-26166",
                                         good / "checkpoint" / ".case.json.tmp-77",

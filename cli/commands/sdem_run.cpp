@@ -210,6 +210,15 @@ void run_command(const RunOptions& o) {
     if (!f || !have_driver_state)
       std::cerr << "smear sdem run: note: no checkpoint in " << ckpt.string()
                 << (f ? " (case.json but no driver.txt)" : "") << ", starting from the beginning\n";
+    // result.json is written last, and removed when a run starts from the beginning: with the
+    // same case and a checkpoint it marks this run as finished (resuming it used to simulate
+    // its last checkpoint interval again; found by helper qa).
+    if (f && have_driver_state && fs::is_regular_file(dir / "result.json", ec)) {
+      std::cerr << "smear sdem run: " << (dir / "result.json").string()
+                << " exists: this run is finished, nothing to resume (run without --resume to "
+                   "start again)\n";
+      return;
+    }
   }
   // leftovers of a killed run: the writers' temporaries (never a finished file)
   remove_files_matching(dir, is_writer_temporary);

@@ -58,6 +58,11 @@ void read_engine(const JsonNode& e, SandboxCase& c) {
 
 }  // namespace
 
+/// Most layers and snapshots a case may list (the paper's experiment has 3 layers and 4
+/// snapshots; a run writes 7 files per snapshot).
+constexpr std::size_t kMaxSandboxLayers = 100;
+constexpr std::size_t kMaxSnapshots = 1000;
+
 LoadedSdemCase load_sdem_case(const JsonNode& root) {
   LoadedSdemCase out;
   SandboxCase& c = out.config;
@@ -101,6 +106,11 @@ LoadedSdemCase load_sdem_case(const JsonNode& root) {
   }
 
   auto layers = root.array("layers", 1);
+  if (layers.size() > kMaxSandboxLayers) {
+    // 100,000 thin layers ran out of memory after writing DIR/checkpoint (found by helper qa)
+    root.at("layers").fail(std::to_string(layers.size()) + " layers: allowed 1 to " +
+                           std::to_string(kMaxSandboxLayers));
+  }
   c.layers.clear();
   int markers = 0;
   for (const auto& l : layers) {
@@ -140,7 +150,9 @@ LoadedSdemCase load_sdem_case(const JsonNode& root) {
   f.allow_only({"x_m", "dip_deg", "speed_m_s", "throw_m"});
   c.fault_x_m = f.number("x_m", Range::open(0, c.box_width_m));
   c.fault_dip_deg = f.number("dip_deg", Range::closed(20, 90));
-  c.fault_speed_m_s = f.number("speed_m_s", Range::open_closed(0, 10));
+  // Below 1e-6 m/s the basement's step (speed × dt) vanishes beside its position in floating
+  // point: 1e-20 m/s "finished" at throw 0 (found by helper qa).
+  c.fault_speed_m_s = f.number("speed_m_s", Range::closed(1e-6, 10));
   c.target_throw_m = f.number("throw_m", Range::open_closed(0, 10));
 
   c.sedimentation = root.boolean_or("sedimentation", true);
@@ -149,7 +161,13 @@ LoadedSdemCase load_sdem_case(const JsonNode& root) {
   if (root.has("snapshot_throws_m")) {
     c.snapshot_throws_m.clear();
     double prev = -1;
-    for (const auto& v : root.array("snapshot_throws_m")) {
+    const auto throws = root.array("snapshot_throws_m");
+    if (throws.size() > kMaxSnapshots) {
+      // each snapshot writes a picture and VTK files: a million of them were taken
+      root.at("snapshot_throws_m").fail(std::to_string(throws.size()) + " snapshots: allowed 0 to " +
+                                        std::to_string(kMaxSnapshots));
+    }
+    for (const auto& v : throws) {
       double t = v.as_number(Range::closed(0, c.target_throw_m));
       if (t <= prev) v.fail("snapshot throws must be increasing");
       prev = t;
