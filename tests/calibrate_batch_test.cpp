@@ -122,6 +122,22 @@ TEST(CalibrateSweep, GridReplicatesAndOptionalAxes) {
   EXPECT_TRUE(p2.notes.empty());
 }
 
+TEST(CalibrateSweep, SaysHowManyCasesHaveAThrowNoLargerThanTheClay) {
+  // Base Tc 0.1 m; throws 0.05 (< Tc), 0.1 (= Tc: the HW clay top meets the FW clay base)
+  // and 0.42: two of the three cases keep the clay in contact across the fault.
+  cal::BaseCase base;
+  cal::SweepSpec spec;
+  spec.phi_clay_deg = {5};
+  spec.clay_thickness_m = {0.1};
+  spec.throw_m = {0.05, 0.1, 0.42};
+  const auto plan = cal::plan_sweep(base, spec);
+  ASSERT_TRUE(plan.ok()) << plan.error;
+  ASSERT_EQ(plan.cases.size(), 3u);
+  ASSERT_EQ(plan.notes.size(), 1u);
+  EXPECT_NE(plan.notes[0].find("2 of 3 cases have throw_m <= clay_thickness_m"), std::string::npos)
+      << plan.notes[0];
+}
+
 TEST(CalibrateSweep, RejectsBadValuesWithTheirName) {
   cal::BaseCase base;
   cal::SweepSpec spec;

@@ -178,6 +178,23 @@ TEST_F(CalibrateCli, PlanWritesCasesManifestAndSbatch) {
   r = run("calibrate plan '" + nopreset + "' --out '" + path("b4") + "'");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("available: "), std::string::npos) << r.err;
+  // a Slurm time limit sbatch would refuse is refused at planning, with its path
+  for (const char* t : {"forever", "1:2:3:4", "-1", "", "4h"}) {
+    const std::string st =
+        write("st.json", std::string(R"({"preset": "paper", "slurm": {"time": ")") + t + R"("}})");
+    r = run("calibrate plan '" + st + "' --out '" + path("b5") + "'");
+    EXPECT_EQ(r.code, 2) << t;
+    EXPECT_NE(r.err.find("slurm.time"), std::string::npos) << t << ": " << r.err;
+    EXPECT_FALSE(fs::exists(path("b5/manifest.json"))) << t;
+  }
+  for (const char* t : {"90", "30:00", "04:00:00", "2-12", "1-00:30", "1-00:00:00", "UNLIMITED"}) {
+    const std::string st =
+        write("st.json", std::string(R"({"preset": "paper", "slurm": {"time": ")") + t + R"("}})");
+    const std::string out = path(std::string("ok-") + std::to_string(std::hash<std::string>{}(t)));
+    r = run("calibrate plan '" + st + "' --out '" + out + "'");
+    EXPECT_EQ(r.code, 0) << t << ": " << r.err;
+    EXPECT_NE(slurp(out + "/submit.sbatch").find(std::string("--time=") + t), std::string::npos) << t;
+  }
 }
 
 TEST_F(CalibrateCli, RunAfterCrashDoesOnlyTheMissingCasesThenFits) {

@@ -244,6 +244,29 @@ TEST(SdemSettleCli, WritesStateVtpAndSummary) {
     EXPECT_NE(f, nullptr) << name;
     if (f) std::fclose(f);
   }
+  // another settle starts from the saved state: same discs, later time, its settle.json
+  // names the state; a file that is not a checkpoint is refused before anything is made
+  {
+    const std::string dir2 = dir + "-from";
+    std::filesystem::remove_all(dir2);
+    ASSERT_EQ(std::system((exe + " sdem settle " + cfg + " --from " + dir + "/state.ckpt --out " +
+                           dir2 + " 2>/dev/null").c_str()),
+              0);
+    const auto first = smear::sdem::Simulation::load_checkpoint(dir + "/state.ckpt");
+    const auto next = smear::sdem::Simulation::load_checkpoint(dir2 + "/state.ckpt");
+    EXPECT_EQ(next.state().size(), first.state().size());
+    EXPECT_EQ(next.state().id, first.state().id);
+    EXPECT_GT(next.time(), first.time());
+    std::ifstream js(dir2 + "/settle.json");
+    const std::string text((std::istreambuf_iterator<char>(js)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("\"from\": \"" + dir + "/state.ckpt\""), std::string::npos) << text;
+    const std::string dir3 = dir + "-badfrom";
+    std::filesystem::remove_all(dir3);
+    EXPECT_EQ(std::system((exe + " sdem settle " + cfg + " --from " + cfg + " --out " + dir3 +
+                           " 2>/dev/null").c_str()) >> 8,
+              2);
+    EXPECT_FALSE(std::filesystem::exists(dir3));
+  }
   // the config as one of the outputs is refused, not overwritten
   std::filesystem::copy_file(cfg, dir + "/settle.json", std::filesystem::copy_options::overwrite_existing);
   EXPECT_EQ(std::system((exe + " sdem settle " + dir + "/settle.json --out " + dir + " 2>/dev/null").c_str()) >> 8, 2);

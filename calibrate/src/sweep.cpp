@@ -164,6 +164,18 @@ SweepPlan plan_sweep(const BaseCase& base, const SweepSpec& spec) {
        << column << " m, base upper sand " << base.upper_sand_thickness_m << " m)";
     plan.notes.push_back(os.str());
   }
+  // A throw that does not exceed the clay thickness leaves the clay in contact with itself
+  // across the fault: the run measures no smear (beds_in_contact) and `fit` leaves it out
+  // (the docs' example did this with the tiny preset's 5 cm; found by helper qa).
+  std::size_t in_contact = 0;
+  for (const auto& c : plan.cases) in_contact += c.throw_m <= c.clay_thickness_m ? 1 : 0;
+  if (in_contact > 0) {
+    std::ostringstream os;
+    os << in_contact << " of " << plan.cases.size()
+       << " cases have throw_m <= clay_thickness_m: their clay beds stay in contact across the "
+          "fault, no smear is measured (beds_in_contact) and calibrate fit leaves them out";
+    plan.notes.push_back(os.str());
+  }
   if (spec.replicates > 1)
     plan.notes.push_back("each parameter set runs " + std::to_string(spec.replicates) +
                          " times with packing seeds " + std::to_string(base.seed) + ".." +

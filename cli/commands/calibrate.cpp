@@ -308,7 +308,10 @@ struct FitCliOptions {
 constexpr int kMinBootstrap = 100;
 
 void run_fit(const FitCliOptions& o) {
-  if (o.batch.empty() == o.tables.empty())
+  if (o.batch.empty() && o.tables.empty())
+    throw InputError("nothing to fit: give a batch directory or --table CASES.csv (one or more "
+                     "tables)");
+  if (!o.batch.empty() && !o.tables.empty())
     throw InputError("give either a batch directory or --table CASES.csv (one or more tables), "
                      "not both");
   for (std::size_t i = 0; i < o.tables.size(); ++i) {

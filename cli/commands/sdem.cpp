@@ -8,6 +8,7 @@
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <optional>
 
 #include "commands.hpp"
 #include "commands/sdem_group.hpp"
@@ -17,6 +18,7 @@
 #include "smear/sdem/checkpoint.hpp"
 #include "smear/sdem/packing.hpp"
 #include "smear/sdem/vtk_writer.hpp"
+#include "support/cli_checks.hpp"
 #include "support/json_input.hpp"
 #include "support/sdem_config.hpp"
 
@@ -34,11 +36,29 @@ namespace {
 
 struct SettleArgs {
   std::string config, out;
+  std::string from;  ///< a saved state (an earlier settle's state.ckpt) to settle further
 };
 
 void run_settle(const SettleArgs& a) {
   const SettleConfig c = load_settle_config(a.config);
   if (a.out.empty()) throw InputError("--out: the output directory is empty");
+  // A saved state goes on as it was: its particles, contacts, walls, materials and engine; of
+  // CONFIG.json only the settling block applies. It is read before anything is made or
+  // written, so a bad file leaves nothing behind, and --from DIR/state.ckpt --out DIR
+  // continues in place.
+  std::optional<sdem::Simulation> from_state;
+  if (!a.from.empty()) {
+    try {
+      from_state.emplace(sdem::Simulation::load_checkpoint(a.from));
+    } catch (const std::bad_alloc&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw InputError("--from " + a.from + ": " + e.what());
+    }
+    std::cerr << "sdem settle: " << from_state->state().size() << " particles from " << a.from
+              << " (t = " << from_state->time() << " s); CONFIG.json's settling block applies, "
+                 "its packing, material and engine are the state's\n";
+  }
   std::error_code ec;
   std::filesystem::create_directories(a.out, ec);
   if (ec || !std::filesystem::is_directory(a.out))
@@ -54,31 +74,41 @@ void run_settle(const SettleArgs& a) {
       throw InputError(a.config + ": the config is also an output of this run (" + path +
                        "); copy it elsewhere or choose another --out");
   }
-  sdem::ParticleState s = sdem::generate_packing(c.packing);
-  std::cerr << "sdem settle: " << s.size() << " particles in a " << c.packing.box_width_m
-            << " m wide box\n";
-  double top = 0;
-  for (std::size_t i = 0; i < s.size(); ++i) top = std::max(top, s.y[i] + s.radius[i]);
-  sdem::Material wall = c.material;
-  wall.name = "box walls";
-  wall.tangential_stiffness_ratio = 0;
-  sdem::Simulation sim(std::move(s), {c.material, wall},
-                       sdem::box_walls(c.packing.box_width_m, 1.5 * top, 1, true), c.engine);
-  // settle in chunks to report progress
-  sdem::SettleOptions chunk = c.settling;
-  sdem::SettleSummary sum;
+  auto make_simulation = [&]() -> sdem::Simulation {
+    if (from_state) return std::move(*from_state);
+    sdem::ParticleState s = sdem::generate_packing(c.packing);
+    std::cerr << "sdem settle: " << s.size() << " particles in a " << c.packing.box_width_m
+              << " m wide box\n";
+    double top = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) top = std::max(top, s.y[i] + s.radius[i]);
+    sdem::Material wall = c.material;
+    wall.name = "box walls";
+    wall.tangential_stiffness_ratio = 0;
+    return sdem::Simulation(std::move(s), {c.material, wall},
+                            sdem::box_walls(c.packing.box_width_m, 1.5 * top, 1, true), c.engine);
+  };
+  sdem::Simulation sim = make_simulation();
   const auto t0 = std::chrono::steady_clock::now();
-  double done = 0;
-  while (done < c.settling.max_time_s) {
-    chunk.max_time_s = std::min(0.1, c.settling.max_time_s - done);
-    sum = sdem::settle(sim, chunk);
-    done += sum.time_s;
+  // One settling run; its check intervals are stepped here so that a progress line can be
+  // printed at most every 2 s of wall time (it was printed every 0.1 s of simulated time:
+  // every 11 s at 4,000 discs; found by helper qa). The run is the same either way.
+  const double t_sim0 = sim.time();
+  double last_report_s = 0;
+  auto report = [&](bool force) {
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!force && wall_s - last_report_s < 2.0) return;
+    last_report_s = wall_s;
+    const double done = sim.time() - t_sim0;
     std::cerr << "  t = " << sim.time() << " s of at most " << c.settling.max_time_s
-              << " s, KE = " << sum.kinetic_energy_j << " J/m, " << wall_s << " s wall, at most "
-              << std::max(0.0, wall_s / done * (c.settling.max_time_s - done)) << " s left\n";
-    if (sum.settled) break;
-  }
+              << " s, KE = " << sim.kinetic_energy() << " J/m, " << wall_s << " s wall, at most "
+              << (done > 0 ? std::max(0.0, wall_s / done * (c.settling.max_time_s - done)) : 0.0)
+              << " s left\n";
+  };
+  sdem::SettleSummary sum = sdem::settle(sim, c.settling, [&](std::uint64_t n) {
+    sim.step(n);
+    report(false);
+  });
+  report(true);
   sum.time_s = sim.time();
   sum.steps = sim.step_count();
   sum.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -100,6 +130,7 @@ void run_settle(const SettleArgs& a) {
   j["density_scaling"] = sim.options().density_scaling;
   j["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   j["state"] = "state.ckpt";
+  if (!a.from.empty()) j["from"] = a.from;
   j["input"] = nlohmann::json::parse(JsonNode::load_file(a.config).raw().dump());
   write_file_atomic(dir + "/settle.json", j.dump(2) + "\n");
   if (!sum.settled) std::cerr << "sdem settle: warning: not static within max_time_s\n";
@@ -291,20 +322,6 @@ void run_plot(const PlotArgs& a) {
   canvas.save();
 }
 
-/// CLI11's Range lets NaN through (every comparison with it is false): options that are
-/// numbers must also be finite (found by helper qa: `--strain nan` silently meant the default).
-const CLI::Validator kFinite(
-    [](std::string& s) {
-      try {
-        std::size_t used = 0;
-        const double v = std::stod(s, &used);
-        if (used == s.size() && std::isfinite(v)) return std::string();
-      } catch (const std::exception&) {
-      }
-      return "value " + s + " is not a finite number";
-    },
-    "FINITE");
-
 void add_sdem_commands(CLI::App& root) {
   CLI::App* g = sdem_group(root);
 
@@ -314,6 +331,16 @@ void add_sdem_commands(CLI::App& root) {
       ->required();
   settle->add_option("--out", settle_args->out, "output directory (state.ckpt, state.vtp, walls.vtp, settle.json)")
       ->required();
+  settle->add_option("--from", settle_args->from,
+                     "start from this saved state (an earlier settle's state.ckpt) and settle it "
+                     "further; CONFIG.json then gives only the settling block")
+      ->check(CLI::ExistingFile)
+      ->type_name("STATE.ckpt");
+  settle->footer(
+      "Example:\n"
+      "  smear sdem settle data/examples/sdem_settle.json --out packing/\n"
+      "  smear sdem settle data/examples/sdem_settle.json --from packing/state.ckpt --out packing/  # settle on\n"
+      "Exit codes: 0 done, 2 bad input, 1 internal failure. CONFIG.json: docs/sdem.md.");
   settle->callback([settle_args] { run_settle(*settle_args); });
 
   auto b = std::make_shared<BiaxialArgs>();
@@ -327,8 +354,7 @@ void add_sdem_commands(CLI::App& root) {
       ->check(kFinite);
   bx->add_option("--particles", b->particles, "number of discs (default 1200)")->check(CLI::Range(100, 1000000));
   bx->add_option("--threads", b->threads, "OpenMP threads (0 = all; results do not depend on it)")->check(CLI::Range(0, 256));
-  bx->add_option("--seed", b->seed, "specimen seed")
-      ->check(CLI::Range(0.0, 9007199254740991.0));
+  bx->add_option("--seed", b->seed, "specimen seed")->check(kSeed)->type_name("S");
   bx->add_option("--inertial-number", b->inertial_number, "sets the strain rate (default 1e-3)")->check(CLI::Range(1e-6, 0.1))
       ->check(kFinite);
   bx->add_option("--strain", b->strain, "final axial strain (default 0.12)")->check(CLI::Range(0.01, 0.4))
@@ -370,7 +396,8 @@ void add_sdem_commands(CLI::App& root) {
       ->check(CLI::Range(0.0, 0.4))
       ->check(kFinite);
   bx->add_option("--band-figure", b->band_figure,
-                 "figure (.png/.svg/.pdf) of the incremental shear-strain field the band angle is measured on");
+                 "figure (.png/.svg/.pdf) of the incremental shear-strain field the band angle is measured on")
+      ->check(kNonEmptyPath);
   bx->add_option("--out", b->out, "result file R.json")->required();
   bx->callback([b] { run_biaxial_cmd(*b); });
 

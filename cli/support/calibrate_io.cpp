@@ -9,6 +9,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <regex>
 #include <sstream>
 
 #include "support/json_input.hpp"
@@ -174,6 +175,12 @@ SweepInput load_sweep_file(const std::string& path, const DataDirs& dirs) {
     for (const char* key : {"time", "partition", "mem"})
       if (auto v = s->find(key); v && v->as_string().find_first_of(" \t\n'\"$`\\") != std::string::npos)
         v->fail("must not contain spaces, quotes or shell characters");
+    // sbatch --time formats; anything else would only fail at submission (found by helper qa)
+    static const std::regex kSlurmTime(
+        R"(^(\d+|\d+:\d+|\d+:\d+:\d+|\d+-\d+|\d+-\d+:\d+|\d+-\d+:\d+:\d+|UNLIMITED|INFINITE)$)");
+    if (auto v = s->find("time"); v && !std::regex_match(in.slurm.time, kSlurmTime))
+      v->fail("\"" + in.slurm.time + "\" is not a Slurm time limit (MM, MM:SS, HH:MM:SS, D-HH, "
+              "D-HH:MM, D-HH:MM:SS or UNLIMITED)");
   }
   return in;
 }
