@@ -2,8 +2,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
+#include <limits>
+#include <stdexcept>
+#include <string>
 
 #include "smear/analytic/clay_smear_potential.hpp"
+#include "smear/analytic/fault_seal_pressure.hpp"
 #include "smear/analytic/mohr_coulomb.hpp"
 #include "smear/analytic/shale_smear_factor.hpp"
 #include "smear/analytic/smear_thickness.hpp"
@@ -102,4 +107,53 @@ TEST(ClaySmearPotential, Eq1WithCap) {
   EXPECT_DOUBLE_EQ(clay_smear_potential(1.0, 10.0, 4.0), 20.0);  // below the cap
   EXPECT_DOUBLE_EQ(clay_smear_potential(2.0, 3.0, 9.0), 2.0);    // 2·9/9
   EXPECT_DOUBLE_EQ(csp_distance_cap_m(0.1), 0.05);
+}
+
+namespace {
+/// The message of the std::invalid_argument `f` throws ("" when it throws none).
+std::string invalid_argument_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(ArgumentChecks, EveryEquationRefusesArgumentsOutsideItsRange) {
+  // They used to return plausible numbers, NaN or inf (found by helper qa): Eq. 4 with
+  // Tc = −10 gave the value of +10, Eq. 3 with φ = 95 gave 92.5, a dip of 0 an infinite Lf.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(invalid_argument_of([] { failure_plane_angle_deg(95); }),
+            "failure_plane_angle_deg: friction_angle_deg = 95 must be in [0, 90)");
+  EXPECT_NE(invalid_argument_of([&] { failure_plane_angle_deg(nan); }), "");
+  EXPECT_NE(invalid_argument_of([] { failure_plane_angle_deg(-1); }), "");
+  EXPECT_NE(invalid_argument_of([] { mohr_coulomb_shear_strength(1e5, 90, 0); }), "");
+  EXPECT_NE(invalid_argument_of([] { mohr_coulomb_shear_strength(1e5, 30, -1); }), "");
+  EXPECT_EQ(invalid_argument_of([] { unstable_clay_volume_m2(51, 62.5, -10); }),
+            "unstable_clay_volume_m2: footwall_thickness_m = -10 must be finite and >= 0");
+  EXPECT_NE(invalid_argument_of([] { unstable_clay_volume_m2(30, 62.5, 10); }), "");  // θ < 45
+  EXPECT_NE(invalid_argument_of([] { unstable_clay_volume_m2(51, 95, 10); }), "");
+  EXPECT_EQ(invalid_argument_of([] { fault_trace_length_m(50, 10, 0); }),
+            "fault_trace_length_m: dip_deg = 0 must be in (0, 90]");
+  EXPECT_NE(invalid_argument_of([] { fault_trace_length_m(-1, 10, 70); }), "");
+  EXPECT_NE(invalid_argument_of([] { fault_trace_length_m(0, 0, 70); }), "");  // Lf would be 0
+  EXPECT_NE(invalid_argument_of([] { mean_smear_thickness_m(1, 0, 0); }), "");
+  EXPECT_NE(invalid_argument_of([] { mean_smear_thickness_m(-1, 28.9, 63.9); }), "");
+  EXPECT_NE(invalid_argument_of([] { mean_smear_thickness_m(1, -1, 63.9); }), "");
+  EXPECT_EQ(invalid_argument_of([] { shale_smear_factor(50, 0); }),
+            "shale_smear_factor: clay_thickness_m = 0 must be finite and > 0");
+  EXPECT_NE(invalid_argument_of([] { shale_smear_factor(-5, 10); }), "");
+  EXPECT_NE(invalid_argument_of([] { clay_smear_potential(1, 0, 0); }), "");
+  EXPECT_NE(invalid_argument_of([&] { clay_smear_potential(1, 10, nan); }), "");
+  EXPECT_EQ(invalid_argument_of([] { column_height_m(1, 700, 1030); }),
+            "column_height_m: water_density_kg_m3 = 700 must be finite and above "
+            "hydrocarbon_density_kg_m3");
+  // the edges of the ranges are taken
+  EXPECT_EQ(invalid_argument_of([] { failure_plane_angle_deg(0); }), "");
+  EXPECT_EQ(invalid_argument_of([] { fault_trace_length_m(0, 10, 90); }), "");
+  EXPECT_EQ(invalid_argument_of([] { unstable_clay_volume_m2(45, 90, 0); }), "");
+  EXPECT_EQ(invalid_argument_of([] { clay_smear_potential(0, 10, 1e300); }), "");
+  EXPECT_DOUBLE_EQ(column_height_m(1, 1030, 0), 1e5 / (1030 * 9.81));
 }

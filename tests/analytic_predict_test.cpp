@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "smear/analytic/clay_smear_potential.hpp"
 #include "smear/analytic/prediction.hpp"
@@ -325,6 +326,50 @@ TEST(Predict, ProgrammerErrorsThrow) {
   Stratigraphy empty;
   EXPECT_THROW(predict(empty, fault(1, 70.0), {}), std::invalid_argument);
   EXPECT_THROW(predict(models_example(), fault(1, 70.0, 1), {}), std::invalid_argument);
+}
+
+TEST(Predict, InputsOutsideTheirDocumentedRangesThrowNamingTheField) {
+  // A dip of 0 gave Lf = inf and 236 non-finite station values, Tc = −10 a smear of 0.68 m
+  // and SSF −5, φ = 120° plausible-looking numbers, k = −1 a negative thickness (helper qa).
+  auto message = [](const Stratigraphy& s, const Fault& f, const Calibration& c) {
+    try {
+      predict(s, f, c);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(message(models_example(), fault(50, 0.0), {}),
+            "predict: fault: dip_deg = 0 must be in (0, 90]");
+  EXPECT_NE(message(models_example(), fault(50, 120.0), {}), "");
+  EXPECT_NE(message(models_example(), fault(-1, 70.0), {}), "");
+  Stratigraphy s = models_example();
+  s.hanging_wall[1].thickness_m = -10;
+  EXPECT_EQ(message(s, fault(50, 70.0), {}),
+            "predict: hanging_wall[1]: thickness_m = -10 must be finite and > 0");
+  s = models_example();
+  s.footwall[2].friction_angle_deg = 120;
+  EXPECT_EQ(message(s, fault(50, 70.0), {}),
+            "predict: footwall[2]: friction_angle_deg = 120 must be in [0, 90)");
+  s = models_example();
+  s.footwall[0].vshale = 1.5;
+  EXPECT_NE(message(s, fault(50, 70.0), {}), "");
+  Fault f = fault(50, 70.0);
+  f.hydrocarbon_density_kg_m3 = f.water_density_kg_m3;
+  EXPECT_NE(message(models_example(), f, {}), "");
+  Calibration c;
+  c.k = -1;
+  EXPECT_EQ(message(models_example(), fault(50, 70.0), c),
+            "predict: calibration: k = -1 must be finite and > 0");
+  // the edges are taken: a vertical fault, a dip of 0.5°, φ = 0, Vsh 0 and 1
+  EXPECT_EQ(message(models_example(), fault(50, 90.0), {}), "");
+  EXPECT_EQ(message(models_example(), fault(50, 0.5), {}), "");
+  s = models_example();
+  s.footwall[1].friction_angle_deg = 0;
+  s.hanging_wall[1].friction_angle_deg = 0;
+  s.footwall[1].vshale = 1;
+  s.footwall[0].vshale = 0;
+  EXPECT_EQ(message(s, fault(50, 70.0), {}), "");
 }
 
 TEST(Predict, AfpdAndColumnHeightAtAStation) {

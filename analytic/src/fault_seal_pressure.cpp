@@ -3,6 +3,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "argument_checks.hpp"
+
 namespace smear::analytic {
 
 double afpd_burial_constant(double max_burial_m) {
@@ -18,6 +20,14 @@ double across_fault_pressure_difference_bar(double sgr_pct, double max_burial_m)
 
 double column_height_m(double afpd_bar, double water_density_kg_m3,
                        double hydrocarbon_density_kg_m3) {
+  using detail::require;
+  require(detail::finite_at_least(hydrocarbon_density_kg_m3, 0.0), "column_height_m",
+          "hydrocarbon_density_kg_m3", hydrocarbon_density_kg_m3, "must be finite and >= 0");
+  require(std::isfinite(water_density_kg_m3) && water_density_kg_m3 > hydrocarbon_density_kg_m3,
+          "column_height_m", "water_density_kg_m3", water_density_kg_m3,
+          "must be finite and above hydrocarbon_density_kg_m3");
+  require(!std::isnan(afpd_bar) && afpd_bar >= 0.0, "column_height_m", "afpd_bar", afpd_bar,
+          "must be >= 0");
   return afpd_bar * 1.0e5 /
          ((water_density_kg_m3 - hydrocarbon_density_kg_m3) * standard_gravity_m_s2);
 }

@@ -22,6 +22,7 @@
 #include "smear/analytic/shale_smear_factor.hpp"
 #include "smear/analytic/smear_thickness.hpp"
 #include "smear/analytic/unstable_clay.hpp"
+#include "argument_checks.hpp"
 
 namespace smear::analytic {
 namespace {
@@ -144,14 +145,68 @@ double bounding_sand_friction_deg(const Column& fw, const Column& hw,
   return thick > 0.0 ? sum / thick : std::numeric_limits<double>::quiet_NaN();
 }
 
+
+/// The documented ranges of predict()'s inputs (prediction.hpp): std::invalid_argument naming
+/// the field otherwise (a negative thickness, a dip of 0 or an angle of 120° used to give
+/// numbers that looked plausible, or infinities).
+void check_inputs(const Stratigraphy& strat, const Fault& fault, const Calibration& calibration) {
+  using detail::finite_above;
+  using detail::finite_at_least;
+  using detail::require;
+  if (strat.footwall.empty()) throw std::invalid_argument("predict: the footwall has no layers");
+  if (strat.hanging_wall.empty()) {
+    throw std::invalid_argument(
+        "predict: the hanging wall has no layers (give the same list as the footwall when the "
+        "walls match)");
+  }
+  for (const auto* wall : {&strat.footwall, &strat.hanging_wall}) {
+    for (std::size_t i = 0; i < wall->size(); ++i) {
+      const Layer& l = (*wall)[i];
+      // the message (and its allocation) only when a value is bad
+      auto check = [&](bool ok, const char* name, double value, const char* rule) {
+        if (ok) return;
+        const std::string at = std::string("predict: ") +
+                               (wall == &strat.footwall ? "footwall" : "hanging_wall") + "[" +
+                               std::to_string(i) + "]";
+        detail::invalid_argument(at, name, value, rule);
+      };
+      check(finite_above(l.thickness_m, 0.0), "thickness_m", l.thickness_m, "must be finite and > 0");
+      check(l.friction_angle_deg >= 0.0 && l.friction_angle_deg < 90.0, "friction_angle_deg",
+            l.friction_angle_deg, "must be in [0, 90)");
+      check(finite_at_least(l.cohesion_pa, 0.0), "cohesion_pa", l.cohesion_pa,
+            "must be finite and >= 0");
+      check(l.vshale >= 0.0 && l.vshale <= 1.0, "vshale", l.vshale, "must be in [0, 1]");
+    }
+  }
+  require(finite_at_least(fault.throw_m, 0.0), "predict: fault", "throw_m", fault.throw_m,
+          "must be finite and >= 0");
+  if (fault.dip_deg) {
+    require(*fault.dip_deg > 0.0 && *fault.dip_deg <= 90.0, "predict: fault", "dip_deg",
+            *fault.dip_deg, "must be in (0, 90]");
+  }
+  require(finite_at_least(fault.depth_top_m, 0.0), "predict: fault", "depth_top_m",
+          fault.depth_top_m, "must be finite and >= 0");
+  require(finite_at_least(fault.max_burial_m, 0.0), "predict: fault", "max_burial_m",
+          fault.max_burial_m, "must be finite and >= 0");
+  require(finite_above(fault.ssf_critical, 0.0), "predict: fault", "ssf_critical",
+          fault.ssf_critical, "must be finite and > 0");
+  require(fault.stations >= 2, "predict: fault", "stations", fault.stations, "must be >= 2");
+  require(finite_at_least(fault.hydrocarbon_density_kg_m3, 0.0), "predict: fault",
+          "hydrocarbon_density_kg_m3", fault.hydrocarbon_density_kg_m3, "must be finite and >= 0");
+  require(std::isfinite(fault.water_density_kg_m3) &&
+              fault.water_density_kg_m3 > fault.hydrocarbon_density_kg_m3,
+          "predict: fault", "water_density_kg_m3", fault.water_density_kg_m3,
+          "must be finite and above hydrocarbon_density_kg_m3");
+  require(finite_above(calibration.k, 0.0), "predict: calibration", "k", calibration.k,
+          "must be finite and > 0");
+  require(finite_above(calibration.csp_c, 0.0), "predict: calibration", "csp_c", calibration.csp_c,
+          "must be finite and > 0");
+}
+
 }  // namespace
 
 Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibration& calibration) {
-  if (strat.footwall.empty()) throw std::invalid_argument("predict: the footwall has no layers");
-  if (strat.hanging_wall.empty()) {
-    throw std::invalid_argument("predict: the hanging wall has no layers");
-  }
-  if (fault.stations < 2) throw std::invalid_argument("predict: stations must be >= 2");
+  check_inputs(strat, fault, calibration);
 
   Prediction out;
   out.calibration = calibration;

@@ -1,4 +1,5 @@
 // Clay smear potential, CSP (Fulljames et al. 1997; Egholm et al., Eq. 1).
+// Every function throws std::invalid_argument for an argument outside its stated range.
 #pragma once
 
 namespace smear::analytic {

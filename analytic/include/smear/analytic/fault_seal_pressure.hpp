@@ -1,4 +1,5 @@
 // Fault-seal capacity from SGR (Bretan, Yielding & Jones 2003) and the column height.
+// Every function throws std::invalid_argument for an argument outside its stated range.
 #pragma once
 
 namespace smear::analytic {

@@ -1,10 +1,11 @@
 // Mohr–Coulomb failure (Egholm et al., "The mechanics of clay smearing along faults",
 // Eqs. 2 and 3; Mandl 2000).
+// Every function throws std::invalid_argument for an argument outside its stated range.
 #pragma once
 
 namespace smear::analytic {
 
-/// Shear stress at failure on a plane, Eq. 2: σs = tan(φ)·σn + c.
+/// Shear stress at failure on a plane, Egholm et al., Eq. 2 (Mohr–Coulomb): σs = tan(φ)·σn + c.
 /// @param normal_stress_pa σn [Pa], compression positive
 /// @param friction_angle_deg φ [deg], in [0, 90)
 /// @param cohesion_pa c [Pa]
@@ -12,7 +13,7 @@ namespace smear::analytic {
 double mohr_coulomb_shear_strength(double normal_stress_pa, double friction_angle_deg,
                                    double cohesion_pa);
 
-/// Failure plane angle to σ3, Eq. 3: θ = 45° + φ/2 [deg]. For normal faults (σ3 horizontal)
+/// Failure plane angle to σ3, Egholm et al., Eq. 3: θ = 45° + φ/2 [deg]. For normal faults (σ3 horizontal)
 /// this is the dip of the failure plane.
 /// @param friction_angle_deg φ [deg], in [0, 90)
 /// @return θ [deg], in [45, 90)

@@ -15,8 +15,10 @@
 
 namespace smear::analytic {
 
-/// One bed of a stratigraphic column, with every material property resolved (the input
-/// layer fills missing values from Vcl defaults before it builds this).
+/// One bed of a stratigraphic column, with every material property resolved. The defaults
+/// below are plain numbers, not the Vcl defaults of docs/models.md: a caller that has only
+/// a lithology or a Vcl fills vshale and friction_angle_deg with default_vshale() and
+/// friction_angle_from_vshale_deg() (material_defaults.hpp), as the CLI's loader does.
 struct Layer {
   std::string name;
   double thickness_m = 0.0;  ///< > 0
@@ -26,7 +28,8 @@ struct Layer {
   double vshale = 0.0;               ///< [0, 1], used by SGR
 };
 
-/// Footwall and hanging-wall sequences (the same unless the user gives both).
+/// Footwall and hanging-wall sequences. Both must be given: for matching walls, the same
+/// list twice (the CLI's loader copies `layers` into both).
 /// The footwall column's top lies at Fault::depth_top_m, the hanging wall's at
 /// depth_top_m + throw_m (the throw is the offset of the top horizon). Clay beds are matched
 /// across the fault by name (by position when both walls list the same names in order).
@@ -121,8 +124,11 @@ struct Prediction {
 ///   4. Stations evenly spaced in depth from the footwall top to the deepest column base.
 /// Inputs: strat (both walls non-empty, every layer resolved), fault, calibration.
 /// Output: Prediction; cases with no smear (no clay beds, φc >= φs, zero throw) are not
-///   errors: the bed's `note` and `notes` say why. Throws std::invalid_argument when a wall
-///   has no layers (a programmer error: the CLI loader rejects it first).
+///   errors: the bed's `note` and `notes` say why. Throws std::invalid_argument, naming the
+///   field, its value and the rule, when a wall has no layers or a value is outside the
+///   range documented on Layer, Fault and Calibration (thickness > 0, φ in [0, 90), Vsh in
+///   [0, 1], throw >= 0, dip in (0, 90], stations >= 2, ρw > ρhc, k > 0, …): a programmer
+///   error, since the CLI loader rejects such input first.
 /// Cost: O(beds · stations + layers · log layers); one allocation per output vector.
 Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibration& calibration);
 

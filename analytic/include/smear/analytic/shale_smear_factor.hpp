@@ -1,4 +1,5 @@
 // Shale smear factor (Lindsay et al. 1993) and smear continuity.
+// Every function throws std::invalid_argument for an argument outside its stated range.
 #pragma once
 
 namespace smear::analytic {

@@ -1,4 +1,5 @@
 // Mean clay smear thickness and its along-fault profile (Egholm et al., Eq. 5).
+// Every function throws std::invalid_argument for an argument outside its stated range.
 #pragma once
 
 namespace smear::analytic {
@@ -7,7 +8,8 @@ namespace smear::analytic {
 ///   Lf = (throw + Tc) / sin δ,
 /// the along-fault distance from the top of the footwall cutoff to the base of the
 /// hanging-wall cutoff (Egholm et al., Fig. 2D).
-/// Inputs: throw_m [m] >= 0; clay_thickness_m Tc [m] > 0; dip_deg δ [deg] in (0, 90].
+/// Inputs: throw_m [m] >= 0; clay_thickness_m Tc [m] >= 0 (throw + Tc > 0); dip_deg δ [deg]
+///   in (0, 90].
 /// Output: Lf [m].
 /// Example: fault_trace_length_m(50, 10, 70) = 63.85.
 double fault_trace_length_m(double throw_m, double clay_thickness_m, double dip_deg);

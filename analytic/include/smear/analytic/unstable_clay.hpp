@@ -1,4 +1,5 @@
 // Volume of unstable clay at a fault cutoff (Egholm et al., Eq. 4).
+// Every function throws std::invalid_argument for an argument outside its stated range.
 #pragma once
 
 namespace smear::analytic {
