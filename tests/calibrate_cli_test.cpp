@@ -241,7 +241,7 @@ TEST_F(CalibrateCli, RunAfterCrashDoesOnlyTheMissingCasesThenFits) {
   EXPECT_EQ(r.out, id1 + "\n" + id3 + "\n");
 
   // A fit now uses the 2 results it has and says what is missing.
-  r = run("calibrate fit '" + batch + "' --out '" + path("partial.json") + "' --bootstrap 100");
+  r = run("calibrate fit '" + batch + "' --lf measured --out '" + path("partial.json") + "' --bootstrap 100");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("2 of 4 cases have no result"), std::string::npos) << r.err;
 
@@ -257,7 +257,7 @@ TEST_F(CalibrateCli, RunAfterCrashDoesOnlyTheMissingCasesThenFits) {
   EXPECT_EQ(r.code, 0);
   EXPECT_FALSE(fs::exists(path("ran.txt")));  // nothing left to do
 
-  r = run("calibrate fit '" + batch + "' --out '" + path("cal.json") + "' --plot '" + path("f.svg") + "'");
+  r = run("calibrate fit '" + batch + "' --lf measured --out '" + path("cal.json") + "' --plot '" + path("f.svg") + "'");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(slurp(path("cal.json")));
   EXPECT_NEAR(j["k"].get<double>(), 1.5, 1e-8);
@@ -283,7 +283,7 @@ TEST_F(CalibrateCli, BadResultFileIsNamed) {
   write("batch/runs/" + id + "/result.json",
         R"({"phi_clay_deg": 5, "phi_sand_deg": 35, "clay_thickness_m": 0.1,
             "fault_trace_length_m": 0.6, "smear_thickness_mean_m": -0.002})");
-  const auto r = run("calibrate fit '" + batch + "' --out '" + path("cal.json") + "'");
+  const auto r = run("calibrate fit '" + batch + "' --lf measured --out '" + path("cal.json") + "'");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find(id + "/result.json"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("smear_thickness_mean_m"), std::string::npos) << r.err;
@@ -339,7 +339,7 @@ TEST_F(CalibrateCli, RunsWithNoSmearMeasuredAreLeftOutAndListed) {
     }
     write("batch/runs/" + m["cases"][i]["id"].get<std::string>() + "/result.json", res.dump());
   }
-  const auto r = run("calibrate fit '" + batch + "' --out '" + path("cal.json") + "' --bootstrap 100");
+  const auto r = run("calibrate fit '" + batch + "' --lf measured --out '" + path("cal.json") + "' --bootstrap 100");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("left out: no smear measured (beds_in_contact"), std::string::npos) << r.err;
   const auto j = nlohmann::json::parse(slurp(path("cal.json")));
@@ -371,8 +371,14 @@ TEST_F(CalibrateCli, ModelLfUsesThrowClayThicknessAndDip) {
   EXPECT_NEAR(j["k"].get<double>(), 0.7, 1e-8);
   EXPECT_NEAR(j["cases"][0]["fault_trace_length_m"].get<double>(), lf_model, 1e-12);
   EXPECT_EQ(j["cases"][0]["fault_trace_length_measured_m"].get<double>(), 0.2);
-  r = run("calibrate fit '" + batch + "' --out '" + path("cal2.json") + "' --bootstrap 100");
+  // the model Lf is the default for a batch (it is the Lf predict divides by)
+  r = run("calibrate fit '" + batch + "' --out '" + path("cal1.json") + "' --bootstrap 100");
   ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NEAR(nlohmann::json::parse(slurp(path("cal1.json")))["k"].get<double>(), 0.7, 1e-8);
+  EXPECT_EQ(r.err.find("--lf measured"), std::string::npos) << r.err;
+  r = run("calibrate fit '" + batch + "' --lf measured --out '" + path("cal2.json") + "' --bootstrap 100");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("smear predict divides by (throw + Tc)/sin dip"), std::string::npos) << r.err;
   j = nlohmann::json::parse(slurp(path("cal2.json")));
   EXPECT_NEAR(j["k"].get<double>(), 0.7 * 0.2 / lf_model, 1e-8);  // measured Lf = 0.2 m
   r = run("calibrate fit --table '" + write("t.csv", std::string(kHeader) + exact_rows(1)) +
@@ -398,7 +404,7 @@ TEST_F(CalibrateCli, RealRunnerRunsSmearSdemRunForACase) {
   ASSERT_TRUE(fs::exists(batch + "/runs/" + id + "/result.json"));
   EXPECT_NE(slurp(batch + "/logs/" + id + ".log").find("smear sdem run"), std::string::npos);
   // 5 cm of throw < Tc: the beds still touch, so the fit has nothing to use.
-  r = run("calibrate fit '" + batch + "' --out '" + path("cal.json") + "'");
+  r = run("calibrate fit '" + batch + "' --lf measured --out '" + path("cal.json") + "'");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("no case has a usable result"), std::string::npos) << r.err;
 }
@@ -474,7 +480,7 @@ TEST_F(CalibrateCli, GrainFloorOfABatchTakesEachRunsMeanParticleDiameter) {
                                   {"size_distribution", "uniform"}}}}}};
     write("batch/runs/" + m["cases"][i]["id"].get<std::string>() + "/result.json", res.dump());
   }
-  auto r = run("calibrate fit '" + batch + "' --grain-floor --out '" + path("cal.json") + "' --bootstrap 100");
+  auto r = run("calibrate fit '" + batch + "' --lf measured --grain-floor --out '" + path("cal.json") + "' --bootstrap 100");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(slurp(path("cal.json")));
   EXPECT_NEAR(j["k"].get<double>(), 0.9, 1e-6);
@@ -545,12 +551,12 @@ TEST_F(CalibrateCli, OutputsThatAreInputsAreRefusedBeforeAnyWork) {
   write_identical_results(batch, m);
   const std::string result = batch + "/runs/" + m["cases"][1]["id"].get<std::string>() + "/result.json";
   const std::string before = slurp(result);
-  r = run("calibrate fit '" + batch + "' --out '" + result + "'");
+  r = run("calibrate fit '" + batch + "' --lf measured --out '" + result + "'");
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("is also an input of this run (result of case"), std::string::npos) << r.err;
   EXPECT_EQ(slurp(result), before);
   const std::string manifest_text = slurp(batch + "/manifest.json");
-  r = run("calibrate fit '" + batch + "' --out '" + path("c.json") + "' --plot '" + batch + "/manifest.json'");
+  r = run("calibrate fit '" + batch + "' --lf measured --out '" + path("c.json") + "' --plot '" + batch + "/manifest.json'");
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_EQ(slurp(batch + "/manifest.json"), manifest_text);
   EXPECT_FALSE(fs::exists(path("c.json")));
@@ -717,7 +723,7 @@ TEST_F(CalibrateCli, OneValueOfVOverLfGivesNoRSquaredAndNoInterval) {
   const std::string batch = path("batch");
   ASSERT_EQ(run("calibrate plan '" + sweep + "' --out '" + batch + "'").code, 0);
   write_identical_results(batch, nlohmann::json::parse(slurp(batch + "/manifest.json")));
-  r = run("calibrate fit '" + batch + "' --out '" + path("b.json") + "'");
+  r = run("calibrate fit '" + batch + "' --lf measured --out '" + path("b.json") + "'");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("R² undefined"), std::string::npos) << r.out;
   j = nlohmann::json::parse(slurp(path("b.json")));

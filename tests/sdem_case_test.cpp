@@ -134,6 +134,23 @@ TEST(SdemCase, LayerAndSnapshotCountsAndTheFaultSpeedHaveLimits) {
   EXPECT_EQ(error_of(replaced(kMinimal, "\"speed_m_s\": 0.01", "\"speed_m_s\": 1e-6")), "");
 }
 
+TEST(SdemCase, ASettlingCapBelowTheTimeTheColumnNeedsIsNoted) {
+  // tiny: H = 0.3 m, kn = 1e6 Pa, ρ = 3000 kg/m³, density scaling 100: c = √(kn/(ρ·S)) =
+  // √3.3333 = 1.825742 m/s, 12 H/c = 3.6/1.825742 = 1.971801 s; the cap is 1 s.
+  const auto tiny = load_sdem_case_file(kCases + "tiny.json");
+  const double needed = smear::sdem::settling_time_needed_s(tiny.config);
+  EXPECT_NEAR(needed, 1.971801, 1e-6);
+  EXPECT_EQ(tiny.config.settling_max_time_s, 1.0);
+  bool noted = false;
+  for (const auto& n : tiny.notes) noted = noted || n.find("settling.max_time_s = 1 s is shorter") == 0;
+  EXPECT_TRUE(noted);
+  // the presets the validation uses settle long enough: no such note
+  for (const char* name : {"small.json", "medium.json", "paper.json"}) {
+    const auto c = load_sdem_case_file(kCases + name);
+    for (const auto& n : c.notes) EXPECT_EQ(n.find("settling.max_time_s"), std::string::npos) << name << ": " << n;
+  }
+}
+
 TEST(SdemCase, EngineRangesAreTheEnginesAndTheContactLawsLoad) {
   const std::string fault = "\"throw_m\": 0.2}";
   auto with_engine = [&](const std::string& keys) {

@@ -173,7 +173,8 @@ SweepPlan plan_sweep(const BaseCase& base, const SweepSpec& spec) {
     std::ostringstream os;
     os << in_contact << " of " << plan.cases.size()
        << " cases have throw_m <= clay_thickness_m: their clay beds stay in contact across the "
-          "fault, no smear is measured (beds_in_contact) and calibrate fit leaves them out";
+          "fault, no smear is measured (beds_in_contact) and calibrate fit leaves them out (a "
+          "throw only a grain diameter or so above Tc can leave them in contact too)";
     plan.notes.push_back(os.str());
   }
   if (spec.replicates > 1)

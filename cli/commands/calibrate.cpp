@@ -294,7 +294,7 @@ void run_batch(const RunOptions& o) {
 
 // ---------------------------------------------------------------- fit
 struct FitCliOptions {
-  std::string batch, out, plot, algorithm = "LD_LBFGS", measured_friction, lf = "measured";
+  std::string batch, out, plot, algorithm = "LD_LBFGS", measured_friction, lf;  // lf "" = model for a batch
   std::vector<std::string> tables;
   bool grain_floor = false;
   int bootstrap = 2000;
@@ -362,8 +362,16 @@ void run_fit(const FitCliOptions& o) {
   std::string err;
   if (!options.validate(&err)) throw InputError("fit options: " + err);
 
-  if (o.lf != "measured" && o.lf != "model")
+  if (!o.lf.empty() && o.lf != "measured" && o.lf != "model")
     throw InputError("--lf " + o.lf + ": must be \"measured\" or \"model\"");
+  // A batch is fitted with the Lf smear predict divides by, (throw + Tc)/sin dip, unless told
+  // otherwise: a k fitted on the sandbox's measured Lf and applied by predict over the model
+  // Lf was off by 3.3x on the tiny preset (found by helper qa). Tables carry their own Lf.
+  const std::string lf = !o.lf.empty() ? o.lf : (o.tables.empty() ? "model" : "measured");
+  if (lf == "measured" && o.tables.empty())
+    std::cerr << "calibrate fit: note: --lf measured: k is fitted over the sandbox's measured Lf, "
+                 "but smear predict divides by (throw + Tc)/sin dip; use this k only with that "
+                 "measured Lf\n";
   if (o.lf == "model" && !o.tables.empty())
     throw InputError("--lf model needs the throw and the fault dip of each case: it works on a "
                      "batch, not on --table (put the Lf you want in fault_trace_length_m)");
@@ -401,7 +409,7 @@ void run_fit(const FitCliOptions& o) {
                   << (r.message.empty() ? "" : ": " + r.message) << ")\n";
         continue;
       }
-      if (o.lf == "model") {
+      if (lf == "model") {
         if (!r.dip_deg || !(r.throw_m > 0))
           throw InputError(rf.string() + ": --lf model needs \"throw_m\" > 0 and "
                            "\"input\".\"fault\".\"dip_deg\" in the result");
@@ -466,7 +474,7 @@ void run_fit(const FitCliOptions& o) {
         "as given in the inputs (result.json phi_clay_deg / phi_sand_deg, or the table columns)";
   }
   provenance["fault_trace_length"] =
-      o.lf == "model"
+      lf == "model"
           ? "model: Lf = (throw + Tc)/sin(dip) from each run's throw, clay thickness and fault dip "
             "(MODELS.md, the Lf smear predict uses); the measured Lf is kept per case"
           : "measured: fault_trace_length_m of each input (result.json or table)";
@@ -575,8 +583,8 @@ void add_calibrate_command(CLI::App& root) {
   f->add_option("--algorithm", fit->algorithm, "NLopt algorithm (LD_LBFGS, LD_MMA, LN_COBYLA, ...)");
   f->add_option("--note", fit->notes, "a line for the provenance (repeatable)");
   f->add_option("--lf", fit->lf,
-                "Lf of SDEM results: \"measured\" (result.json, default) or \"model\" "
-                "((throw + Tc)/sin dip, as smear predict)");
+                "Lf of a batch's SDEM results: \"model\" ((throw + Tc)/sin dip, the Lf smear "
+                "predict divides by; the default) or \"measured\" (result.json's traced Lf)");
   auto* friction_opt = f->add_option("--measured-friction", fit->measured_friction,
                 "JSON of biaxially measured friction angles per assigned angle (SDEM.md §5); "
                 "Eq. 5 then uses the measured angles");

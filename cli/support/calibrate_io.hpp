@@ -81,7 +81,7 @@ std::string make_sbatch(const BatchManifest& m, const calibrate::BatchLayout& la
 
 /// One SDEM result (CONTRACTS.md §D) as a fit case (and its profile, when present). A run
 /// whose measurement found no smear to measure ("smear_status" other than "ok", e.g.
-/// "beds_in_contact" when throw < Tc) is returned with `usable` false and its reason; its
+/// "beds_in_contact" while the clay still touches itself across the fault) is returned with `usable` false and its reason; its
 /// case fields are then not read.
 struct LoadedResult {
   bool usable = true;

@@ -201,6 +201,15 @@ LoadedSdemCase load_sdem_case(const JsonNode& root) {
           "], or 0 to derive it");
     }
   }
+  // A settling cap below the time the column needs is honoured, but said (the tiny preset's
+  // 1 s cut its 1.97 s: at throw 0 the clay carried 0.2–0.3 of lithostatic; found by helper qa).
+  if (const double needed = sdem::settling_time_needed_s(c); needed > c.settling_max_time_s) {
+    out.notes.push_back("settling.max_time_s = " + format_value(c.settling_max_time_s) +
+                        " s is shorter than the " + format_value(needed) +
+                        " s the column needs (12 H/c, three compressional-wave round trips): "
+                        "faulting may start before gravity has loaded the whole column; give "
+                        "settling.max_time_s >= " + format_value(needed) + " for a fully loaded start");
+  }
   if (auto m = root.find("measurement")) {
     m->require_object();
     m->allow_only({"stations", "far_min", "far_max"});

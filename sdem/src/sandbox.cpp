@@ -479,9 +479,7 @@ std::size_t snapshots_due_at(const SandboxCase& c, double throw_m) {
 /// √(kn / (ρ·density_scaling)) the compressional wave speed (three round trips of a wave
 /// through the column), or settling_min_time_s; never beyond settling_max_time_s.
 double settling_min_time_of(const SandboxCase& c) {
-  const double wave_speed = std::sqrt(c.normal_stiffness_pa / (c.density_kg_m3 * c.engine.density_scaling));
-  return std::min(c.settling_max_time_s, c.settling_min_time_s > 0 ? c.settling_min_time_s
-                                                                    : 12.0 * c.box_height_m / wave_speed);
+  return std::min(c.settling_max_time_s, settling_time_needed_s(c));
 }
 
 /// Loads the engine checkpoint `engine_path` that the driver state `d` (read from
@@ -733,6 +731,12 @@ void fault_zone_stats(const SandboxCase& c, const ParticleState& s,
 }
 
 }  // namespace
+
+double settling_time_needed_s(const SandboxCase& c) {
+  if (c.settling_min_time_s > 0) return c.settling_min_time_s;
+  const double wave_speed = std::sqrt(c.normal_stiffness_pa / (c.density_kg_m3 * c.engine.density_scaling));
+  return 12.0 * c.box_height_m / wave_speed;
+}
 
 int SandboxCase::source_layer() const {
   for (std::size_t i = 0; i < layers.size(); ++i)

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
@@ -212,7 +213,16 @@ SmearMeasurement measure_smear(const ParticleState& st, const std::vector<std::u
   m.hanging_wall_cutoff_x_m = trace_x_at(m.trace, y_hw);
   if (y_hw >= y_fw) {
     m.status = SmearStatus::beds_in_contact;
-    m.message = "the footwall and hanging-wall beds still touch across the fault (throw < Tc)";
+    // The criterion, with its numbers: the message used to say "throw < Tc" also where the
+    // throw was above Tc (found by helper qa).
+    char msg[320];
+    std::snprintf(msg, sizeof msg,
+                  "the footwall and hanging-wall beds still touch across the fault: the "
+                  "hanging-wall bed top (y = %.4g m) is not below the footwall bed base (y = %.4g "
+                  "m), each measured beside the fault and padded by a mean grain radius (%.3g m); "
+                  "the throw must exceed the bed thickness by about a grain diameter more",
+                  y_hw, y_fw, rmean);
+    m.message = msg;
     m.continuous = true;
     return m;
   }
