@@ -151,6 +151,21 @@ TEST(SdemCase, ASettlingCapBelowTheTimeTheColumnNeedsIsNoted) {
   }
 }
 
+TEST(SdemCase, AFaultDipBelowTheValidatedRangeIsNoted) {
+  auto notes_of = [](const std::string& text) {
+    return load_sdem_case(JsonNode::parse(text, "c.json")).notes;
+  };
+  auto has = [](const std::vector<std::string>& notes, const std::string& what) {
+    for (const auto& n : notes)
+      if (n.find(what) != std::string::npos) return true;
+    return false;
+  };
+  EXPECT_TRUE(has(notes_of(replaced(kMinimal, "\"dip_deg\": 65", "\"dip_deg\": 30")),
+                  "fault.dip_deg = 30: the smear measurement was validated at the paper's 65 deg"));
+  EXPECT_FALSE(has(notes_of(replaced(kMinimal, "\"dip_deg\": 65", "\"dip_deg\": 50")), "fault.dip_deg"));
+  EXPECT_FALSE(has(notes_of(kMinimal), "fault.dip_deg"));
+}
+
 TEST(SdemCase, EngineRangesAreTheEnginesAndTheContactLawsLoad) {
   const std::string fault = "\"throw_m\": 0.2}";
   auto with_engine = [&](const std::string& keys) {

@@ -150,6 +150,13 @@ LoadedSdemCase load_sdem_case(const JsonNode& root) {
   f.allow_only({"x_m", "dip_deg", "speed_m_s", "throw_m"});
   c.fault_x_m = f.number("x_m", Range::open(0, c.box_width_m));
   c.fault_dip_deg = f.number("dip_deg", Range::closed(20, 90));
+  if (c.fault_dip_deg < 50) {
+    out.notes.push_back("fault.dip_deg = " + format_value(c.fault_dip_deg) +
+                        ": the smear measurement was validated at the paper's 65 deg; below 50 deg "
+                        "its traced Lf comes out well below (throw - Tc)/sin(dip) and the close-up "
+                        "pictures miss the fault (docs/sdem-cases.md): treat the smear figures as "
+                        "unvalidated");
+  }
   // Below 1e-6 m/s the basement's step (speed × dt) vanishes beside its position in floating
   // point: 1e-20 m/s "finished" at throw 0 (found by helper qa).
   c.fault_speed_m_s = f.number("speed_m_s", Range::closed(1e-6, 10));
