@@ -19,7 +19,6 @@ include(CMakePackageConfigHelpers)
 include(cmake/SmearLibrary.cmake)
 
 # Every dependency comes from Debian's packages through find_package.
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(GSL REQUIRED)
 find_package(NLopt CONFIG REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
@@ -54,9 +53,16 @@ endif()
 
 # Installable package: find_package(smear) gives smear::analytic, smear::sdem, smear::calibrate.
 install(EXPORT smearTargets NAMESPACE smear:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/smear)
+# The shipped data, with the libraries or without the CLI: the default calibration, the
+# examples and the sandbox presets (the package config points smear_DATA_DIR at it).
+set(SMEAR_INSTALL_DATA_DIR ${CMAKE_INSTALL_DATADIR}/smear)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/examples ${PROJECT_SOURCE_DIR}/data/calibration
+                  ${PROJECT_SOURCE_DIR}/data/cases
+        DESTINATION ${SMEAR_INSTALL_DATA_DIR})
 configure_package_config_file(cmake/smearConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/smearConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/smear)
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/smear
+  PATH_VARS SMEAR_INSTALL_DATA_DIR)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/smearConfigVersion.cmake
   COMPATIBILITY SameMajorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/smearConfig.cmake

@@ -16,7 +16,3 @@ target_compile_definitions(smear PRIVATE
   SMEAR_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 target_link_libraries(smear PRIVATE smear_cli_support smear_warnings)
 install(TARGETS smear RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/examples DESTINATION ${CMAKE_INSTALL_DATADIR}/smear)
-if(EXISTS ${PROJECT_SOURCE_DIR}/data/calibration)
-  install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/calibration DESTINATION ${CMAKE_INSTALL_DATADIR}/smear)
-endif()

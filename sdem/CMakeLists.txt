@@ -1,3 +1,3 @@
 file(GLOB SMEAR_SDEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-smear_add_library(sdem SOURCES ${SMEAR_SDEM_SOURCES} PUBLIC_DEPS Eigen3::Eigen OpenMP::OpenMP_CXX)
+smear_add_library(sdem SOURCES ${SMEAR_SDEM_SOURCES} PRIVATE_DEPS OpenMP::OpenMP_CXX)
 target_compile_options(smear_sdem PRIVATE $<$<CONFIG:Release>:-O3>)

@@ -114,6 +114,29 @@ TEST(SdemRegulation, FabricSylvesterSolutionSatisfiesTheEquation) {
   EXPECT_NEAR(xy, m.xy, 1e-12);
 }
 
+TEST(SdemRobustness, ScatteredDiscsNeedNoGridOfTheirBoundingBoxAndNanVelocitiesAreRefused) {
+  // Two discs 100 m apart (cells of 4 mm): the dense grid would have 10^10 cells (bad_alloc;
+  // 10 m apart took 128 MB). The sparse grid finds the same pairs: a touching pair at one
+  // end is found, the far disc has none.
+  smear::sdem::ParticleState s;
+  s.push_back(0.0, 0.0, 0.001, 0, 0);
+  s.push_back(0.0019, 0.0, 0.001, 0, 0);
+  s.push_back(100.0, 100.0, 0.001, 0, 0);
+  smear::sdem::SimulationOptions opt;
+  opt.gravity_y = 0;
+  opt.threads = 1;
+  smear::sdem::Simulation sim(s, {smear::sdem::Material{}}, {}, opt);
+  sim.step(1);
+  const auto sum = sim.summary();
+  EXPECT_EQ(sum.contacts, 1u);
+  EXPECT_LT(sum.memory_bytes, 100000u);
+  EXPECT_GT(sim.state().x[1] - sim.state().x[0], 0.0019);  // pushed apart
+  smear::sdem::ParticleState bad = s;
+  bad.vx[1] = std::nan("");
+  EXPECT_THROW(smear::sdem::Simulation(bad, {smear::sdem::Material{}}, {}, opt), std::invalid_argument);
+  EXPECT_THROW(sim.set_velocity(0, 0.0, std::nan("")), std::invalid_argument);
+}
+
 TEST(SdemOptions, ValidateNamesTheField) {
   SimulationOptions o;
   o.damping_coefficient = 1.5;

@@ -27,7 +27,10 @@ std::atomic<unsigned> g_stop_count{0};  // how many stop signals arrived (each i
 std::atomic<bool> g_handlers_installed{false};
 static_assert(std::atomic<int>::is_always_lock_free && std::atomic<unsigned>::is_always_lock_free);
 
-extern "C" void record_stop_signal(int sig) {
+// C++ linkage, so that the anonymous namespace keeps it internal (an extern "C" name is one
+// global symbol whatever its namespace: a consumer's own record_stop_signal clashed with it
+// at link time; found by helper qa). sigaction takes a C++ function as well.
+void record_stop_signal(int sig) {
   g_stop_signal.store(sig);
   g_stop_count.fetch_add(1);
 }

@@ -227,6 +227,10 @@ void Simulation::Impl::init() {
     if (!(s.radius[i] > 0) || !std::isfinite(s.x[i]) || !std::isfinite(s.y[i]))
       bad("particle " + std::to_string(i) + " radius", s.radius[i],
           "must be > 0 with a finite position");
+    // a NaN velocity used to pass and spread through the contacts (found by helper qa)
+    if (!std::isfinite(s.vx[i]) || !std::isfinite(s.vy[i]) || !std::isfinite(s.omega[i]))
+      bad("particle " + std::to_string(i) + " velocity x", s.vx[i],
+          "the velocity (vx, vy, omega) must be finite");
   }
   for (std::size_t w = 0; w < walls.size(); ++w)
     if (walls[w].material >= materials.size())
@@ -956,6 +960,8 @@ void Simulation::set_tag(std::size_t index, std::uint16_t tag) {
 
 void Simulation::set_velocity(std::size_t index, double vx, double vy) {
   if (index >= impl_->s.size()) throw std::out_of_range("set_velocity: index out of range");
+  if (!std::isfinite(vx) || !std::isfinite(vy))
+    throw std::invalid_argument("set_velocity: the velocity must be finite");
   impl_->s.vx[index] = vx;
   impl_->s.vy[index] = vy;
 }
@@ -964,8 +970,8 @@ std::uint32_t Simulation::add_particle(double x, double y, double radius, std::u
                                        std::uint16_t tag, double vx, double vy) {
   Impl& m = *impl_;
   if (material >= m.materials.size()) throw std::out_of_range("add_particle: no such material");
-  if (!(radius > 0) || !std::isfinite(x) || !std::isfinite(y))
-    throw std::invalid_argument("add_particle: radius must be > 0 and the position finite");
+  if (!(radius > 0) || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(vx) || !std::isfinite(vy))
+    throw std::invalid_argument("add_particle: radius must be > 0, the position and velocity finite");
   const std::uint32_t id = m.next_id++;
   m.s.push_back(x, y, radius, material, tag);
   m.s.id.back() = id;

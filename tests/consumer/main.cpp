@@ -1,7 +1,11 @@
-// Calls smear::analytic::predict on MODELS.md's example and checks the published numbers.
+// Calls smear::analytic::predict on MODELS.md's example and checks the published numbers;
+// steps two discs of smear::sdem, and finds the shipped default calibration.
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <smear/analytic/prediction.hpp>
+#include <smear/sdem/simulation.hpp>
+#include <string>
 
 int main() {
   using namespace smear::analytic;
@@ -35,5 +39,20 @@ int main() {
                   std::fabs(b.ssf - 5.0) < 1e-12 && !b.continuous && p.stations.size() == 200;
   std::printf("consumer: V %.4f m2, Lf %.4f m, T %.4f m, ssf %.2f -> %s\n", b.unstable_volume_m2,
               b.fault_trace_length_m, b.smear_thickness_mean_m, b.ssf, ok ? "ok" : "MISMATCH");
-  return ok ? 0 : 1;
+  // two discs, resting 1 % apart, pushed apart by their overlap
+  smear::sdem::ParticleState discs;
+  discs.push_back(0.0, 0.0, 0.001, 0, 0);
+  discs.push_back(0.00198, 0.0, 0.001, 0, 0);
+  smear::sdem::Material m;
+  smear::sdem::SimulationOptions opt;
+  opt.gravity_y = 0;
+  opt.regulation = false;
+  opt.threads = 1;
+  smear::sdem::Simulation sim(discs, {m}, {}, opt);
+  sim.step(100);
+  const bool apart = sim.state().x[1] - sim.state().x[0] > 0.00198;
+  const bool data = std::ifstream(std::string(SMEAR_DATA_DIR) + "/calibration/default.json").good();
+  std::printf("consumer: discs %s, default calibration %s\n", apart ? "pushed apart" : "NOT apart",
+              data ? "found" : "MISSING");
+  return ok && apart && data ? 0 : 1;
 }
