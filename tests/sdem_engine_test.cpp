@@ -194,6 +194,38 @@ TEST(SdemSettling, SettledBoxIsStaticAndTheBaseCarriesTheColumnWeight) {
   EXPECT_GT(sim.summary().contacts, s.size());
 }
 
+TEST(SdemSettling, ConsecutiveChecksDoNotStopARingingColumnAtATurningPoint) {
+  // 8 discs of r = 9 mm in an 8 cm box: with one check the kinetic energy's first dip (a
+  // turning point of the column's oscillation, t ≈ 0.16 s) read as static while the base
+  // carried 0.68 of the weight (helper qa); three checks in a row wait for the real rest.
+  // Too shallow for the interior porosity window, the porosity is the bulk value, not 0.
+  auto run = [](int checks, double* base_over_weight) {
+    smear::sdem::ParticleState s;
+    for (int i = 0; i < 8; ++i) s.push_back(0.01 + 0.02 * (i % 4), 0.012 + 0.022 * (i / 4), 0.009, 0, 0);
+    smear::sdem::SimulationOptions o;
+    o.threads = 1;
+    smear::sdem::Simulation sim(std::move(s), {smear::sdem::Material{}},
+                                smear::sdem::box_walls(0.08, 0.1, 0, true), o);
+    smear::sdem::SettleOptions so;
+    so.consecutive_checks = checks;
+    const auto r = smear::sdem::settle(sim, so);
+    const double weight = 8 * 2650 * M_PI * 0.009 * 0.009 * 9.81;
+    *base_over_weight = -sim.wall_force(0).fy / weight;
+    return r;
+  };
+  double one = 0, three = 0;
+  const auto r1 = run(1, &one);
+  const auto r3 = run(3, &three);
+  ASSERT_TRUE(r1.settled);
+  ASSERT_TRUE(r3.settled);
+  EXPECT_LT(one, 0.9);  // stopped while ringing
+  EXPECT_NEAR(three, 1.0, 0.02);
+  EXPECT_GT(r3.time_s, r1.time_s);
+  // bulk porosity: 1 − 8 π r² / (width · surface height), between 0 and 1
+  EXPECT_GT(r3.porosity, 0.1);
+  EXPECT_LT(r3.porosity, 0.5);
+}
+
 TEST(SdemDeterminism, OneAndTwoThreadsGiveBitwiseIdenticalPositions) {
   Simulation a = settled_box(1, 0.05);
   Simulation b = settled_box(2, 0.05);

@@ -46,6 +46,7 @@ SettleConfig load_settle_config(const std::string& path) {
   root.require_object();
   root.allow_only({"box", "particles", "material", "settling", "engine"});
   SettleConfig c;
+  c.settling.consecutive_checks = 3;  // a single low reading can be a turning point of a ringing column
   const JsonNode box = root.at("box");
   box.require_object();
   box.allow_only({"width_m", "height_m"});
@@ -94,9 +95,11 @@ SettleConfig load_settle_config(const std::string& path) {
   }
   if (auto s = root.find("settling")) {
     s->require_object();
-    s->allow_only({"max_time_s", "kinetic_ratio"});
+    s->allow_only({"max_time_s", "kinetic_ratio", "consecutive_checks"});
     c.settling.max_time_s = s->number_or("max_time_s", c.settling.max_time_s, Range::open_closed(0, 1000));
     c.settling.kinetic_ratio = s->number_or("kinetic_ratio", c.settling.kinetic_ratio, Range::open_closed(0, 1));
+    c.settling.consecutive_checks =
+        static_cast<int>(s->integer_or("consecutive_checks", c.settling.consecutive_checks, 1, 1000));
   }
   if (auto e = root.find("engine")) read_engine_options(*e, c.engine);
   return c;

@@ -9,7 +9,7 @@
 //                 "density_kg_m3": 3000, "seed": 1},
 //   "material":  {"friction_angle_deg": 5, "cohesion_pa": 0,
 //                 "normal_stiffness_pa": 1e7, "tangential_stiffness_ratio": 0.5},
-//   "settling":  {"max_time_s": 4, "kinetic_ratio": 1e-7},
+//   "settling":  {"max_time_s": 4, "kinetic_ratio": 1e-7, "consecutive_checks": 3},
 //   "engine":    {"time_step_safety": 0.2, "damping": "local_mean", "damping_coefficient": 0.7,
 //                 "contact_damping_ratio": 0, "density_scaling": 1, "regulation": true,
 //                 "smoothing_passes": 4, "correction_passes": 1, "threads": 0}

@@ -153,6 +153,8 @@ void SettleOptions::validate() const {
   if (!(max_time_s > 0)) bad("max_time_s", max_time_s, "must be > 0");
   if (!(kinetic_ratio > 0)) bad("kinetic_ratio", kinetic_ratio, "must be > 0");
   if (!(check_interval_s > 0)) bad("check_interval_s", check_interval_s, "must be > 0");
+  if (consecutive_checks < 1 || consecutive_checks > 1000)
+    bad("consecutive_checks", consecutive_checks, "must be in [1, 1000]");
 }
 
 std::string SettleSummary::one_line() const {
@@ -239,6 +241,7 @@ SettleSummary settle(Simulation& sim, const SettleOptions& o,
   const std::uint64_t s_start = sim.step_count();
   double width = 0;
   for (const auto& w : sim.walls()) width = std::max({width, w.x0, w.x1});
+  int below = 0;  // checks in a row with the criterion met
   while (sim.time() - t_start < o.max_time_s) {
     if (advance) {
       advance(steps_per_check);
@@ -252,7 +255,8 @@ SettleSummary settle(Simulation& sim, const SettleOptions& o,
       mass_h += m * g * std::max(s.y[i], s.radius[i]);
     }
     out.kinetic_energy_j = sim.kinetic_energy();
-    if (out.kinetic_energy_j < o.kinetic_ratio * mass_h) {
+    below = out.kinetic_energy_j < o.kinetic_ratio * mass_h ? below + 1 : 0;
+    if (below >= o.consecutive_checks) {
       out.settled = true;
       break;
     }
@@ -265,7 +269,13 @@ SettleSummary settle(Simulation& sim, const SettleOptions& o,
   for (double r : s.radius) r_max = std::max(r_max, r);
   out.surface_height_m = surface_height(s, width);
   const double lo = 2 * r_max, hi = out.surface_height_m - 4 * r_max;
-  out.porosity = hi > lo ? porosity_between(s, 0.0, width, lo, hi) : 0.0;
+  if (hi > lo) {
+    out.porosity = porosity_between(s, 0.0, width, lo, hi);
+  } else if (out.surface_height_m > 0 && width > 0) {
+    double solid = 0;
+    for (double r : s.radius) solid += kPi * r * r;
+    out.porosity = std::max(0.0, 1.0 - solid / (width * out.surface_height_m));
+  }
   out.time_s = sim.time() - t_start;
   out.steps = sim.step_count() - s_start;
   out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -58,6 +58,11 @@ struct SettleOptions {
   /// Static when kinetic energy < kinetic_ratio · (m g h) of the packing (h its mean height).
   double kinetic_ratio = 1e-7;
   double check_interval_s = 0.01;  ///< how often the criterion is tested (simulated time)
+  /// Checks in a row the criterion must hold for: one low reading can be a turning point of
+  /// a column still ringing (8 discs read "static" at 0.16 s while the base carried 0.68 of
+  /// their weight; helper qa). 1 keeps the sandbox's and the benchmark's settling as it was;
+  /// `smear sdem settle` uses 3.
+  int consecutive_checks = 1;
   void validate() const;
 };
 
@@ -66,7 +71,10 @@ struct SettleSummary {
   double time_s = 0.0;
   std::uint64_t steps = 0;
   double kinetic_energy_j = 0.0;
-  double porosity = 0.0;          ///< 1 − Σ π r² / (width · surface height), bulk of the box
+  /// Porosity of the interior, between 2 r_max above the base and 4 r_max below the surface
+  /// (walls and surface excluded); for a packing too shallow for that window the bulk value
+  /// 1 − Σ π r² / (width · surface height).
+  double porosity = 0.0;
   double surface_height_m = 0.0;  ///< mean top of the packing
   double wall_time_s = 0.0;
   std::string one_line() const;

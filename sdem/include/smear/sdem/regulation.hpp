@@ -18,7 +18,8 @@ struct Stress2 {
 /// The part of `s` outside the Mohr–Coulomb cone [Pa]: zero inside; above the cone at
 /// fixed p the deviator in excess, E = (1 − q_max/q) dev(s); beyond the apex (p below
 /// −c cot φ, or q_max < 0) everything beyond the apex stress, E = s − s_apex.
-/// φ in radians, c in Pa.
+/// sin_phi, cos_phi: sine and cosine of the friction angle φ (precomputed per material);
+/// cohesion c [Pa]; s and the result [Pa], tension positive.
 inline Stress2 mohr_coulomb_excess(const Stress2& s, double sin_phi, double cos_phi,
                                   double cohesion) {
   const double p = -0.5 * (s.xx + s.yy);  // compression positive

@@ -3,6 +3,7 @@
 // the particles exert on it is measured every step.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 namespace smear::sdem {
