@@ -229,6 +229,37 @@ TEST(Predict, ReverseOffsetAllClayBedGivesTheReverseNoteAndNoNegativeLength) {
   EXPECT_NE(b.note.find("reverse offset"), std::string::npos);
 }
 
+TEST(Predict, NotesSayWhereTheModelExtrapolatesOrIgnoresAnInput) {
+  auto has = [](const Prediction& p, const std::string& what) {
+    for (const auto& n : p.notes)
+      if (n.find(what) != std::string::npos) return true;
+    return false;
+  };
+  const auto base = predict(models_example(), fault(50, 70.0), {});
+  EXPECT_FALSE(has(base, "sgr_pct > 50"));
+  EXPECT_FALSE(has(base, "cohesion_pa is read but not used"));
+  EXPECT_FALSE(has(base, "growth fault"));
+  // Sands of Vsh 0.6: SGR over the 50 m window through the clay = (10·0.8 + 40·0.6)/50 = 64 %,
+  // so AFPD = 10^(64/27 − 0.5) = 74.0 bar and a 2.3 km column: beyond the envelope's data.
+  Stratigraphy shaly = models_example();
+  for (auto* wall : {&shaly.footwall, &shaly.hanging_wall}) {
+    (*wall)[0].vshale = 0.6;
+    (*wall)[2].vshale = 0.6;
+  }
+  EXPECT_TRUE(has(predict(shaly, fault(50, 70.0), {}), "sgr_pct > 50 extrapolate"));
+  // cohesion is an input the analytic model does not use: said, and nothing else changes
+  Stratigraphy cohesive = models_example();
+  cohesive.footwall[1].cohesion_pa = 2e6;
+  cohesive.hanging_wall[1].cohesion_pa = 2e6;
+  const auto c = predict(cohesive, fault(50, 70.0), {});
+  EXPECT_TRUE(has(c, "cohesion_pa is read but not used"));
+  EXPECT_EQ(c.beds[0].smear_thickness_mean_m, base.beds[0].smear_thickness_mean_m);
+  // a thicker hanging-wall bed (same names, in order) is a growth fault for SGR's window
+  Stratigraphy growth = models_example();
+  growth.hanging_wall[1].thickness_m = 15;
+  EXPECT_TRUE(has(predict(growth, fault(50, 70.0), {}), "growth fault: sgr_pct uses the throw"));
+}
+
 TEST(Predict, UnmatchedClayBedIsReportedNotSmeared) {
   Stratigraphy s;
   s.footwall = {bed("sand", 10, Lithology::sand, 35, 0.1),

@@ -30,6 +30,8 @@ namespace {
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 /// Below this SGR the Bretan et al. (2003) envelope is an extrapolation.
 constexpr double kBretanMinSgrPct = 20.0;
+/// Above this SGR the envelope is an extrapolation too (fitted to SGR of about 15–50 %).
+constexpr double kBretanMaxSgrPct = 50.0;
 
 std::string fmt(double v, int precision = 4) {
   std::ostringstream os;
@@ -373,6 +375,8 @@ Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibrat
       column_height_m(1.0, fault.water_density_kg_m3, fault.hydrocarbon_density_kg_m3);
   Column::Cursor fw_here, fw_above, hw_here, hw_below, fw_shale, hw_shale;
   bool low_sgr = false;
+  std::size_t high_sgr = 0;
+  double highest_column_m = 0.0;
   for (int s = 0; s < n; ++s) {
     Station& st = out.stations[static_cast<std::size_t>(s)];
     const double z = s == n - 1 ? z_bot : z_top + dz * s;
@@ -396,6 +400,10 @@ Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibrat
     st.afpd_bar = across_fault_pressure_difference_bar(st.sgr_pct, std::max(fault.max_burial_m, z));
     st.column_height_m = st.afpd_bar * metres_per_bar;
     low_sgr = low_sgr || st.sgr_pct < kBretanMinSgrPct;
+    if (st.sgr_pct > kBretanMaxSgrPct) {
+      ++high_sgr;
+      highest_column_m = std::max(highest_column_m, st.column_height_m);
+    }
   }
   // MODELS.md: "Near d -> 0 cap d at Tc/2 and say so": the stations where a cutoff's term
   // of Eq. 1 used the cap (inside a clay cutoff or within Tc/2 of it along the fault).
@@ -427,6 +435,37 @@ Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibrat
     out.notes.push_back(
         "afpd_bar at stations with sgr_pct < 20 extrapolates the Bretan et al. "
         "(2003) envelope: such fault rock is usually taken as non-sealing");
+  }
+  if (high_sgr > 0) {
+    // 10^(SGR/27 − C) grows without bound: SGR 85 % gives 445 bar and a 13.7 km column
+    // (found by helper qa); say that these are beyond the data the envelope was fitted to.
+    out.notes.push_back(
+        "afpd_bar and column_height_m at " + std::to_string(high_sgr) + " of " +
+        std::to_string(n) + " stations with sgr_pct > 50 extrapolate the Bretan et al. (2003) "
+        "envelope beyond the SGR it was fitted to (about 15-50 %): up to " +
+        fmt(highest_column_m) + " m of column, an upper bound at best (other limits, e.g. "
+        "top-seal capacity or the trap's spill point, usually govern)");
+  }
+  // Cohesion enters no equation of the analytic model (Eq. 3's failure angle depends on φ
+  // alone): a user who gives it is told (helper qa), in the model's words.
+  for (const auto* wall : {&fw_layers, &hw_layers}) {
+    if (std::any_of(wall->begin(), wall->end(), [](const Layer& l) { return l.cohesion_pa > 0; })) {
+      out.notes.push_back(
+          "cohesion_pa is read but not used: the failure plane angle of Eq. 3 (45 + phi/2) and "
+          "so Eqs. 4-5 depend on the friction angle alone");
+      break;
+    }
+  }
+  const bool same_walls =
+      fw_layers.size() == hw_layers.size() &&
+      std::equal(fw_layers.begin(), fw_layers.end(), hw_layers.begin(), [](const Layer& a, const Layer& b) {
+        return a.name == b.name && a.thickness_m == b.thickness_m && a.vshale == b.vshale;
+      });
+  if (!same_walls) {
+    out.notes.push_back(
+        "growth fault: sgr_pct uses the throw of the top horizon (throw_m) as its window at "
+        "every depth, the mean of the footwall and hanging-wall windows (docs/models.md choice "
+        "7), although deeper beds are offset by their own bed_throw_m");
   }
   if (!profiles.empty()) {
     out.notes.push_back(

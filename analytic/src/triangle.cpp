@@ -54,9 +54,12 @@ class ThrowProfiles {
       }
     }
   }
+  /// The summed thickness at z; `breached` when smears reach z and none of them is
+  /// continuous (a continuous smear seals the point whatever else reaches it: marking the
+  /// point as soon as any breached smear reached it hid continuous ones; helper qa).
   double thickness_m(double z, bool& breached) const {
     double thickness = 0.0;
-    breached = false;
+    bool by_breached = false, by_continuous = false;
     for (const auto& pl : placed_) {
       // As predict(): depth window [top of footwall cutoff, base of hanging-wall cutoff],
       // s clamped to Lf (a point exactly at the cutoff base gets the profile's end value).
@@ -64,8 +67,9 @@ class ThrowProfiles {
       const double tk = pl.profile.thickness_m(
           std::min((z - pl.origin_m) * inv_sin_dip_, pl.profile.trace_length_m));
       thickness += tk;
-      breached = breached || (tk > 0 && !pl.continuous);
+      if (tk > 0) (pl.continuous ? by_continuous : by_breached) = true;
     }
+    breached = by_breached && !by_continuous;
     return thickness;
   }
 

@@ -213,13 +213,28 @@ void draw_profile_plot(const std::string& path, const analytic::Stratigraphy& st
     p4.polygon(fx, fy, Color{0.2, 0.2, 0.25, 0.22});
   }
   p4.line(thick, z, Color{0.15, 0.15, 0.2, 1}, 1.6);
-  // One bar per bed at the right, numbered as in the table below.
+  // One bar per bed at the right, numbered as in the table below. Each bar takes the first
+  // lane whose bars all end above it, so bars of overlapping smears never cover each other
+  // (lanes by bed number mod 3 did; helper qa).
+  std::vector<std::size_t> lane_of(beds.size(), 0);
+  std::vector<double> lane_base;  // deepest base in each lane so far
+  for (std::size_t i = 0; i < beds.size(); ++i) {
+    const auto& bed = beds[i];
+    if (bed.fault_trace_length_m <= 0 || bed.smear_thickness_mean_m <= 0) continue;
+    std::size_t lane = 0;
+    while (lane < lane_base.size() && lane_base[lane] >= bed.footwall_cutoff_top_m) ++lane;
+    if (lane == lane_base.size()) lane_base.push_back(0.0);
+    lane_base[lane] = bed.hanging_wall_cutoff_base_m;
+    lane_of[i] = lane;
+  }
+  const double lane_step = std::min(0.055, 0.165 / static_cast<double>(std::max<std::size_t>(3, lane_base.size())));
+  const double half_bar = std::min(0.018, lane_step / 3.0);
   for (std::size_t i = 0; i < beds.size(); ++i) {
     const auto& bed = beds[i];
     if (bed.fault_trace_length_m <= 0 || bed.smear_thickness_mean_m <= 0) continue;
     const Color c = bed.continuous ? fault_colors::continuous : fault_colors::breached;
-    const double xc = x_hi * (0.80 + 0.055 * static_cast<double>(i % 3));
-    p4.rect(xc - 0.018 * x_hi, bed.footwall_cutoff_top_m, xc + 0.018 * x_hi,
+    const double xc = x_hi * (0.80 + lane_step * static_cast<double>(lane_of[i]));
+    p4.rect(xc - half_bar * x_hi, bed.footwall_cutoff_top_m, xc + half_bar * x_hi,
             bed.hanging_wall_cutoff_base_m, c);
     canvas.text(p4.px(xc), p4.py(bed.footwall_cutoff_top_m) - 2, std::to_string(i + 1), 8,
                 palette::black, 0.5);

@@ -48,7 +48,9 @@ struct TriangleGrid {
   std::vector<double> depths_m;
   std::vector<double> sgr_pct;
   std::vector<double> smear_thickness_m;
-  std::vector<unsigned char> breached;  ///< 1 where a bed smeared there has SSF > SSFc
+  /// 1 where smears reach the point and every one of them has SSF > SSFc (a continuous
+  /// smear seals the point whatever else reaches it)
+  std::vector<unsigned char> breached;
   std::size_t index(std::size_t i_throw, std::size_t j_depth) const {
     return j_depth * throws_m.size() + i_throw;
   }
@@ -66,7 +68,7 @@ double sgr_at_pct(const Stratigraphy& strat, double depth_top_m, double throw_m,
 
 /// Modelled smear thickness [m] at depth z on a fault of throw t (the `fault`'s throw is
 /// replaced), exactly as predict() computes it at a station of that depth; `breached` (if
-/// given) tells whether a bed smeared there has SSF > SSFc.
+/// given) tells whether smears reach z and all of them have SSF > SSFc.
 double smear_thickness_at_m(const Stratigraphy& strat, const Fault& fault,
                             const Calibration& calibration, double throw_m, double depth_m,
                             bool* breached = nullptr);
