@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -227,6 +228,24 @@ TEST(Predict, ReverseOffsetAllClayBedGivesTheReverseNoteAndNoNegativeLength) {
   EXPECT_EQ(b.ssf, 0.0);
   EXPECT_EQ(b.smear_thickness_mean_m, 0.0);
   EXPECT_NE(b.note.find("reverse offset"), std::string::npos);
+}
+
+TEST(Predict, FrictionAnglesJustBelowNinetyStayBelowNinetyInTheirMeans) {
+  // Sands of φ = 89.99999999999999 (inside [0, 90)): the thickness-weighted φs, built from
+  // differences of cumulative sums, rounded to exactly 90 and Eq. 3 refused it (exit 1 in
+  // the CLI; found by the review). The means are kept below 90.
+  const double phi = std::nextafter(90.0, 0.0);
+  Stratigraphy s;
+  s.footwall = {bed("upper", 7.3, Lithology::sand, phi, 0.1), bed("clay", 0.37, Lithology::clay, 10, 0.8),
+                bed("lower", 11.1, Lithology::sand, phi, 0.1)};
+  s.hanging_wall = s.footwall;
+  for (std::optional<double> dip : {std::optional<double>(70.0), std::optional<double>()}) {
+    const auto p = predict(s, fault(50, dip, 200, 1234.5), {});
+    ASSERT_EQ(p.beds.size(), 1u);
+    EXPECT_LT(p.beds[0].phi_sand_deg, 90.0);
+    EXPECT_NEAR(p.beds[0].theta_sand_deg, 90.0, 1e-9);
+    EXPECT_GT(p.beds[0].unstable_volume_m2, 0.0);
+  }
 }
 
 TEST(Predict, NotesSayWhereTheModelExtrapolatesOrIgnoresAnInput) {

@@ -132,6 +132,10 @@ TEST(SdemCase, LayerAndSnapshotCountsAndTheFaultSpeedHaveLimits) {
   EXPECT_EQ(error_of(replaced(kMinimal, "\"speed_m_s\": 0.01", "\"speed_m_s\": 1e-20")),
             "c.json: fault.speed_m_s: 1e-20 is outside [1e-06, 10]");
   EXPECT_EQ(error_of(replaced(kMinimal, "\"speed_m_s\": 0.01", "\"speed_m_s\": 1e-6")), "");
+  // a minimum settling time above the cap is refused (it was cut to the cap silently)
+  EXPECT_EQ(error_of(replaced(kMinimal, "\"fault\":",
+                              "\"settling\": {\"min_time_s\": 3, \"max_time_s\": 2}, \"fault\":")),
+            "c.json: settling.min_time_s: 3 s is above settling.max_time_s = 2 s: allowed [0, 2]");
 }
 
 TEST(SdemCase, ASettlingCapBelowTheTimeTheColumnNeedsIsNoted) {

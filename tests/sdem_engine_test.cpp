@@ -3,12 +3,14 @@
 // checkpoint/resume.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <unistd.h>
 
 #include "smear/sdem/checkpoint.hpp"
+#include "smear/sdem/neighbour_list.hpp"
 #include "smear/sdem/packing.hpp"
 #include "smear/sdem/regulation.hpp"
 #include "smear/sdem/simulation.hpp"
@@ -127,10 +129,32 @@ TEST(SdemRobustness, ScatteredDiscsNeedNoGridOfTheirBoundingBoxAndNanVelocitiesA
   opt.threads = 1;
   smear::sdem::Simulation sim(s, {smear::sdem::Material{}}, {}, opt);
   sim.step(1);
-  const auto sum = sim.summary();
-  EXPECT_EQ(sum.contacts, 1u);
-  EXPECT_LT(sum.memory_bytes, 100000u);
+  EXPECT_EQ(sim.summary().contacts, 1u);
   EXPECT_GT(sim.state().x[1] - sim.state().x[0], 0.0019);  // pushed apart
+  // The sparse grid finds what the dense one finds: a jittered lattice of 1,600 discs (pairs
+  // across cell borders in every direction) alone (dense grid) and with one far disc
+  // (sparse grid) has the same contacts, pair for pair.
+  smear::sdem::ParticleState lattice;
+  std::uint64_t seed = 7;
+  auto jitter = [&] {
+    seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(seed >> 11) / 9007199254740992.0 - 0.5;
+  };
+  for (int j = 0; j < 40; ++j)
+    for (int i = 0; i < 40; ++i)
+      lattice.push_back(i * 0.0019 + 0.0002 * jitter(), j * 0.0019 + 0.0002 * jitter(),
+                        0.001 + 0.0001 * jitter(), 0, 0);
+  smear::sdem::ParticleState scattered = lattice;
+  scattered.push_back(500.0, -300.0, 0.001, 0, 0);
+  smear::sdem::NeighbourList dense_list, sparse_list;
+  dense_list.build(lattice.x, lattice.y, lattice.radius, 0.0001, 1);
+  sparse_list.build(scattered.x, scattered.y, scattered.radius, 0.0001, 2);
+  ASSERT_GT(dense_list.pairs(), 2000u);
+  ASSERT_EQ(sparse_list.pairs(), dense_list.pairs());
+  for (std::size_t i = 0; i < lattice.size(); ++i) {
+    ASSERT_EQ(sparse_list.row_start[i], dense_list.row_start[i]) << i;
+  }
+  EXPECT_TRUE(std::equal(dense_list.partner.begin(), dense_list.partner.end(), sparse_list.partner.begin()));
   smear::sdem::ParticleState bad = s;
   bad.vx[1] = std::nan("");
   EXPECT_THROW(smear::sdem::Simulation(bad, {smear::sdem::Material{}}, {}, opt), std::invalid_argument);

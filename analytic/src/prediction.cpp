@@ -33,6 +33,13 @@ constexpr double kBretanMinSgrPct = 20.0;
 /// Above this SGR the envelope is an extrapolation too (fitted to SGR of about 15–50 %).
 constexpr double kBretanMaxSgrPct = 50.0;
 
+/// A thickness-weighted mean of friction angles in [0, 90), kept there: built from
+/// differences of cumulative sums it can round to exactly 90 when every angle is just below
+/// (89.99999999999999 gave 90 and Eq. 3 refused it; found by the review).
+double friction_mean_deg(double phi) {
+  return std::clamp(phi, 0.0, std::nextafter(90.0, 0.0));
+}
+
 std::string fmt(double v, int precision = 4) {
   std::ostringstream os;
   os.precision(precision);
@@ -201,8 +208,8 @@ void check_inputs(const Stratigraphy& strat, const Fault& fault, const Calibrati
           "must be finite and above hydrocarbon_density_kg_m3");
   require(finite_above(calibration.k, 0.0), "predict: calibration", "k", calibration.k,
           "must be finite and > 0");
-  require(finite_above(calibration.csp_c, 0.0), "predict: calibration", "csp_c", calibration.csp_c,
-          "must be finite and > 0");
+  require(finite_at_least(calibration.csp_c, 0.0), "predict: calibration", "csp_c",
+          calibration.csp_c, "must be finite and >= 0");
 }
 
 }  // namespace
@@ -244,7 +251,7 @@ Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibrat
           "no non-clay layer: the default fault dip uses the mean friction "
           "angle of all footwall layers");
     }
-    out.dip_deg = failure_plane_angle_deg(phi);
+    out.dip_deg = failure_plane_angle_deg(friction_mean_deg(phi));
     out.dip_from_sand = true;
   }
   const double inv_sin_dip = 1.0 / std::sin(out.dip_deg * kDegToRad);
@@ -283,12 +290,14 @@ Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibrat
     b.throw_m = z3 - z1;
     b.footwall_cutoff_top_m = z1;
     b.hanging_wall_cutoff_base_m = z4;
-    b.phi_clay_deg = (lf.friction_angle_deg * t_fw + lh->friction_angle_deg * t_hw) / (t_fw + t_hw);
+    b.phi_clay_deg =
+        friction_mean_deg((lf.friction_angle_deg * t_fw + lh->friction_angle_deg * t_hw) / (t_fw + t_hw));
     b.theta_clay_deg = failure_plane_angle_deg(b.phi_clay_deg);
     // The bed's throw window (docs/models.md, choice 1): from the top of its footwall cutoff
     // to the base of its hanging-wall cutoff, [z1, z4], for every thickness of either side.
-    const double phi_sand = bounding_sand_friction_deg(fw, hw, fw_layers, hw_layers, i, j,
+    const double phi_sand_mean = bounding_sand_friction_deg(fw, hw, fw_layers, hw_layers, i, j,
                                                        std::min(z1, z3), std::max(z1, z4));
+    const double phi_sand = std::isnan(phi_sand_mean) ? phi_sand_mean : friction_mean_deg(phi_sand_mean);
     const bool reverse = b.throw_m < 0.0;
     // Lf from the top of the footwall cutoff to the base of the hanging-wall cutoff:
     // (bed throw + hanging-wall thickness)/sin δ, = (throw + Tc)/sin δ when both walls match.

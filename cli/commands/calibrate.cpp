@@ -411,8 +411,10 @@ void run_fit(const FitCliOptions& o) {
       }
       if (lf == "model") {
         if (!r.dip_deg || !(r.throw_m > 0))
-          throw InputError(rf.string() + ": --lf model needs \"throw_m\" > 0 and "
-                           "\"input\".\"fault\".\"dip_deg\" in the result");
+          throw InputError(rf.string() + ": the model Lf (--lf model" +
+                           std::string(o.lf.empty() ? ", the default for a batch" : "") +
+                           ") needs \"throw_m\" > 0 and \"input\".\"fault\".\"dip_deg\" in the "
+                           "result; give --lf measured to fit its measured Lf instead");
         measured_lf.push_back(r.smear_case.fault_trace_length_m);
         r.smear_case.fault_trace_length_m =
             analytic::fault_trace_length_m(r.throw_m, r.smear_case.clay_thickness_m, *r.dip_deg);

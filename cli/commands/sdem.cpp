@@ -99,7 +99,8 @@ void run_settle(const SettleArgs& a) {
     if (!force && wall_s - last_report_s < 2.0) return;
     last_report_s = wall_s;
     const double done = sim.time() - t_sim0;
-    std::cerr << "  t = " << sim.time() << " s of at most " << c.settling.max_time_s
+    // this run's settling time (the cap counts from its start; --from starts at the state's t)
+    std::cerr << "  t = " << done << " s of at most " << c.settling.max_time_s
               << " s, KE = " << sim.kinetic_energy() << " J/m, " << wall_s << " s wall, at most "
               << (done > 0 ? std::max(0.0, wall_s / done * (c.settling.max_time_s - done)) : 0.0)
               << " s left\n";
@@ -109,8 +110,6 @@ void run_settle(const SettleArgs& a) {
     report(false);
   });
   report(true);
-  sum.time_s = sim.time();
-  sum.steps = sim.step_count();
   sum.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cerr << "sdem settle: " << sum.one_line() << "\n";
   const std::string dir = a.out;
@@ -124,14 +123,17 @@ void run_settle(const SettleArgs& a) {
   j["porosity"] = sum.porosity;
   j["surface_height_m"] = sum.surface_height_m;
   j["kinetic_energy_j_per_m"] = sum.kinetic_energy_j;
-  j["time_s"] = sim.time();
+  j["time_s"] = sim.time();          // the state's simulated time (with --from: all runs)
   j["steps"] = sim.step_count();
+  j["settle_time_s"] = sum.time_s;   // this run's settling
+  j["settle_steps"] = sum.steps;
   j["dt_s"] = sim.dt();
   j["density_scaling"] = sim.options().density_scaling;
   j["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   j["state"] = "state.ckpt";
   if (!a.from.empty()) j["from"] = a.from;
   j["input"] = nlohmann::json::parse(JsonNode::load_file(a.config).raw().dump());
+  if (!a.from.empty()) j["input_used"] = "settling only: packing, material and engine are the state's (--from)";
   write_file_atomic(dir + "/settle.json", j.dump(2) + "\n");
   if (!sum.settled) std::cerr << "sdem settle: warning: not static within max_time_s\n";
 }

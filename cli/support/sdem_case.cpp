@@ -103,6 +103,11 @@ LoadedSdemCase load_sdem_case(const JsonNode& root) {
     c.settling_max_time_s = s->number_or("max_time_s", c.settling_max_time_s, Range::open_closed(0, 1000));
     c.settling_kinetic_ratio =
         s->number_or("kinetic_ratio", c.settling_kinetic_ratio, Range::open(0, 1));
+    // a minimum above the cap used to be cut to the cap without a word
+    if (c.settling_min_time_s > c.settling_max_time_s)
+      s->at("min_time_s").fail(format_value(c.settling_min_time_s) + " s is above settling.max_time_s = " +
+                               format_value(c.settling_max_time_s) + " s: allowed [0, " +
+                               format_value(c.settling_max_time_s) + "]");
   }
 
   auto layers = root.array("layers", 1);

@@ -64,75 +64,62 @@ void NeighbourList::build(const std::vector<double>& x, const std::vector<double
   constexpr double kMaxCells = 1u << 30;
   const long ncx = static_cast<long>(std::min(kMaxCells, (xmax - xmin) / cell)) + 1;
   const long ncy = static_cast<long>(std::min(kMaxCells, (ymax - ymin) / cell)) + 1;
-  auto cell_x = [&](std::size_t i) {
-    return std::min(ncx - 1, static_cast<long>(std::min(kMaxCells, (x[i] - xmin) / cell)));
-  };
-  auto cell_y = [&](std::size_t i) {
-    return std::min(ncy - 1, static_cast<long>(std::min(kMaxCells, (y[i] - ymin) / cell)));
-  };
   // A dense grid (one slot per cell) while it is at most a few times the particle count;
   // a sparse one (the occupied cells, sorted, found by binary search) for scattered
   // particles: two discs 100 m apart needed a grid of 10^10 cells (bad_alloc; found by
   // helper qa). Either gives the same candidates, so the same list.
   const bool dense = static_cast<double>(ncx) * static_cast<double>(ncy) <= 4.0 * static_cast<double>(n) + 4096.0;
+  std::vector<std::uint64_t> cell_of(n);  // cy·ncx + cx
+  for (std::size_t i = 0; i < n; ++i) {
+    const long cx = std::min(ncx - 1, static_cast<long>(std::min(kMaxCells, (x[i] - xmin) / cell)));
+    const long cy = std::min(ncy - 1, static_cast<long>(std::min(kMaxCells, (y[i] - ymin) / cell)));
+    cell_of[i] = static_cast<std::uint64_t>(cy) * static_cast<std::uint64_t>(ncx) + static_cast<std::uint64_t>(cx);
+  }
   std::vector<std::uint32_t> cell_items(n);
-  std::vector<std::uint32_t> cell_start;       // dense: per cell; sparse: per occupied cell
-  std::vector<std::uint64_t> occupied;         // sparse: keys cy * ncx + cx, increasing
-  std::vector<std::uint64_t> key_of(n);
-  for (std::size_t i = 0; i < n; ++i)
-    key_of[i] = static_cast<std::uint64_t>(cell_y(i)) * static_cast<std::uint64_t>(ncx) +
-                static_cast<std::uint64_t>(cell_x(i));
+  std::vector<std::uint32_t> cell_start;  // dense: per cell; sparse: per occupied cell
+  std::vector<std::uint64_t> occupied;    // sparse: the occupied cells' cell_of, increasing
   if (dense) {
     cell_start.assign(static_cast<std::size_t>(ncx * ncy) + 1, 0);
-    for (std::size_t i = 0; i < n; ++i) ++cell_start[key_of[i] + 1];
+    for (std::size_t i = 0; i < n; ++i) ++cell_start[cell_of[i] + 1];
     for (std::size_t c = 1; c < cell_start.size(); ++c) cell_start[c] += cell_start[c - 1];
     std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) cell_items[fill[key_of[i]]++] = static_cast<std::uint32_t>(i);
+    for (std::size_t i = 0; i < n; ++i) cell_items[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
   } else {
     std::iota(cell_items.begin(), cell_items.end(), 0u);
     std::stable_sort(cell_items.begin(), cell_items.end(),
-                     [&](std::uint32_t a, std::uint32_t b) { return key_of[a] < key_of[b]; });
+                     [&](std::uint32_t a, std::uint32_t b) { return cell_of[a] < cell_of[b]; });
     for (std::size_t k = 0; k < n; ++k) {
-      const std::uint64_t key = key_of[cell_items[k]];
-      if (occupied.empty() || occupied.back() != key) {
-        occupied.push_back(key);
+      if (occupied.empty() || occupied.back() != cell_of[cell_items[k]]) {
+        occupied.push_back(cell_of[cell_items[k]]);
         cell_start.push_back(static_cast<std::uint32_t>(k));
       }
     }
     cell_start.push_back(static_cast<std::uint32_t>(n));
   }
-  // the items of cell (xx, yy) as [begin, end) in cell_items
-  auto cell_range = [&](long xx, long yy, std::uint32_t& begin, std::uint32_t& end) {
-    const std::uint64_t key =
-        static_cast<std::uint64_t>(yy) * static_cast<std::uint64_t>(ncx) + static_cast<std::uint64_t>(xx);
-    if (dense) {
-      begin = cell_start[key];
-      end = cell_start[key + 1];
-      return;
-    }
-    const auto it = std::lower_bound(occupied.begin(), occupied.end(), key);
-    if (it == occupied.end() || *it != key) {
-      begin = end = 0;
-      return;
-    }
-    const auto c = static_cast<std::size_t>(it - occupied.begin());
-    begin = cell_start[c];
-    end = cell_start[c + 1];
-  };
   // Pass 1 counts, pass 2 fills: partners of i sorted increasingly, so the list does not
   // depend on how the rows were split between threads.
   std::vector<std::uint32_t> count(n, 0);
   auto visit = [&](std::size_t i, auto&& emit) {
-    const long cx = static_cast<long>(key_of[i] % static_cast<std::uint64_t>(ncx));
-    const long cy = static_cast<long>(key_of[i] / static_cast<std::uint64_t>(ncx));
+    const long cx = static_cast<long>(cell_of[i] % static_cast<std::uint64_t>(ncx));
+    const long cy = static_cast<long>(cell_of[i] / static_cast<std::uint64_t>(ncx));
     for (long dy = -1; dy <= 1; ++dy) {
       const long yy = cy + dy;
       if (yy < 0 || yy >= ncy) continue;
       for (long dx = -1; dx <= 1; ++dx) {
         const long xx = cx + dx;
         if (xx < 0 || xx >= ncx) continue;
-        std::uint32_t begin = 0, end = 0;
-        cell_range(xx, yy, begin, end);
+        const auto c = static_cast<std::uint64_t>(yy * ncx + xx);
+        std::uint32_t begin, end;
+        if (dense) {
+          begin = cell_start[c];
+          end = cell_start[c + 1];
+        } else {
+          const auto it = std::lower_bound(occupied.begin(), occupied.end(), c);
+          if (it == occupied.end() || *it != c) continue;
+          const auto o = static_cast<std::size_t>(it - occupied.begin());
+          begin = cell_start[o];
+          end = cell_start[o + 1];
+        }
         for (std::uint32_t k = begin; k < end; ++k) {
           const std::uint32_t j = cell_items[k];
           if (j <= i) continue;

@@ -59,7 +59,7 @@ struct Calibration {
   bool calibrated = false;
   std::string source;  ///< file or description of the fit; empty when uncalibrated
   std::optional<std::array<double, 2>> k_ci95;  ///< 95 % interval of k, when fitted
-  double csp_c = 1.0;  ///< the constant c of Eq. 1 (1 unless the calibration gives one)
+  double csp_c = 1.0;  ///< the constant c of Eq. 1, >= 0 (1 unless the calibration gives one)
   std::string method;  ///< how k was fitted (calibration file's "method"), may be empty
   std::optional<double> r2;        ///< coefficient of determination of the fit, when given
   std::optional<long long> n_cases;  ///< number of cases the fit used, when given

@@ -29,8 +29,9 @@ double mean_smear_thickness_m(double k, double unstable_volume_m2, double fault_
 /// with s the along-fault distance from the top of the footwall cutoff, a = min(Tc/2, Lf/2)
 /// the CSP distance cap, and A chosen so that the mean of T over [0, Lf] is T̄cs (Eq. 5):
 ///   ∫0^Lf [1/max(s,a) + 1/max(Lf−s,a)] ds = 2·(1 + ln(Lf/a)).
-/// It has the 1/d shape of CSP (Eq. 1) from both cutoffs and its minimum at s = Lf/2, as
-/// the SDEM profile of Egholm et al., Fig. 4C.
+/// It has the 1/d shape of CSP (Eq. 1) from both cutoffs and, when Lf > 1.5·Tc, its minimum
+/// at s = Lf/2, as the SDEM profile of Egholm et al., Fig. 4C (for Tc < Lf ≤ 1.5·Tc the
+/// cutoffs are the thinnest points; for Lf ≤ Tc the middle is the thickest).
 struct SmearProfile {
   double trace_length_m = 0.0;  ///< Lf [m]
   double cap_m = 0.0;           ///< a [m]

@@ -206,6 +206,13 @@ class SandboxCheckpointError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The settling time the column needs before "static" may count [s]: settling_min_time_s,
+/// or when that is 0, 12·H/c with c = √(kn/(ρ·density_scaling)) the compressional wave
+/// speed (three round trips of a wave through the column of height H = box_height_m). A
+/// run settles for min(this, settling_max_time_s) at least; when the cap is the smaller,
+/// gravity may not have loaded the whole column when faulting starts.
+double settling_time_needed_s(const SandboxCase& config);
+
 /// Runs the experiment. Throws std::invalid_argument for an inconsistent case,
 /// SandboxCheckpointError for a checkpoint that cannot be resumed from (run.resume) and
 /// std::runtime_error when a checkpoint cannot be written.
@@ -217,13 +224,6 @@ class SandboxCheckpointError : public std::runtime_error {
 /// index) before it continues. After a successful load, leftover temporaries of the
 /// checkpoint writers (engine-N.ckpt.tmp, driver.txt.tmp) and engine files the driver no
 /// longer names are removed.
-/// The settling time the column needs before "static" may count [s]: settling_min_time_s,
-/// or when that is 0, 12·H/c with c = √(kn/(ρ·density_scaling)) the compressional wave
-/// speed (three round trips of a wave through the column of height H = box_height_m). A
-/// run settles for min(this, settling_max_time_s) at least; when the cap is the smaller,
-/// gravity may not have loaded the whole column when faulting starts.
-double settling_time_needed_s(const SandboxCase& config);
-
 SandboxResult run_sandbox(const SandboxCase& config, const SandboxRunOptions& run,
                           const SandboxCallbacks& callbacks = {});
 
