@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <sstream>
@@ -448,12 +449,15 @@ Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibrat
   if (high_sgr > 0) {
     // 10^(SGR/27 − C) grows without bound: SGR 85 % gives 445 bar and a 13.7 km column
     // (found by helper qa); say that these are beyond the data the envelope was fitted to.
-    out.notes.push_back(
-        "afpd_bar and column_height_m at " + std::to_string(high_sgr) + " of " +
-        std::to_string(n) + " stations with sgr_pct > 50 extrapolate the Bretan et al. (2003) "
-        "envelope beyond the SGR it was fitted to (about 15-50 %): up to " +
-        fmt(highest_column_m) + " m of column, an upper bound at best (other limits, e.g. "
-        "top-seal capacity or the trap's spill point, usually govern)");
+    // one snprintf, not streams: predict() runs 10^5 times a second
+    char note[384];
+    std::snprintf(note, sizeof note,
+                  "afpd_bar and column_height_m at %zu of %d stations with sgr_pct > 50 "
+                  "extrapolate the Bretan et al. (2003) envelope beyond the SGR it was fitted to "
+                  "(about 15-50 %%): up to %.4g m of column, an upper bound at best (other limits, "
+                  "e.g. top-seal capacity or the trap's spill point, usually govern)",
+                  high_sgr, n, highest_column_m);
+    out.notes.emplace_back(note);
   }
   // Cohesion enters no equation of the analytic model (Eq. 3's failure angle depends on φ
   // alone): a user who gives it is told (helper qa), in the model's words.
