@@ -4,6 +4,8 @@
 // point) agree with predict().
 #include <gtest/gtest.h>
 
+#include "figures/figure_text.hpp"
+
 #include "support/cli_fixture.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
@@ -165,6 +167,24 @@ TEST_F(FiguresCli, TriangleOutputThatCannotBeWrittenIsExit2BeforeAnyWork) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("probabilistic mode of smear predict"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(path("t.png")));
+}
+
+TEST_F(FiguresCli, TriangleSaysWhenTheFaultThrowIsBeyondTheDiagram) {
+  std::ofstream(path("f.json")) << R"({"throw_m": 120, "dip_deg": 70})";
+  const auto r = run("triangle --strat " + example("stratigraphy.json") + " --fault " + path("f.json") +
+                     " --max-throw 100 --out " + path("t.png"));
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("the fault's throw 120 m is beyond --max-throw 100 m"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(path("t.png")));
+}
+
+TEST(FigureText, ProbabilitiesNearTheEndsAreNotRoundedToCertainty) {
+  using smear::cli::figures::format_probability;
+  EXPECT_EQ(format_probability(0.99995), "> 0.999");
+  EXPECT_EQ(format_probability(1.0), "1.000");
+  EXPECT_EQ(format_probability(0.00004), "< 0.001");
+  EXPECT_EQ(format_probability(0.0), "0.000");
+  EXPECT_EQ(format_probability(0.7514), "0.751");
 }
 
 // ---- the diagram's analytic pieces ---------------------------------------------------------

@@ -3,6 +3,7 @@
 // Parses, validates, calls the library, writes; nothing else.
 #include <cmath>
 #include <filesystem>
+#include <iostream>
 #include <sstream>
 
 #include "commands.hpp"
@@ -37,7 +38,8 @@ void run_triangle(const TriangleOptions& o) {
     v << o.max_throw_m;
     throw InputError("--max-throw " + v.str() + " is outside (0, 100000] m");
   }
-  const auto strat = load_stratigraphy(JsonNode::load_file(o.strat), deterministic_number_reader());
+  const JsonNode strat_root = JsonNode::load_file(o.strat);
+  const auto strat = load_stratigraphy(strat_root, deterministic_number_reader());
   // The diagram pairs every footwall layer with every hanging-wall layer: 10^5 layers ran for
   // hours (found by helper qa); a readable diagram has far fewer.
   constexpr std::size_t kMaxTriangleLayers = 5000;
@@ -63,12 +65,18 @@ void run_triangle(const TriangleOptions& o) {
   figures::TrianglePlotInput in;
   in.strat = &strat;
   in.fault = &fault;
-  in.mark_fault_throw = !o.fault.empty();
+  in.mark_fault_throw = !o.fault.empty() && fault.throw_m <= o.max_throw_m;
+  if (!o.fault.empty() && fault.throw_m > o.max_throw_m) {
+    std::cerr << "smear triangle: note: the fault's throw " << fault.throw_m
+              << " m is beyond --max-throw " << o.max_throw_m
+              << " m, so it is not marked; give --max-throw >= " << fault.throw_m << " to see it\n";
+  }
   in.calibration = &calibration;
   in.max_throw_m = o.max_throw_m;
   in.throws = o.throws;
   in.depths = 481;
-  in.title = fs::path(o.strat).filename().string();
+  // the stratigraphy's own "name" when it has one, else the file's name
+  in.title = strat_root.find("name") ? strat_root.string("name") : fs::path(o.strat).filename().string();
   figures::draw_triangle_plot(o.out, in);
 }
 

@@ -36,6 +36,15 @@ std::string format_value(double v) {
   return buf;
 }
 
+std::string format_probability(double p) {
+  if (!std::isfinite(p)) return "n/a";
+  if (p > 0.999 && p < 1.0) return "> 0.999";
+  if (p > 0.0 && p < 0.001) return "< 0.001";
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%.3f", p);
+  return buf;
+}
+
 double text_width(Canvas& canvas, const std::string& s, double size) {
   cairo_t* cr = canvas.cr();
   cairo_save(cr);

@@ -14,6 +14,10 @@ namespace smear::cli::figures {
 std::string format_tick(double v, double step);
 /// A number for a label: 3–4 significant digits, no exponent for ordinary magnitudes.
 std::string format_value(double v);
+
+/// A probability for a label: 3 decimals, and "> 0.999" / "< 0.001" near the ends, so that
+/// 0.99995 does not print as a certain "1" (found by helper qa).
+std::string format_probability(double p);
 /// `s` shortened with "…" until it is at most `max_width_pt` wide at font size `size`.
 std::string fit_text(Canvas& canvas, const std::string& s, double size, double max_width_pt);
 /// Width of `s` at font size `size` [pt].

@@ -159,7 +159,7 @@ void draw_profile_plot(const std::string& path, const analytic::Stratigraphy& st
     p2.polygon(bx, by, Color{sgr_color.r, sgr_color.g, sgr_color.b, 0.22});
     p2.line(p50, z, palette::black, 1.0, true);
     sgr_legend.push_back({"P10\u2013P90", Color{sgr_color.r, sgr_color.g, sgr_color.b, 0.35}});
-    sgr_legend.push_back({"P50 (dashed)", palette::black});
+    sgr_legend.push_back({"P50 (black dashed line)", palette::black});
   }
   std::vector<double> sgr;
   for (const auto& s : st) sgr.push_back(s.sgr_pct);
@@ -275,7 +275,7 @@ void draw_profile_plot(const std::string& path, const analytic::Stratigraphy& st
       line += "; P10\u2013P50\u2013P90 " + format_value(d.smear_thickness_mean_m.p10) + "\u2013" +
               format_value(d.smear_thickness_mean_m.p50) + "\u2013" +
               format_value(d.smear_thickness_mean_m.p90) + " m, P(continuous) " +
-              format_value(d.probability_continuous);
+              format_probability(d.probability_continuous);
     }
     const Color ink = bed.smear_thickness_mean_m <= 0 ? palette::grey
                       : bed.continuous                ? fault_colors::continuous
