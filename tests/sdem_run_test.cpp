@@ -138,6 +138,27 @@ TEST(SdemRun, TinyRunWritesResultSnapshotsAndResumesAfterKill) {
   EXPECT_EQ(result_numbers(a), result_numbers(b)) << "killed after " << delay_ms << " ms";
 }
 
+TEST(SdemRun, LayersRescaledFarFromTheBoxHeightAreNoted) {
+  // 600 uniform discs of the tiny preset settle to 0.474 m in a box of 0.3 m: every layer is
+  // scaled x1.58, which used to pass without a word (helper qa); the shipped tiny settles
+  // to 0.306 m (x1.02) and says nothing.
+  auto tiny = nlohmann::json::parse(slurp(kTiny));
+  tiny["particles"]["size_distribution"] = "uniform";
+  tiny["particles"]["target_count"] = 600;
+  const fs::path dir = scratch("scaled");
+  fs::create_directories(dir);
+  std::ofstream(dir / "case.json") << tiny.dump();
+  ASSERT_EQ(run("sdem run " + (dir / "case.json").string() + " --out " + (dir / "out").string() +
+                    " --threads 1 --quiet --no-pictures",
+                dir / "log"),
+            0)
+      << slurp(dir / "log");
+  const std::string log = slurp(dir / "log");
+  EXPECT_NE(log.find("so every layer was scaled x1.58"), std::string::npos) << log;
+  const auto r = nlohmann::json::parse(slurp(dir / "out" / "result.json"));
+  EXPECT_NEAR(r["layer_scale"].get<double>(), 1.58, 0.01);
+}
+
 TEST(SdemRun, BadCaseFileExitsTwoNamingPathAndRange) {
   auto tiny = nlohmann::json::parse(slurp(kTiny));
   const fs::path dir = scratch("bad");

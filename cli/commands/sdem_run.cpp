@@ -315,6 +315,14 @@ void run_command(const RunOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw InputError(o.case_file + ": " + e.what());
   }
+  // The layers are rescaled to the settled height; far from box.height_m the user asked for
+  // other thicknesses than the run used, so say it (×1.58 passed silently; helper qa).
+  if (std::abs(result.layer_scale - 1.0) > 0.1) {
+    std::cerr << "smear sdem run: note: the packing settled to " << result.settled_height_m
+              << " m against box.height_m " << config.box_height_m << " m, so every layer was scaled x"
+              << result.layer_scale << " (result.json: layer_scale); set particles.target_count or "
+              << "box.height_m to match\n";
+  }
   const auto doc = sdem_result_json(result, config, loaded.input);
   if (!o.no_pictures && !result.smear.profile.empty()) draw_profile(result, (dir / "profile.png").string());
   write_file_atomic((dir / "result.json").string(), doc.dump(2) + "\n");
