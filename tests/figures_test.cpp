@@ -250,20 +250,11 @@ TEST(Triangle, APointACoveredByAContinuousSmearIsNotBreached) {
   // Two clays: A (Tc 10) and B (Tc 40), 10 m of sand between; at a throw of 60 m A has SSF 6
   // (> 4, breached) and B SSF 1.5 (continuous). Where both smears overlap on the fault the
   // point is sealed by B (it used to be marked breached because A reached it).
-  Stratigraphy s;
-  auto layer = [](const char* n, double t, Lithology l, double phi, double vsh) {
-    Layer x;
-    x.name = n;
-    x.thickness_m = t;
-    x.lithology = l;
-    x.friction_angle_deg = phi;
-    x.vshale = vsh;
-    return x;
-  };
-  s.footwall = {layer("s1", 20, Lithology::sand, 35, 0.1), layer("A", 10, Lithology::clay, 12, 0.8),
-                layer("s2", 10, Lithology::sand, 35, 0.1), layer("B", 40, Lithology::clay, 12, 0.8),
-                layer("s3", 60, Lithology::sand, 35, 0.1)};
-  s.hanging_wall = s.footwall;
+  using smear::test::bed;
+  const Stratigraphy s = smear::test::same_both_sides(
+      {bed("s1", 20, Lithology::sand, 35, 0.1), bed("A", 10, Lithology::clay, 12, 0.8),
+       bed("s2", 10, Lithology::sand, 35, 0.1), bed("B", 40, Lithology::clay, 12, 0.8),
+       bed("s3", 60, Lithology::sand, 35, 0.1)});
   Fault f;
   f.dip_deg = 90;
   f.ssf_critical = 4;

@@ -127,8 +127,8 @@ bool same_names_in_order(const std::vector<Layer>& a, const std::vector<Layer>& 
 
 /// θs window of a bed: non-clay layers of both walls between the top of the footwall cutoff
 /// and the base of the hanging-wall cutoff; if there are none, the nearest non-clay layer
-/// above the bed in the hanging wall and below it in the footwall. Returns φs, or NaN when
-/// no non-clay layer exists.
+/// above the bed in the hanging wall and below it in the footwall. Returns φs (kept below
+/// 90°, friction_mean_deg), or NaN when no non-clay layer exists.
 double bounding_sand_friction_deg(const Column& fw, const Column& hw,
                                   const std::vector<Layer>& fw_layers,
                                   const std::vector<Layer>& hw_layers, std::size_t i_fw,
@@ -136,7 +136,7 @@ double bounding_sand_friction_deg(const Column& fw, const Column& hw,
   const auto a = fw.non_clay_between(window_top_m, window_base_m);
   const auto b = hw.non_clay_between(window_top_m, window_base_m);
   const double t = a.thickness_m + b.thickness_m;
-  if (t > 0.0) return (a.phi_thickness_deg_m + b.phi_thickness_deg_m) / t;
+  if (t > 0.0) return friction_mean_deg((a.phi_thickness_deg_m + b.phi_thickness_deg_m) / t);
   double sum = 0.0, thick = 0.0;
   for (std::size_t k = i_fw + 1; k < fw_layers.size(); ++k) {
     if (fw_layers[k].lithology != Lithology::clay) {
@@ -152,9 +152,8 @@ double bounding_sand_friction_deg(const Column& fw, const Column& hw,
       break;
     }
   }
-  return thick > 0.0 ? sum / thick : std::numeric_limits<double>::quiet_NaN();
+  return thick > 0.0 ? friction_mean_deg(sum / thick) : std::numeric_limits<double>::quiet_NaN();
 }
-
 
 /// The documented ranges of predict()'s inputs (prediction.hpp): std::invalid_argument naming
 /// the field otherwise (a negative thickness, a dip of 0 or an angle of 120° used to give
@@ -296,9 +295,8 @@ Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibrat
     b.theta_clay_deg = failure_plane_angle_deg(b.phi_clay_deg);
     // The bed's throw window (docs/models.md, choice 1): from the top of its footwall cutoff
     // to the base of its hanging-wall cutoff, [z1, z4], for every thickness of either side.
-    const double phi_sand_mean = bounding_sand_friction_deg(fw, hw, fw_layers, hw_layers, i, j,
+    const double phi_sand = bounding_sand_friction_deg(fw, hw, fw_layers, hw_layers, i, j,
                                                        std::min(z1, z3), std::max(z1, z4));
-    const double phi_sand = std::isnan(phi_sand_mean) ? phi_sand_mean : friction_mean_deg(phi_sand_mean);
     const bool reverse = b.throw_m < 0.0;
     // Lf from the top of the footwall cutoff to the base of the hanging-wall cutoff:
     // (bed throw + hanging-wall thickness)/sin δ, = (throw + Tc)/sin δ when both walls match.

@@ -46,17 +46,17 @@ void run_settle(const SettleArgs& a) {
   // CONFIG.json only the settling block applies. It is read before anything is made or
   // written, so a bad file leaves nothing behind, and --from DIR/state.ckpt --out DIR
   // continues in place.
-  std::optional<sdem::Simulation> from_state;
+  std::optional<sdem::Simulation> state;  // the --from state now, else the new packing below
   if (!a.from.empty()) {
     try {
-      from_state.emplace(sdem::Simulation::load_checkpoint(a.from));
+      state.emplace(sdem::Simulation::load_checkpoint(a.from));
     } catch (const std::bad_alloc&) {
       throw;
     } catch (const std::exception& e) {
       throw InputError("--from " + a.from + ": " + e.what());
     }
-    std::cerr << "sdem settle: " << from_state->state().size() << " particles from " << a.from
-              << " (t = " << from_state->time() << " s); CONFIG.json's settling block applies, "
+    std::cerr << "sdem settle: " << state->state().size() << " particles from " << a.from
+              << " (t = " << state->time() << " s); CONFIG.json's settling block applies, "
                  "its packing, material and engine are the state's\n";
   }
   std::error_code ec;
@@ -74,8 +74,7 @@ void run_settle(const SettleArgs& a) {
       throw InputError(a.config + ": the config is also an output of this run (" + path +
                        "); copy it elsewhere or choose another --out");
   }
-  auto make_simulation = [&]() -> sdem::Simulation {
-    if (from_state) return std::move(*from_state);
+  if (!state) {
     sdem::ParticleState s = sdem::generate_packing(c.packing);
     std::cerr << "sdem settle: " << s.size() << " particles in a " << c.packing.box_width_m
               << " m wide box\n";
@@ -84,10 +83,10 @@ void run_settle(const SettleArgs& a) {
     sdem::Material wall = c.material;
     wall.name = "box walls";
     wall.tangential_stiffness_ratio = 0;
-    return sdem::Simulation(std::move(s), {c.material, wall},
-                            sdem::box_walls(c.packing.box_width_m, 1.5 * top, 1, true), c.engine);
-  };
-  sdem::Simulation sim = make_simulation();
+    state.emplace(std::move(s), sdem::MaterialTable{c.material, wall},
+                  sdem::box_walls(c.packing.box_width_m, 1.5 * top, 1, true), c.engine);
+  }
+  sdem::Simulation& sim = *state;
   const auto t0 = std::chrono::steady_clock::now();
   // One settling run; its check intervals are stepped here so that a progress line can be
   // printed at most every 2 s of wall time (it was printed every 0.1 s of simulated time:
