@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
   install_temporary_cleanup();  // a stop signal removes the outputs' temporaries
   CLI::App app{"smear: clay smear prediction along faults (Egholm et al., Mohr-Coulomb model)",
                "smear"};
-  app.set_version_flag("--version", std::string(SMEAR_VERSION));
+  app.set_version_flag("--version", std::string("smear ") + SMEAR_VERSION);  // as `smear version`
   app.require_subcommand(1);
   auto& registry = command_registry();
   std::sort(registry.begin(), registry.end(),
@@ -55,7 +55,9 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
-    app.exit(e);
+    // the parser's own messages ("--samples: Value 0 not in range 1 to 100000000") get the
+    // prefix every other error has
+    std::cerr << "smear: error: " << e.what() << "\n(see --help of the command)\n";
     return 2;
   } catch (const InputError& e) {
     std::cerr << "smear: error: " << e.what() << "\n";
@@ -68,6 +70,13 @@ int main(int argc, char** argv) {
     return 1;
   } catch (const std::exception& e) {
     std::cerr << "smear: internal error: " << e.what() << "\n";
+    return 1;
+  }
+  // A result printed to standard output that did not arrive (a full disk, a closed stdout)
+  // is a failed run, not a silent success (helper qa).
+  std::cout.flush();
+  if (!std::cout) {
+    std::cerr << "smear: error: standard output: write failed\n";
     return 1;
   }
   return 0;

@@ -132,12 +132,18 @@ TEST(ArgumentChecks, EveryEquationRefusesArgumentsOutsideItsRange) {
   EXPECT_NE(invalid_argument_of([] { mohr_coulomb_shear_strength(1e5, 90, 0); }), "");
   EXPECT_NE(invalid_argument_of([] { mohr_coulomb_shear_strength(1e5, 30, -1); }), "");
   EXPECT_EQ(invalid_argument_of([] { unstable_clay_volume_m2(51, 62.5, -10); }),
-            "unstable_clay_volume_m2: footwall_thickness_m = -10 must be finite and >= 0");
+            "unstable_clay_volume_m2: clay_thickness_m = -10 must be finite and >= 0");
+  EXPECT_EQ(invalid_argument_of([] { unstable_clay_volume_m2(51, 62.5, 1, -2); }),
+            "unstable_clay_volume_m2: hanging_wall_thickness_m = -2 must be finite and >= 0");
   EXPECT_NE(invalid_argument_of([] { unstable_clay_volume_m2(30, 62.5, 10); }), "");  // θ < 45
   EXPECT_NE(invalid_argument_of([] { unstable_clay_volume_m2(51, 95, 10); }), "");
   EXPECT_EQ(invalid_argument_of([] { fault_trace_length_m(50, 10, 0); }),
             "fault_trace_length_m: dip_deg = 0 must be in (0, 90]");
   EXPECT_NE(invalid_argument_of([] { fault_trace_length_m(-1, 10, 70); }), "");
+  // zero throw and zero thickness are each valid; together the trace has no length
+  EXPECT_EQ(invalid_argument_of([] { fault_trace_length_m(0, 0, 70); }),
+            "fault_trace_length_m: throw_m + clay_thickness_m = 0 must be > 0 (a zero throw "
+            "needs a clay bed of some thickness)");
   EXPECT_NE(invalid_argument_of([] { fault_trace_length_m(0, 0, 70); }), "");  // Lf would be 0
   EXPECT_NE(invalid_argument_of([] { mean_smear_thickness_m(1, 0, 0); }), "");
   EXPECT_NE(invalid_argument_of([] { mean_smear_thickness_m(-1, 28.9, 63.9); }), "");

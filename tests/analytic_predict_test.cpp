@@ -526,3 +526,21 @@ TEST(Predict, StationCspEqualsEq1OnEachCutoffAtAnInclinedFault) {
     EXPECT_NEAR(p.stations[i].csp, expected, 1e-12 * expected) << "z = " << z;
   }
 }
+
+TEST(Predict, SsfAtTheCriticalValueIsContinuousWhateverTheDepth) {
+  // SSF = throw/Tc = 4.8/1.2 = 4 (exactly 4.0 in double precision) at SSFc = 4: continuous
+  // (SSF <= SSFc). The bed throw was z3 − z1 of two depths, 4.800000000000001 below 5 m of
+  // sand, and read "breached" (helper qa, 123 such decimal inputs in a scan).
+  for (double top : {0.0, 1234.5, 2999.9}) {
+    Fault f = fault(4.8, 70.0, 20, top);
+    f.ssf_critical = 4;
+    const auto p = predict(same_both_sides({bed("sand", 5, Lithology::sand, 35, 0.0),
+                                            bed("clay", 1.2, Lithology::clay, 12, 1.0),
+                                            bed("sand2", 30, Lithology::sand, 35, 0.0)}),
+                           f, {});
+    ASSERT_EQ(p.beds.size(), 1u);
+    EXPECT_EQ(p.beds[0].throw_m, 4.8) << top;
+    EXPECT_EQ(p.beds[0].ssf, 4.0) << top;
+    EXPECT_TRUE(p.beds[0].continuous) << top;
+  }
+}

@@ -37,6 +37,14 @@ using smear::test::slurp;
 
 class CalibrateCli : public smear::test::CliTest {
  protected:
+  /// Plans a 4-case sweep (φc 5, 15, 25° at Tc 0.1 m and Tc 0.05 m at 5°) into path("batch")
+  /// and returns its manifest.
+  nlohmann::json plan_four_case_batch() {
+    const std::string sweep = write("sweep.json", R"({"name": "t", "preset": "paper",
+        "phi_clay_deg": [5, 15, 25], "clay_thickness_m": [0.05, 0.1]})");
+    EXPECT_EQ(run("calibrate plan '" + sweep + "' --out '" + path("batch") + "'").code, 0);
+    return nlohmann::json::parse(slurp(path("batch") + "/manifest.json"));
+  }
 
   static constexpr const char* kHeader =
       "phi_clay_deg,phi_sand_deg,clay_thickness_m,fault_trace_length_m,smear_thickness_mean_m\n";
@@ -202,11 +210,8 @@ TEST_F(CalibrateCli, PlanWritesCasesManifestAndSbatch) {
 }
 
 TEST_F(CalibrateCli, RunAfterCrashDoesOnlyTheMissingCasesThenFits) {
-  const std::string sweep = write("sweep.json", R"({"name": "t", "preset": "paper",
-      "phi_clay_deg": [5, 15, 25], "clay_thickness_m": [0.05, 0.1]})");
   const std::string batch = path("batch");
-  ASSERT_EQ(run("calibrate plan '" + sweep + "' --out '" + batch + "'").code, 0);
-  const auto m = nlohmann::json::parse(slurp(batch + "/manifest.json"));
+  const auto m = plan_four_case_batch();
   ASSERT_EQ(m["cases"].size(), 4u);  // φc 5, 15, 25 at 0.1 m + Tc 0.05 m at 5°
   // A fake result for every case (T̄cs = 1.5·V/Lf), and a runner that copies it unless the
   // case is listed in crash.txt (then it dies like a killed run, leaving no result).
@@ -813,7 +818,18 @@ TEST_F(CalibrateCli, EveryCsvColumnHasAPhysicalRange) {
                                          "smear_thickness_mean_m,grain_diameter_m\n5,35,0.1,0.6,0.01,5\n");
   const auto r = run("calibrate fit --table '" + gd + "' --grain-floor --out '" + path("cal.json") + "'");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("column grain_diameter_m: 5 is outside [0, 1] m"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("column grain_diameter_m: 5 is outside (0, 1] m"), std::string::npos) << r.err;
+  // --grain-floor needs a grain in every row: 0 is refused where it is read (helper qa)
+  const std::string gd0 = write("gd0.csv", "phi_clay_deg,phi_sand_deg,clay_thickness_m,fault_trace_length_m,"
+                                           "smear_thickness_mean_m,grain_diameter_m\n5,35,0.1,0.6,0.01,0.01\n"
+                                           "10,35,0.1,0.6,0.01,0\n");
+  const auto r0 = run("calibrate fit --table '" + gd0 + "' --grain-floor --out '" + path("cal.json") + "'");
+  EXPECT_EQ(r0.code, 2);
+  EXPECT_NE(r0.err.find(gd0 + ": row 2 (line 3), column grain_diameter_m: 0 is outside (0, 1] m"),
+            std::string::npos) << r0.err;
+  EXPECT_EQ(r0.err.find("closed form"), std::string::npos) << r0.err;  // no report of a fit not made
+  // without --grain-floor the column may say 0 (not known)
+  EXPECT_EQ(run("calibrate fit --table '" + gd0 + "' --bootstrap 0 --out '" + path("cal.json") + "'").code, 0);
 }
 
 TEST_F(CalibrateCli, ExtremeValidTablesNeverReachAnNloptFailure) {
@@ -844,15 +860,108 @@ TEST_F(CalibrateCli, TheShippedCalibrationIsReproducedFromItsTables) {
   const std::string d = std::string(SMEAR_SOURCE_DIR) + "/data/calibration/";
   const auto r = run("calibrate fit --table '" + d + "default-cases.csv' --table '" + d +
                      "small-cases.csv' --table '" + d + "small-seed2-cases.csv' --table '" + d +
-                     "small-seed3-cases.csv' --grain-floor --out '" + path("cal.json") + "'");
+                     "small-seed3-cases.csv' --profiles '" + d + "default-rerun-profiles.csv' --grain-floor --out '" +
+                     path("cal.json") + "'");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto got = nlohmann::json::parse(slurp(path("cal.json")));
   const auto shipped = nlohmann::json::parse(slurp(d + "default.json"));
   EXPECT_EQ(got["n_cases"], shipped["n_cases"]);
-  for (const char* key : {"k", "r2", "rmse", "grain_floor_diameters"})
+  // c of Eq. 1 too, from the shipped profile table (it was carried over by hand; helper qa)
+  for (const char* key : {"k", "r2", "rmse", "grain_floor_diameters", "csp_c"})
     EXPECT_NEAR(got[key].get<double>(), shipped[key].get<double>(), 1e-9 * std::abs(shipped[key].get<double>()))
         << key;
-  for (const char* key : {"k_ci95", "grain_floor_diameters_ci95"})
+  for (const char* key : {"k_ci95", "grain_floor_diameters_ci95", "csp_c_ci95"})
     for (int i = 0; i < 2; ++i)
       EXPECT_NEAR(got[key][i].get<double>(), shipped[key][i].get<double>(), 1e-9) << key;
+  // the same files (the test names them by absolute path, the shipped file as given)
+  for (const char* key : {"inputs", "profile_inputs"}) {
+    ASSERT_EQ(got["provenance"][key].size(), shipped["provenance"][key].size()) << key;
+    for (std::size_t i = 0; i < got["provenance"][key].size(); ++i)
+      EXPECT_EQ(fs::path(got["provenance"][key][i].get<std::string>()).filename(),
+                fs::path(shipped["provenance"][key][i].get<std::string>()).filename());
+  }
+}
+
+TEST_F(CalibrateCli, BatchFitWritesCasesAndProfilesThatATableFitReadsBack) {
+  // A batch of fake results with profiles; its fit writes CASES.csv and PROFILES.csv, and a
+  // table fit of those two files gives the same k and the same c of Eq. 1, bit for bit.
+  const std::string batch = path("batch");
+  const auto m = plan_four_case_batch();
+  int n = 0;
+  for (const auto& c : m["cases"]) {
+    smear::calibrate::SmearCase sc{c["phi_clay_deg"], c["phi_sand_deg"], c["clay_thickness_m"], 0.6, 0, ""};
+    sc.smear_thickness_mean_m = (1.5 + 0.1 * n) * smear::calibrate::eq5_regressor_m(sc);
+    const double t = 0.003 + 0.001 * n++;
+    nlohmann::json res = {{"throw_m", 0.42}, {"fault_trace_length_m", 0.6},
+                          {"smear_thickness_mean_m", sc.smear_thickness_mean_m},
+                          {"clay_thickness_m", sc.clay_thickness_m}, {"phi_clay_deg", sc.phi_clay_deg},
+                          {"phi_sand_deg", sc.phi_sand_deg}, {"continuous", true},
+                          {"profile", {{{"d_over_lf", 0.25}, {"thickness_m", t + 0.001}},
+                                       {{"d_over_lf", 0.5}, {"thickness_m", t}},
+                                       {{"d_over_lf", 0.75}, {"thickness_m", t + 0.0015}}}}};
+    fs::create_directories(batch + "/runs/" + c["id"].get<std::string>());
+    write("batch/runs/" + c["id"].get<std::string>() + "/result.json", res.dump());
+  }
+  const std::string cases = path("cases.csv"), profiles = path("profiles.csv");
+  auto r = run("calibrate fit '" + batch + "' --lf measured --out '" + path("a.json") +
+               "' --write-cases '" + cases + "' --write-profiles '" + profiles + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("cases.csv"), std::string::npos) << r.out;
+  const std::string ptext = slurp(profiles);
+  EXPECT_NE(ptext.find("id,clay_thickness_m,fault_trace_length_m,d_over_lf,thickness_m\n"), std::string::npos);
+  EXPECT_EQ(std::count(ptext.begin(), ptext.end(), '\n'), 3 + 1 + 4 * 3);  // comments, header, stations
+  r = run("calibrate fit --table '" + cases + "' --profiles '" + profiles + "' --out '" + path("b.json") + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto a = nlohmann::json::parse(slurp(path("a.json")));
+  const auto b = nlohmann::json::parse(slurp(path("b.json")));
+  for (const char* key : {"k", "r2", "rmse", "csp_c"}) EXPECT_EQ(a[key], b[key]) << key;
+  EXPECT_EQ(a["k_ci95"], b["k_ci95"]);
+  EXPECT_EQ(a["csp_c_ci95"], b["csp_c_ci95"]);
+  EXPECT_EQ(b["provenance"]["profile_inputs"][0], fs::path(profiles).lexically_normal().string());
+
+  // --profiles belongs to --table; a fit with no profiles has none to write
+  r = run("calibrate fit '" + batch + "' --profiles '" + profiles + "' --out '" + path("c.json") + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--profiles goes with --table"), std::string::npos) << r.err;
+  r = run("calibrate fit --table '" + cases + "' --out '" + path("c.json") + "' --write-profiles '" +
+          path("p2.csv") + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("hold no smear profiles"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(path("c.json")));
+  EXPECT_FALSE(fs::exists(path("p2.csv")));
+  // an output over an input, or two outputs on one file, are refused before any work
+  r = run("calibrate fit --table '" + cases + "' --profiles '" + profiles + "' --out '" + path("c.json") +
+          "' --write-cases '" + profiles + "'");
+  EXPECT_EQ(r.code, 2);
+  r = run("calibrate fit --table '" + cases + "' --out '" + path("c.json") + "' --write-cases '" +
+          path("c.json") + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("are the same file"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(profiles), ptext);
+  EXPECT_FALSE(fs::exists(path("c.json")));
+}
+
+TEST_F(CalibrateCli, ProfileTableErrorsNameFileRowAndColumn) {
+  const std::string cases = write("cases.csv", std::string(kHeader) + exact_rows(2.0));
+  const std::string head = "id,clay_thickness_m,fault_trace_length_m,d_over_lf,thickness_m\n";
+  struct Bad {
+    std::string body, expect;
+  };
+  for (const Bad& b : std::vector<Bad>{
+           {"a,0.1,0.6,0.5,0.01\na,0.1,0.6,1.5,0.01\n", "row 2 (line 3), column d_over_lf: 1.5 is outside [0, 1]"},
+           {"a,0.1,0.6,0.5,0.01\na,0.2,0.6,0.25,0.01\n", "row 2 (line 3): profile \"a\" has clay_thickness_m 0.2"},
+           {",0.1,0.6,0.5,0.01\n", "row 1 (line 2), column id: empty"},
+           {"a,0.1,0.6,0.5,-1\n", "column thickness_m: -1 is outside"},
+           {"", "no data rows after the header"}}) {
+    const std::string p = write("p.csv", head + b.body);
+    const auto r = run("calibrate fit --table '" + cases + "' --profiles '" + p + "' --out '" + path("o.json") + "'");
+    EXPECT_EQ(r.code, 2) << b.body;
+    EXPECT_NE(r.err.find(b.expect), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(path("o.json")));
+  }
+  const std::string p = write("p.csv", "id,d_over_lf\na,0.5\n");
+  const auto r = run("calibrate fit --table '" + cases + "' --profiles '" + p + "' --out '" + path("o.json") + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("missing column(s) clay_thickness_m, fault_trace_length_m, thickness_m"), std::string::npos)
+      << r.err;
 }

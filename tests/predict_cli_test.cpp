@@ -243,7 +243,7 @@ TEST_F(PredictCli, EveryClassOfBadInputExits2WithFilePathAndRange) {
        R"({"layers":[{"thickness_m":0,"lithology":"sand"}]})",
        nullptr,
        nullptr,
-       {"@: layers[0].thickness_m: 0 is outside (0, 100000]"}},
+       {"@: layers[0].thickness_m: 0 is outside [1e-06, 100000]"}},
       {"negative throw",
        nullptr,
        R"({"throw_m":-1})",
@@ -463,4 +463,25 @@ TEST_F(PredictCli, UnknownCommandWordIsNamed) {
   r = run("sdem foo");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("smear sdem: unknown command 'foo'"), std::string::npos) << r.err;
+}
+
+TEST_F(PredictCli, StandardOutputThatFailsOrIsAPipeIsHandled) {
+  // helper qa, 13 Dec: a result printed into a full disk exited 0; --out /dev/stdout on a
+  // pipe was refused (the link ends in "pipe:[N]"); a failed --csv left --out's file behind.
+  const std::string args = " predict --strat '" + example("stratigraphy.json") + "' --fault '" +
+                           example("fault.json") + "'";
+  auto sh = [](const std::string& cmd) {
+    const int status = std::system(("sh -c \"" + cmd + "\" 2>/dev/null").c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  const std::string exe = std::string("'") + SMEAR_EXE + "'";
+  EXPECT_EQ(sh(exe + args + " > /dev/full"), 1);
+  EXPECT_EQ(sh(exe + args + " >&-"), 1);
+  const std::string piped = path("piped.json");
+  EXPECT_EQ(sh(exe + args + " --out /dev/stdout | cat > '" + piped + "'"), 0);
+  EXPECT_EQ(nlohmann::json::parse(slurp(piped))["beds"].size(), 1u);
+  const auto r = run(args.substr(1) + " --out '" + path("r.json") + "' --csv /dev/full");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("/dev/full: write failed"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(path("r.json")));
 }

@@ -1,7 +1,11 @@
 // Notes `smear sdem biaxial` prints before a run whose settings change what its numbers mean.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
+
+#include "smear/sdem/simulation.hpp"
 
 #include "support/cli_fixture.hpp"
 
@@ -25,5 +29,46 @@ TEST_F(SdemBiaxialNotes, NoRegulationSaysTheAssignedAnglesAreNotApplied) {
   const CliResult on = run("sdem biaxial" + args + path("on.json"));
   ASSERT_EQ(on.code, 0) << on.err;
   EXPECT_EQ(on.err.find("--no-regulation"), std::string::npos) << on.err;
+}
+
+TEST_F(SdemBiaxialNotes, AnEnvelopeOfNearlyEqualOrTwoConfiningStressesIsFlagged) {
+  // helper qa: sigma3 10,000 and 10,001 Pa fitted c = 2106 Pa (assigned 0) with "r2 1.0000"
+  const std::string args = " --phi 25 --particles 100 --strain 0.02 --threads 1 --out ";
+  const CliResult near = run("sdem biaxial --confining 10000 --confining 10001" + args + path("near.json"));
+  ASSERT_EQ(near.code, 0) << near.err;
+  EXPECT_NE(near.err.find("span a factor of 1.0001 only"), std::string::npos) << near.err;
+  EXPECT_NE(near.err.find("(two points)"), std::string::npos) << near.err;
+  const auto j = nlohmann::json::parse(smear::test::slurp(path("near.json")));
+  EXPECT_TRUE(j["envelope"]["r2"].is_null());
+  ASSERT_EQ(j["warnings"].size(), 2u) << j["warnings"];
+  EXPECT_NE(j["notes"][0].get<std::string>().find("none of which localised"), std::string::npos);
+  EXPECT_NE(j["notes"][1].get<std::string>().find("those of the first run (sigma3 10000 Pa)"),
+            std::string::npos);
+  // a factor of 2 apart, three of them: no warning, r2 reported
+  const CliResult wide =
+      run("sdem biaxial --confining 5000 --confining 10000 --confining 20000" + args + path("wide.json"));
+  ASSERT_EQ(wide.code, 0) << wide.err;
+  EXPECT_EQ(wide.err.find("envelope: "), std::string::npos) << wide.err;
+  const auto w = nlohmann::json::parse(smear::test::slurp(path("wide.json")));
+  EXPECT_TRUE(w["envelope"]["r2"].is_number());
+  for (const auto& warning : w["warnings"])
+    EXPECT_EQ(warning.get<std::string>().find("envelope"), std::string::npos) << warning;
+}
+
+TEST_F(SdemBiaxialNotes, SettleTakesThreadsAndGivesTheSameStateOnEach) {
+  // helper qa: settle ran on every core by default (272 s against 6 s for 948 discs on a
+  // shared machine) and had no --threads
+  const std::string cfg = write("settle.json", R"({"box": {"width_m": 0.03, "height_m": 0.01},
+      "particles": {"radius_min_m": 0.0005, "radius_max_m": 0.001, "size_distribution": "uniform", "seed": 2},
+      "material": {"friction_angle_deg": 5, "normal_stiffness_pa": 1e6}, "settling": {"max_time_s": 0.2}})");
+  for (const char* t : {"1", "2"}) {
+    const CliResult r = run("sdem settle '" + cfg + "' --threads " + t + " --out '" + path(std::string("t") + t) + "'");
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  EXPECT_EQ(smear::test::slurp(path("t1/state.vtp")), smear::test::slurp(path("t2/state.vtp")));
+  EXPECT_EQ(run("sdem settle '" + cfg + "' --threads 300 --out '" + path("t3") + "'").code, 2);
+  EXPECT_FALSE(std::filesystem::exists(path("t3")));
+  EXPECT_EQ(smear::sdem::default_threads(19999), 1);
+  EXPECT_EQ(smear::sdem::default_threads(20000), 0);
 }
 }  // namespace

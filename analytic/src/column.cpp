@@ -22,10 +22,13 @@ Column::Column(std::span<const Layer> layers, double top_depth_m) : top_(top_dep
   vshale_.reserve(layers.size());
   phi_.reserve(layers.size());
   lithology_.reserve(layers.size());
-  double z = top_depth_m;
+  above_.reserve(layers.size());
+  double z = top_depth_m, thickness = 0.0;
   Cumulative c;
   for (const auto& l : layers) {
     z += l.thickness_m;
+    thickness += l.thickness_m;
+    above_.push_back(thickness);
     c.shale += l.vshale * l.thickness_m;
     if (l.lithology != Lithology::clay) {
       c.sand += l.thickness_m;

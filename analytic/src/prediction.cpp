@@ -304,9 +304,10 @@ Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibrat
                              : "the hanging-wall layer '" + lf.name +
                                    "' is not clay: the bed is not a smear source across the "
                                    "fault, no smear";
-      b.note += " (theta_sand_deg, phi_sand_deg, fault_trace_length_m, bed_throw_m and ssf "
-                "are not defined and reported as 0)";
+      b.note += " (theta_sand_deg, phi_sand_deg, fault_trace_length_m, bed_throw_m, ssf and "
+                "hanging_wall_cutoff_base_m are not defined and reported as 0)";
       b.clay_thickness_m = lf.thickness_m;
+      b.footwall_cutoff_top_m = fw.layer_top_m(i);  // defined by the footwall alone (helper qa)
       b.phi_clay_deg = lf.friction_angle_deg;
       b.theta_clay_deg = failure_plane_angle_deg(lf.friction_angle_deg);
       out.beds.push_back(std::move(b));
@@ -315,7 +316,10 @@ Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibrat
     const double z1 = fw.layer_top_m(i), z3 = hw.layer_top_m(j), z4 = hw.layer_base_m(j);
     const double t_fw = lf.thickness_m, t_hw = lh->thickness_m;
     b.clay_thickness_m = 0.5 * (t_fw + t_hw);
-    b.throw_m = z3 - z1;
+    // the bed's throw is the fault's throw plus the difference of what lies above the bed
+    // on either wall: exactly throw_m for one layers list (z3 − z1 is not, in floating point,
+    // and SSF = throw/Tc at SSFc then read a hair above it; helper qa)
+    b.throw_m = throw_m + (hw.thickness_above_m(j) - fw.thickness_above_m(i));
     b.footwall_cutoff_top_m = z1;
     b.hanging_wall_cutoff_base_m = z4;
     b.phi_clay_deg =

@@ -12,9 +12,11 @@ double fault_trace_length_m(double throw_m, double clay_thickness_m, double dip_
   using detail::require;
   require(detail::finite_at_least(throw_m, 0.0), "fault_trace_length_m", "throw_m", throw_m,
           "must be finite and >= 0");
-  require(detail::finite_at_least(clay_thickness_m, 0.0) && throw_m + clay_thickness_m > 0.0,
-          "fault_trace_length_m", "clay_thickness_m", clay_thickness_m,
-          "must be finite and >= 0, and throw_m + clay_thickness_m > 0");
+  require(detail::finite_at_least(clay_thickness_m, 0.0), "fault_trace_length_m",
+          "clay_thickness_m", clay_thickness_m, "must be finite and >= 0");
+  // both may be 0 on their own, not together (the trace would have no length)
+  require(throw_m + clay_thickness_m > 0.0, "fault_trace_length_m", "throw_m + clay_thickness_m",
+          throw_m + clay_thickness_m, "must be > 0 (a zero throw needs a clay bed of some thickness)");
   require(dip_deg > 0.0 && dip_deg <= 90.0, "fault_trace_length_m", "dip_deg", dip_deg,
           "must be in (0, 90]");
   return (throw_m + clay_thickness_m) / std::sin(dip_deg * std::numbers::pi / 180.0);

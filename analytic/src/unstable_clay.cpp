@@ -14,6 +14,9 @@ double cot_deg(double deg) { return 1.0 / std::tan(deg * std::numbers::pi / 180.
 
 double unstable_clay_volume_m2(double theta_clay_deg, double theta_sand_deg,
                                double clay_thickness_m) {
+  // checked here so that an error names this overload's argument (helper qa)
+  detail::require(detail::finite_at_least(clay_thickness_m, 0.0), "unstable_clay_volume_m2",
+                  "clay_thickness_m", clay_thickness_m, "must be finite and >= 0");
   return unstable_clay_volume_m2(theta_clay_deg, theta_sand_deg, clay_thickness_m,
                                  clay_thickness_m);
 }

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <sstream>
@@ -296,7 +297,8 @@ void run_batch(const RunOptions& o) {
 // ---------------------------------------------------------------- fit
 struct FitCliOptions {
   std::string batch, out, plot, algorithm = "LD_LBFGS", measured_friction, lf;  // lf "" = model for a batch
-  std::vector<std::string> tables;
+  std::vector<std::string> tables, profile_tables;
+  std::string write_cases, write_profiles;  // CSV copies of what is fitted ("" = none)
   bool grain_floor = false;
   int bootstrap = 2000;
   std::uint64_t seed = 1;
@@ -322,6 +324,15 @@ void run_fit(const FitCliOptions& o) {
       if (same_file(o.tables[i], o.tables[j]))
         throw InputError("--table " + o.tables[i] + " is given twice (also as " + o.tables[j] + ")");
   }
+  for (std::size_t i = 0; i < o.profile_tables.size(); ++i) {
+    if (o.profile_tables[i].empty()) throw InputError("--profiles: the path is empty");
+    for (std::size_t j = 0; j < i; ++j)
+      if (same_file(o.profile_tables[i], o.profile_tables[j]))
+        throw InputError("--profiles " + o.profile_tables[i] + " is given twice (also as " +
+                         o.profile_tables[j] + ")");
+  }
+  if (!o.profile_tables.empty() && !o.batch.empty())
+    throw InputError("--profiles goes with --table: a batch's profiles are read from its results");
   if (o.plot_given && o.plot.empty()) throw InputError("--plot: the output path is empty");
   if (o.friction_given && o.measured_friction.empty())
     throw InputError("--measured-friction: the path is empty");
@@ -337,11 +348,19 @@ void run_fit(const FitCliOptions& o) {
                      "gives none: drop --plot or give --bootstrap >= " + std::to_string(kMinBootstrap));
   // Outputs: two different files, neither of them an input, both writable; all found before
   // anything is read or computed.
-  if (!o.plot.empty() && same_file(o.out, o.plot))
-    throw InputError("--out " + o.out + " and --plot " + o.plot + " are the same file: give two paths");
+  const std::vector<std::pair<std::string, std::string>> outputs = {
+      {"--out", o.out}, {"--plot", o.plot}, {"--write-cases", o.write_cases},
+      {"--write-profiles", o.write_profiles}};
+  for (std::size_t i = 0; i < outputs.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (!outputs[i].second.empty() && !outputs[j].second.empty() &&
+          same_file(outputs[i].second, outputs[j].second))
+        throw InputError(outputs[j].first + " " + outputs[j].second + " and " + outputs[i].first + " " +
+                         outputs[i].second + " are the same file: give different paths");
   std::optional<BatchManifest> manifest;
   std::vector<std::pair<std::string, std::string>> inputs_read;  // (option, path)
   for (const auto& t : o.tables) inputs_read.emplace_back("--table", t);
+  for (const auto& t : o.profile_tables) inputs_read.emplace_back("--profiles", t);
   if (!o.measured_friction.empty()) inputs_read.emplace_back("--measured-friction", o.measured_friction);
   if (!o.batch.empty()) {
     const cal::BatchLayout layout{fs::path(o.batch)};
@@ -350,10 +369,11 @@ void run_fit(const FitCliOptions& o) {
     for (const auto& c : manifest->cases)
       inputs_read.emplace_back("result of case " + c.id, layout.result_file(c.id).string());
   }
-  for (const auto& [opt, out] : {std::pair<std::string, std::string>{"--out", o.out}, {"--plot", o.plot}})
-    for (const auto& [what, in] : inputs_read) refuse_output_over_input(opt, out, what, in);
-  require_writable_output("--out", o.out);
-  if (!o.plot.empty()) require_writable_output("--plot", o.plot);
+  for (const auto& [opt, out] : outputs)
+    for (const auto& [what, in] : inputs_read)
+      if (!out.empty()) refuse_output_over_input(opt, out, what, in);
+  for (const auto& [opt, out] : outputs)
+    if (!out.empty()) require_writable_output(opt, out);
 
   cal::FitOptions options;
   options.algorithm = o.algorithm;
@@ -388,10 +408,20 @@ void run_fit(const FitCliOptions& o) {
     for (const auto& t : o.tables) {
       const auto more = load_cases_csv(t, o.grain_floor);
       cases.insert(cases.end(), more.begin(), more.end());
-      inputs.push_back(fs::absolute(t).lexically_normal().string());
+      inputs.push_back(fs::path(t).lexically_normal().string());  // as given: the shipped files stay relative
     }
     provenance["inputs"] = inputs;
     provenance["source"] = o.tables.size() > 1 ? "tables" : "table";
+    if (!o.profile_tables.empty()) {
+      ojson profile_inputs = ojson::array();
+      for (const auto& t : o.profile_tables) {
+        const auto more = load_profiles_csv(t);
+        profiles.insert(profiles.end(), more.begin(), more.end());
+        profile_inputs.push_back(fs::path(t).lexically_normal().string());
+      }
+      provenance["profile_inputs"] = profile_inputs;
+      plot_profile = profiles.front();  // panel D of --plot
+    }
   } else {
     const cal::BatchLayout layout{fs::path(o.batch)};
     const BatchManifest& m = *manifest;
@@ -486,8 +516,11 @@ void run_fit(const FitCliOptions& o) {
   provenance["date"] = utc_now_iso8601();
   provenance["smear_version"] = version_string();
 
+  if (!o.write_profiles.empty() && profiles.empty())
+    throw InputError("--write-profiles " + o.write_profiles + ": the inputs hold no smear profiles "
+                     "(give a batch whose results have them, or --profiles): nothing written");
   const cal::FitSummary fit = cal::fit_k(cases, options);
-  std::cerr << fit.full_report();
+  if (fit.ok()) std::cerr << fit.full_report();  // a failed fit's report is all zeros: its message says it
   if (!fit.ok()) {
     std::string where = o.batch;
     for (const auto& t : o.tables) where += (where.empty() ? "" : ", ") + t;
@@ -513,6 +546,39 @@ void run_fit(const FitCliOptions& o) {
   // of either leaves neither.
   AtomicOutput json_out(o.out);
   json_out.write(doc.dump(2) + "\n");
+  // The CSV copies of what was fitted (--write-cases, --write-profiles): into place with
+  // calibration.json, and none of them without it.
+  std::vector<std::unique_ptr<AtomicOutput>> tables_out;
+  std::vector<std::string> written;
+  // where the rows come from, and the user's --note lines
+  std::string source = o.batch.empty() ? std::string() : "the batch " + o.batch;
+  for (const auto& t : o.tables) source += (source.empty() ? "the table " : ", ") + t;
+  std::vector<std::string> origin = {std::string("Written by `smear calibrate fit` (smear ") +
+                                     version_string() + ", " + provenance["date"].get<std::string>() +
+                                     ") from " + source + "."};
+  for (const auto& n : o.notes) origin.push_back(n);
+  if (!o.write_cases.empty()) {
+    std::vector<std::string> comments = origin;
+    if (!measured_lf.empty())
+      comments.push_back("fault_trace_length_m is the model Lf = (throw + Tc)/sin(dip) the fit used "
+                         "(--lf model); the sandbox's measured Lf is fault_trace_length_measured_m.");
+    comments.push_back("grain_diameter_m: mean particle diameter of each run (0 = not known), "
+                       "for --grain-floor.");
+    tables_out.push_back(std::make_unique<AtomicOutput>(o.write_cases));
+    tables_out.back()->write(cases_to_csv(assigned.empty() ? cases : assigned,
+                                          measured_lf.empty() ? nullptr : &measured_lf, comments));
+    written.push_back(o.write_cases);
+  }
+  if (!o.write_profiles.empty()) {
+    tables_out.push_back(std::make_unique<AtomicOutput>(o.write_profiles));
+    std::vector<std::string> comments = origin;
+    comments.push_back("Smear profiles for c of Eq. 1, one station per line: d_over_lf from the "
+                       "footwall cutoff, thickness_m of clay across the fault there; "
+                       "fault_trace_length_m is the run's measured Lf.");
+    comments.push_back("Read back with `smear calibrate fit --table CASES.csv --profiles THIS.csv`.");
+    tables_out.back()->write(profiles_to_csv(profiles, comments));
+    written.push_back(o.write_profiles);
+  }
   if (!o.plot.empty()) {
     figures::CalibrationPlotInput pin;
     pin.cases = cases;
@@ -528,16 +594,25 @@ void run_fit(const FitCliOptions& o) {
     }
     figures::draw_calibration_plot(o.plot, pin);
   }
+  std::vector<std::string> committed;
   try {
+    for (std::size_t i = 0; i < tables_out.size(); ++i) {
+      tables_out[i]->commit();
+      committed.push_back(written[i]);
+    }
     json_out.commit();
   } catch (...) {
     std::error_code ec;
     if (!o.plot.empty()) fs::remove(o.plot, ec);  // no figure without its calibration.json
+    for (const auto& c : committed) fs::remove(c, ec);
     throw;
   }
   std::cout << fit.brief_report() << "\n";
   if (csp && csp->ok()) std::cout << "CSP (Eq. 1): " << csp->brief_report() << "\n";
-  std::cout << "wrote " << o.out << (o.plot.empty() ? "" : " and " + o.plot) << "\n";
+  std::cout << "wrote " << o.out;
+  if (!o.plot.empty()) std::cout << ", " << o.plot;
+  for (const auto& w : written) std::cout << ", " << w;
+  std::cout << "\n";
 }
 
 void add_calibrate_command(CLI::App& root) {
@@ -559,7 +634,7 @@ void add_calibrate_command(CLI::App& root) {
   r->add_option("--jobs,-j", run->jobs, "cases run at the same time")->check(CLI::Range(1, 256));
   r->add_option("--shard", run->shard, "run only shard I of N (1-based, case i in shard i mod N + 1)");
   r->add_option("--threads", run->threads,
-                "OMP_NUM_THREADS of each run (default: cores / jobs)")->check(CLI::Range(1, 1024));
+                "--threads and OMP_NUM_THREADS of each run, as smear sdem run takes them (default: cores / jobs)")->check(CLI::Range(1, 256));
   r->add_option("--timeout", run->timeout_s, "wall-clock limit per case [s] (default: none)")
       ->check(CLI::Range(0.0, 1e7));
   r->add_option("--runner", run->runner,
@@ -575,6 +650,15 @@ void add_calibrate_command(CLI::App& root) {
                 "CSV with phi_clay_deg, phi_sand_deg, clay_thickness_m, fault_trace_length_m, "
                 "smear_thickness_mean_m (and grain_diameter_m for --grain-floor); repeat to fit "
                 "several tables together");
+  f->add_option("--profiles", fit->profile_tables,
+                "with --table: CSV of measured smear profiles (id, clay_thickness_m, "
+                "fault_trace_length_m, d_over_lf, thickness_m; one station per line) for c of "
+                "Eq. 1 (csp_c); repeatable");
+  f->add_option("--write-cases", fit->write_cases,
+                "also write the fitted cases as CASES.csv (what --table reads back)");
+  f->add_option("--write-profiles", fit->write_profiles,
+                "also write the smear profiles behind csp_c as PROFILES.csv (what --profiles "
+                "reads back)");
   f->add_flag("--grain-floor", fit->grain_floor,
               "fit T_cs = k*V/Lf + f*d (d: each run's mean particle diameter) instead of Eq. 5 "
               "through the origin; k is then free of the simulations' grain-size floor");
@@ -582,9 +666,14 @@ void add_calibrate_command(CLI::App& root) {
   auto* plot_opt = f->add_option("--plot", fit->plot, "Fig. 4-style figure (.png, .svg, .pdf)");
   f->add_option("--bootstrap", fit->bootstrap,
                 "bootstrap resamples for k_ci95: 0 (no interval) or 100 to 10000000")
-      ->check(CLI::Range(0, 10000000));
-  f->add_option("--seed", fit->seed, "seed of the bootstrap")->check(kSeed)->type_name("S");
-  f->add_option("--algorithm", fit->algorithm, "NLopt algorithm (LD_LBFGS, LD_MMA, LN_COBYLA, ...)");
+      ->check(CLI::Range(0, 10000000))
+      ->capture_default_str();
+  f->add_option("--seed", fit->seed, "seed of the bootstrap")
+      ->check(kSeed)
+      ->type_name("S")
+      ->capture_default_str();
+  f->add_option("--algorithm", fit->algorithm, "NLopt algorithm (LD_LBFGS, LD_MMA, LN_COBYLA, ...)")
+      ->capture_default_str();
   f->add_option("--note", fit->notes, "a line for the provenance (repeatable)");
   f->add_option("--lf", fit->lf,
                 "Lf of a batch's SDEM results: \"model\" ((throw + Tc)/sin dip, the Lf smear "

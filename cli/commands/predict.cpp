@@ -81,9 +81,12 @@ void run_predict(const PredictOptions& o) {
   // The figure first (it is written atomically itself): if drawing fails, the temporary
   // JSON/CSV files are removed and no output is left behind (found by helper qa).
   write_predict_plot(o.extras, model, prediction, distribution);  // issue 6: --plot
-  if (json_out) json_out->commit();
-  if (csv_out) csv_out->commit();
-  if (o.out.empty()) std::cout << json << std::flush;
+  if (o.out.empty()) {
+    // printed before the files are renamed into place, so that a failed print leaves none
+    std::cout << json << std::flush;
+    if (!std::cout) throw OutputError("standard output: write failed");
+  }
+  AtomicOutput::commit_all({json_out ? &*json_out : nullptr, csv_out ? &*csv_out : nullptr});
 }
 
 void add_predict_command(CLI::App& root) {
@@ -100,9 +103,11 @@ void add_predict_command(CLI::App& root) {
       ->type_name("F.json");
   auto* cal = cmd->add_option("--calibration", opts->calibration,
                               "Calibration JSON (schema smear-calibration/1) giving k of Eq. 5; "
-                              "default: the first found of <prefix>/share/smear/calibration/"
-                              "default.json (installed) and the source tree's "
-                              "data/calibration/default.json (build tree), else k = 1; the "
+                              "default: the first found of <dir of smear>/../share/smear/"
+                              "calibration/default.json (an installed tree, wherever it was "
+                              "moved), <install prefix>/share/smear/calibration/default.json and "
+                              "the source tree's data/calibration/default.json (build tree), "
+                              "else k = 1; the "
                               "result's calibration.source names the file used")
                   ->type_name("C.json");
   cmd->add_flag("--uncalibrated", opts->uncalibrated,

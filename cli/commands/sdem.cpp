@@ -37,6 +37,7 @@ namespace {
 struct SettleArgs {
   std::string config, out;
   std::string from;  ///< a saved state (an earlier settle's state.ckpt) to settle further
+  int threads = -1;  ///< --threads; -1 = not given
 };
 
 void run_settle(const SettleArgs& a) {
@@ -93,6 +94,13 @@ void run_settle(const SettleArgs& a) {
                   sdem::box_walls(c.packing.box_width_m, 1.5 * top, 1, true), c.engine);
   }
   sdem::Simulation& sim = *state;
+  // --threads, else the config's engine.threads when it names a count, else one thread for a
+  // small packing and all cores for a large one (a --from state too: the thread count it
+  // was made with does not change its results).
+  if (a.threads > 0)
+    sim.set_threads(a.threads);
+  else if (a.threads == 0 || !a.from.empty() || c.engine.threads == 0)
+    sim.set_threads(sdem::default_threads(sim.state().size()));
   const auto t0 = std::chrono::steady_clock::now();
   // One settling run; its check intervals are stepped here so that a progress line can be
   // printed at most every 2 s of wall time (it was printed every 0.1 s of simulated time:
@@ -326,9 +334,14 @@ void run_biaxial_cmd(const BiaxialArgs& a) {
     env = std::make_unique<sdem::EnvelopeFit>(sdem::fit_mohr_coulomb_envelope(p, q));
     // fixed decimals: "c = 1.85152e-12 Pa" meant 0 (helper qa)
     char line[160];
-    std::snprintf(line, sizeof line, "sdem biaxial: envelope phi = %.2f deg, c = %.0f Pa (r2 %.4f)\n",
-                  env->friction_angle_deg, env->cohesion_pa, env->r2);
+    if (runs.size() > 2)
+      std::snprintf(line, sizeof line, "sdem biaxial: envelope phi = %.2f deg, c = %.0f Pa (r2 %.4f)\n",
+                    env->friction_angle_deg, env->cohesion_pa, env->r2);
+    else
+      std::snprintf(line, sizeof line, "sdem biaxial: envelope phi = %.2f deg, c = %.0f Pa (two points)\n",
+                    env->friction_angle_deg, env->cohesion_pa);
     std::cerr << line;
+    for (const auto& w : envelope_warnings(runs)) std::cerr << "sdem biaxial: warning: " << w << "\n";
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_file_atomic(a.out, biaxial_result_json(o, runs, env.get(), wall));
@@ -420,6 +433,11 @@ void add_sdem_commands(CLI::App& root) {
                      "further; CONFIG.json then gives only the settling block")
       ->check(CLI::ExistingFile)
       ->type_name("STATE.ckpt");
+  settle->add_option("--threads", settle_args->threads,
+                     "OpenMP threads (default: engine.threads of CONFIG.json, else 1 thread below "
+                     "20,000 discs, where a second thread gains nothing, else all; 0 = that rule); "
+                     "results do not depend on it")
+      ->check(CLI::Range(0, 256));
   settle->footer(
       "Example:\n"
       "  smear sdem settle data/examples/sdem_settle.json --out packing/\n"
@@ -429,20 +447,20 @@ void add_sdem_commands(CLI::App& root) {
 
   auto b = std::make_shared<BiaxialArgs>();
   auto* bx = g->add_subcommand("biaxial", "Biaxial compression test: the measured friction angle and cohesion");
-  bx->add_option("--phi", b->phi, "assigned friction angle [deg] (default 25)")->check(CLI::Range(0.0, 60.0))
-      ->check(kFinite);
-  bx->add_option("--cohesion", b->cohesion, "assigned cohesion [Pa] (default 0)")->check(CLI::Range(0.0, 1e9))
-      ->check(kFinite);
+  bx->add_option("--phi", b->phi, "assigned friction angle [deg] (default 25)")->check(kFinite)
+      ->check(CLI::Range(0.0, 60.0));
+  bx->add_option("--cohesion", b->cohesion, "assigned cohesion [Pa] (default 0)")->check(kFinite)
+      ->check(CLI::Range(0.0, 1e9));
   bx->add_option("--confining", b->confining, "confining stress sigma3 [Pa]; repeat for an envelope fit (default 10000)")
-      ->check(CLI::Range(1.0, 1e9))
-      ->check(kFinite);
+      ->check(kFinite)
+      ->check(CLI::Range(1.0, 1e9));
   bx->add_option("--particles", b->particles, "number of discs (default 1200)")->check(CLI::Range(100, 1000000));
   bx->add_option("--threads", b->threads, "OpenMP threads (default 0: 1 thread below 20,000 discs, where a second thread gains nothing, else all; results do not depend on it)")->check(CLI::Range(0, 256));
   bx->add_option("--seed", b->seed, "specimen seed (default 1)")->check(kSeed)->type_name("S");
-  bx->add_option("--inertial-number", b->inertial_number, "sets the strain rate (default 1e-3)")->check(CLI::Range(1e-6, 0.1))
-      ->check(kFinite);
-  bx->add_option("--strain", b->strain, "final axial strain (default 0.12)")->check(CLI::Range(0.01, 0.4))
-      ->check(kFinite);
+  bx->add_option("--inertial-number", b->inertial_number, "sets the strain rate (default 1e-3)")->check(kFinite)
+      ->check(CLI::Range(1e-6, 0.1));
+  bx->add_option("--strain", b->strain, "final axial strain (default 0.12)")->check(kFinite)
+      ->check(CLI::Range(0.01, 0.4));
   bx->add_flag("--no-regulation", b->no_regulation, "switch the Mohr-Coulomb regulation off (for comparison)");
   bx->add_option("--smoothing-passes", b->smoothing, "stress smoothing passes of the regulation (default 4)")->check(CLI::Range(0, sdem::SimulationOptions::kMaxSmoothingPasses));
   bx->add_option("--correction-passes", b->correction, "Jacobi correction passes per regulated step (default 1)")
@@ -458,28 +476,28 @@ void add_sdem_commands(CLI::App& root) {
   bx->add_option("--rolling-resistance", b->rolling,
                  "rolling resistance eta of the grain contacts, moment <= eta r* fn (needs --rotations; "
                  "default 0 = none)")
-      ->check(CLI::Range(0.0, sdem::SimulationOptions::kMaxRollingResistance))
       ->check(kFinite)
+      ->check(CLI::Range(0.0, sdem::SimulationOptions::kMaxRollingResistance))
       ->needs(rot);
   bx->add_option("--contact-friction", b->contact_friction,
                  "Coulomb friction mu of the grain contacts, |ft| <= mu fn (default 0 = no limit; "
                  "with --no-regulation and --rotations a plain DEM for comparison)")
-      ->check(CLI::Range(0.0, sdem::SimulationOptions::kMaxContactFriction))
-      ->check(kFinite);
+      ->check(kFinite)
+      ->check(CLI::Range(0.0, sdem::SimulationOptions::kMaxContactFriction));
   bx->add_option("--damping", b->damping,
                  "local damping coefficient alpha of the velocity relative to the affine field "
                  "(default 0.7)")
-      ->check(CLI::Range(0.0, 0.99))
-      ->check(kFinite);
+      ->check(kFinite)
+      ->check(CLI::Range(0.0, 0.99));
   bx->add_option("--band-start", b->band_start,
                  "axial strain where the band window starts, below --strain (default 0.02, or "
                  "--strain / 6 when --strain is 0.02 or less)")
-      ->check(CLI::Range(0.0, 0.39))
-      ->check(kFinite);
+      ->check(kFinite)
+      ->check(CLI::Range(0.0, 0.39));
   bx->add_option("--band-window", b->band_window,
                  "axial strain the band window spans, at most --strain (default 0 = to the end)")
-      ->check(CLI::Range(0.0, 0.4))
-      ->check(kFinite);
+      ->check(kFinite)
+      ->check(CLI::Range(0.0, 0.4));
   bx->add_option("--band-figure", b->band_figure,
                  "figure (.png/.svg/.pdf) of the incremental shear-strain field the band angle is measured on")
       ->check(kNonEmptyPath);

@@ -20,6 +20,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "support/cli_checks.hpp"
 #include "commands/sdem_group.hpp"
 #include "figures/canvas.hpp"
 #include "figures/particle_snapshot.hpp"
@@ -242,7 +243,8 @@ void run_command(const RunOptions& o) {
   sdem::SandboxRunOptions run;
   run.checkpoint_dir = ckpt.string();
   run.resume = o.resume;
-  run.threads = o.threads;
+  // 0: one thread for a small run, all cores for a large one (sdem::default_threads)
+  run.threads = o.threads > 0 ? o.threads : sdem::default_threads(config.target_count);
   const bool tty = isatty(2) != 0;
   sdem::SandboxCallbacks cb;
   if (!o.quiet) {
@@ -378,12 +380,15 @@ void add_sdem_run(CLI::App& root) {
   auto o = std::make_shared<RunOptions>();
   cmd->add_option("case", o->case_file, "Case file (data/cases/*.json)")->required();
   cmd->add_option("--out", o->out, "Output directory (result.json, PNG, VTP, checkpoint/)")->required();
-  cmd->add_option("--threads", o->threads, "OpenMP threads (0 = all); results do not depend on it")
-      ->check(CLI::Range(0, 1024));
+  cmd->add_option("--threads", o->threads,
+                  "OpenMP threads (default 0: 1 thread below 20,000 discs, where a second thread "
+                  "gains nothing, else all); results do not depend on it")
+      ->check(CLI::Range(0, 256));
   cmd->add_flag("--resume", o->resume, "Continue from DIR/checkpoint after an interruption");
   cmd->add_flag("--quiet", o->quiet, "No progress lines on stderr");
   cmd->add_flag("--no-pictures", o->no_pictures, "Write result.json and .vtp only (no PNG)");
   cmd->add_option("--picture-width", o->picture_width_pt, "Width of the snapshot pictures [pt]")
+      ->check(kFinite)  // Range lets NaN through (helper qa: no pictures, exit 0)
       ->check(CLI::Range(200.0, 4000.0));
   cmd->callback([o] { run_command(*o); });
 }

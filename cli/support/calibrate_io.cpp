@@ -8,6 +8,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <map>
 #include <set>
 #include <regex>
@@ -431,104 +432,240 @@ std::vector<std::string> split_csv_line(const std::string& line) {
   return out;
 }
 
+/// A CSV table as people and spreadsheets write it: blank lines and lines starting with '#'
+/// skipped, a UTF-8 BOM allowed, then a header and one record per line. Every error names
+/// the file, the row, the physical line and the column.
+class CsvTable {
+ public:
+  /// Opens `path` and reads its header; `header_hint` lists the columns an empty file needs.
+  CsvTable(const std::string& path, const std::string& header_hint) : path_(path) {
+    std::error_code ec;
+    if (fs::is_directory(path, ec))
+      throw InputError(path + ": is a directory, not a CSV file (give the table's file)");
+    in_.open(path, std::ios::binary);
+    if (!in_) throw InputError(path + ": cannot read the file");
+    std::string line;
+    while (std::getline(in_, line)) {
+      ++line_no_;
+      if (line_no_ == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 BOM
+      if (skipped(line)) continue;
+      header_ = split_csv_line(line);
+      break;
+    }
+    if (header_.empty())
+      throw InputError(path + ": empty file (expected a header line with " + header_hint + ")");
+    for (std::size_t i = 0; i < header_.size(); ++i) {
+      if (header_[i].empty()) continue;
+      if (!column_.emplace(header_[i], i).second)
+        throw InputError(path + ": line " + std::to_string(line_no_) + ": column \"" + header_[i] +
+                         "\" appears twice in the header");
+    }
+    header_line_ = line_no_;
+  }
+  bool has(const std::string& name) const { return column_.count(name) != 0; }
+  /// Throws, naming every missing one, unless the header has all of `names`.
+  void require_columns(const std::vector<std::string>& names, const std::string& header_hint) const {
+    std::string missing;
+    for (const auto& r : names)
+      if (!has(r)) missing += (missing.empty() ? "" : ", ") + r;
+    if (!missing.empty())
+      throw InputError(path_ + ": line " + std::to_string(header_line_) + ": missing column(s) " +
+                       missing + " (the header needs " + header_hint + ")");
+  }
+  /// Throws `why` as an error of the header line.
+  [[noreturn]] void fail_header(const std::string& why) const {
+    throw InputError(path_ + ": line " + std::to_string(header_line_) + ": " + why);
+  }
+  /// Moves to the next record; false at the end of the file.
+  bool next() {
+    std::string line;
+    while (std::getline(in_, line)) {
+      ++line_no_;
+      if (skipped(line)) continue;
+      ++row_;
+      cells_ = split_csv_line(line);
+      where_ = path_ + ": row " + std::to_string(row_) + " (line " + std::to_string(line_no_) + ")";
+      if (cells_.size() != header_.size())
+        throw InputError(where_ + ": " + std::to_string(cells_.size()) + " fields, the header has " +
+                         std::to_string(header_.size()));
+      return true;
+    }
+    return false;
+  }
+  std::size_t row() const { return row_; }
+  const std::string& where() const { return where_; }
+  const std::string& text(const std::string& name) const { return cells_[column_.at(name)]; }
+  /// The cell of column `name` as a decimal number in `range` [unit].
+  double number(const std::string& name, const Range& range, const char* unit) const {
+    const std::string& cell = text(name);
+    const std::string at = where_ + ", column " + name + ": ";
+    if (cell.empty()) throw InputError(at + "empty (a number is required)");
+    // Decimal only, as written by people and spreadsheets: std::stod also took hexadecimal
+    // ("0x1p-4") and called a subnormal like 5e-324 "not a number" (helper qa).
+    std::string_view digits(cell);
+    while (!digits.empty() && (digits.front() == ' ' || digits.front() == '\t')) digits.remove_prefix(1);
+    while (!digits.empty() && (digits.back() == ' ' || digits.back() == '\t')) digits.remove_suffix(1);
+    if (digits.size() > 1 && digits.front() == '+' && digits[1] != '-') digits.remove_prefix(1);
+    double v = 0.0;
+    const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), v);
+    if (digits.empty() || end != digits.data() + digits.size() ||
+        (ec != std::errc() && ec != std::errc::result_out_of_range))
+      throw InputError(at + "\"" + cell + "\" is not a number");
+    if (ec == std::errc::result_out_of_range)
+      throw InputError(at + "\"" + cell +
+                       "\" is out of the range of a double (magnitude above 1.8e308, or a "
+                       "nonzero value below 4.9e-324)");
+    if (!std::isfinite(v)) throw InputError(at + "\"" + cell + "\" is not a finite number");
+    if (!range.contains(v))
+      throw InputError(at + std::string(digits) + " is outside " + range.describe() + " " + unit);
+    return v;
+  }
+
+ private:
+  static bool skipped(const std::string& line) {
+    const auto first = line.find_first_not_of(" \t\r");
+    return first == std::string::npos || line[first] == '#';
+  }
+  std::string path_;
+  std::ifstream in_;
+  std::vector<std::string> header_, cells_;
+  std::map<std::string, std::size_t> column_;
+  std::size_t line_no_ = 0, header_line_ = 0, row_ = 0;
+  std::string where_;
+};
+
+/// A double as text that reads back to the same double.
+std::string exact(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+/// Quotes a CSV field when it needs it.
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string q = "\"";
+  for (const char ch : s) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  return q + "\"";
+}
+
+const char* const kCasesHeaderHint =
+    "phi_clay_deg, phi_sand_deg, clay_thickness_m, fault_trace_length_m, smear_thickness_mean_m";
+const char* const kProfilesHeaderHint =
+    "id, clay_thickness_m, fault_trace_length_m, d_over_lf, thickness_m";
+
 }  // namespace
 
 std::vector<calibrate::SmearCase> load_cases_csv(const std::string& path,
                                                  bool grain_diameter_required) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec))
-    throw InputError(path + ": is a directory, not a CSV file (give the table's file)");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot read the file");
-  const std::vector<std::string> required{"phi_clay_deg", "phi_sand_deg", "clay_thickness_m",
-                                          "fault_trace_length_m", "smear_thickness_mean_m"};
-  std::string line;
-  std::size_t line_no = 0;
-  std::vector<std::string> header;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line_no == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 BOM
-    const auto first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos || line[first] == '#') continue;
-    header = split_csv_line(line);
-    break;
-  }
-  if (header.empty()) throw InputError(path + ": empty file (expected a header line with " +
-                                       "phi_clay_deg,phi_sand_deg,clay_thickness_m,"
-                                       "fault_trace_length_m,smear_thickness_mean_m)");
-  std::map<std::string, std::size_t> column;
-  for (std::size_t i = 0; i < header.size(); ++i) {
-    if (header[i].empty()) continue;
-    if (!column.emplace(header[i], i).second)
-      throw InputError(path + ": line " + std::to_string(line_no) + ": column \"" + header[i] +
-                       "\" appears twice in the header");
-  }
-  std::string missing;
-  for (const auto& r : required)
-    if (!column.count(r)) missing += (missing.empty() ? "" : ", ") + r;
-  if (!missing.empty())
-    throw InputError(path + ": line " + std::to_string(line_no) + ": missing column(s) " + missing +
-                     " (the header needs phi_clay_deg, phi_sand_deg, clay_thickness_m, "
-                     "fault_trace_length_m, smear_thickness_mean_m)");
-  if (grain_diameter_required && !column.count("grain_diameter_m"))
-    throw InputError(path + ": line " + std::to_string(line_no) +
-                     ": missing column grain_diameter_m (--grain-floor needs the mean particle "
-                     "diameter of every case, in m, in (0, 1])");
-  const std::size_t no_id = static_cast<std::size_t>(-1);
-  const std::size_t id_col = column.count("id") ? column["id"] : no_id;
-
+  CsvTable table(path, kCasesHeaderHint);
+  table.require_columns({"phi_clay_deg", "phi_sand_deg", "clay_thickness_m", "fault_trace_length_m",
+                         "smear_thickness_mean_m"},
+                        kCasesHeaderHint);
+  if (grain_diameter_required && !table.has("grain_diameter_m"))
+    table.fail_header("missing column grain_diameter_m (--grain-floor needs the mean particle "
+                      "diameter of every case, in m, in (0, 1])");
+  // --grain-floor divides by nothing but needs a grain: checked here, where the row is known
+  const Range grain_range = grain_diameter_required ? Range::open_closed(0, kGrainDiameterM.hi)
+                                                    : kGrainDiameterM;
   std::vector<calibrate::SmearCase> cases;
-  std::size_t row = 0;
-  while (std::getline(in, line)) {
-    ++line_no;
-    const auto first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos || line[first] == '#') continue;
-    ++row;
-    const auto cells = split_csv_line(line);
-    const std::string where = path + ": row " + std::to_string(row) + " (line " +
-                              std::to_string(line_no) + ")";
-    if (cells.size() != header.size())
-      throw InputError(where + ": " + std::to_string(cells.size()) + " fields, the header has " +
-                       std::to_string(header.size()));
-    auto number = [&](const std::string& name, const Range& range, const char* unit) {
-      const std::string& text = cells[column[name]];
-      const std::string at = where + ", column " + name + ": ";
-      if (text.empty()) throw InputError(at + "empty (a number is required)");
-      // Decimal only, as written by people and spreadsheets: std::stod also took hexadecimal
-      // ("0x1p-4") and called a subnormal like 5e-324 "not a number" (helper qa).
-      std::string_view digits(text);
-      while (!digits.empty() && (digits.front() == ' ' || digits.front() == '\t')) digits.remove_prefix(1);
-      while (!digits.empty() && (digits.back() == ' ' || digits.back() == '\t')) digits.remove_suffix(1);
-      if (digits.size() > 1 && digits.front() == '+' && digits[1] != '-') digits.remove_prefix(1);
-      double v = 0.0;
-      const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), v);
-      if (digits.empty() || end != digits.data() + digits.size() ||
-          (ec != std::errc() && ec != std::errc::result_out_of_range))
-        throw InputError(at + "\"" + text + "\" is not a number");
-      if (ec == std::errc::result_out_of_range)
-        throw InputError(at + "\"" + text +
-                         "\" is out of the range of a double (magnitude above 1.8e308, or a "
-                         "nonzero value below 4.9e-324)");
-      if (!std::isfinite(v)) throw InputError(at + "\"" + text + "\" is not a finite number");
-      if (!range.contains(v))
-        throw InputError(at + std::string(digits) + " is outside " + range.describe() + " " + unit);
-      return v;
-    };
+  while (table.next()) {
     calibrate::SmearCase c;
-    c.phi_clay_deg = number("phi_clay_deg", kAngleDeg, "deg");
-    c.phi_sand_deg = number("phi_sand_deg", kAngleDeg, "deg");
-    c.clay_thickness_m = number("clay_thickness_m", kClayThicknessM, "m");
-    c.fault_trace_length_m = number("fault_trace_length_m", kTraceLengthM, "m");
-    c.smear_thickness_mean_m = number("smear_thickness_mean_m", kSmearThicknessM, "m");
+    c.phi_clay_deg = table.number("phi_clay_deg", kAngleDeg, "deg");
+    c.phi_sand_deg = table.number("phi_sand_deg", kAngleDeg, "deg");
+    c.clay_thickness_m = table.number("clay_thickness_m", kClayThicknessM, "m");
+    c.fault_trace_length_m = table.number("fault_trace_length_m", kTraceLengthM, "m");
+    c.smear_thickness_mean_m = table.number("smear_thickness_mean_m", kSmearThicknessM, "m");
     if (const std::string why = smear_below_floor(c.smear_thickness_mean_m); !why.empty())
-      throw InputError(where + ", column smear_thickness_mean_m: " + why);
-    if (column.count("grain_diameter_m"))
-      c.grain_diameter_m = number("grain_diameter_m", kGrainDiameterM, "m");
-    c.id = id_col != no_id ? cells[id_col] : "row" + std::to_string(row);
+      throw InputError(table.where() + ", column smear_thickness_mean_m: " + why);
+    if (table.has("grain_diameter_m"))
+      c.grain_diameter_m = table.number("grain_diameter_m", grain_range, "m");
+    c.id = table.has("id") ? table.text("id") : "row" + std::to_string(table.row());
     cases.push_back(std::move(c));
   }
   if (cases.empty()) throw InputError(path + ": no data rows after the header");
   return cases;
+}
+
+std::vector<calibrate::SmearProfile> load_profiles_csv(const std::string& path) {
+  CsvTable table(path, kProfilesHeaderHint);
+  table.require_columns({"id", "clay_thickness_m", "fault_trace_length_m", "d_over_lf", "thickness_m"},
+                        kProfilesHeaderHint);
+  std::vector<calibrate::SmearProfile> profiles;
+  std::map<std::string, std::size_t> index;  // id -> position in profiles
+  while (table.next()) {
+    const std::string& id = table.text("id");
+    if (id.empty()) throw InputError(table.where() + ", column id: empty (each station names its profile)");
+    const double tc = table.number("clay_thickness_m", kClayThicknessM, "m");
+    const double lf = table.number("fault_trace_length_m", kTraceLengthM, "m");
+    const double s = table.number("d_over_lf", Range::closed(0, 1), "");
+    const double t = table.number("thickness_m", kSmearThicknessM, "m");
+    auto [it, fresh] = index.emplace(id, profiles.size());
+    if (fresh) {
+      calibrate::SmearProfile p;
+      p.id = id;
+      p.clay_thickness_m = tc;
+      p.fault_trace_length_m = lf;
+      profiles.push_back(std::move(p));
+    }
+    calibrate::SmearProfile& p = profiles[it->second];
+    if (tc != p.clay_thickness_m || lf != p.fault_trace_length_m)
+      throw InputError(table.where() + ": profile \"" + id + "\" has clay_thickness_m " + exact(tc) +
+                       " and fault_trace_length_m " + exact(lf) + " here, but " +
+                       exact(p.clay_thickness_m) + " and " + exact(p.fault_trace_length_m) +
+                       " on its first station (one Tc and Lf per profile)");
+    p.points.push_back({s, t});
+  }
+  if (profiles.empty()) throw InputError(path + ": no data rows after the header");
+  return profiles;
+}
+
+namespace {
+/// Appends one record: the fields, comma-separated, and a newline.
+void append_record(std::string& out, std::initializer_list<std::string> fields) {
+  bool first = true;
+  for (const auto& f : fields) {
+    if (!first) out += ',';
+    out += f;
+    first = false;
+  }
+  out += '\n';
+}
+}  // namespace
+
+std::string cases_to_csv(const std::vector<calibrate::SmearCase>& cases,
+                         const std::vector<double>* measured_lf,
+                         const std::vector<std::string>& comments) {
+  std::string out;
+  for (const auto& c : comments) out.append("# ").append(c).append("\n");
+  out += "id,phi_clay_deg,phi_sand_deg,clay_thickness_m,fault_trace_length_m,smear_thickness_mean_m";
+  if (measured_lf) out += ",fault_trace_length_measured_m";
+  out += ",grain_diameter_m\n";
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const auto& c = cases[i];
+    if (measured_lf)
+      append_record(out, {csv_field(c.id), exact(c.phi_clay_deg), exact(c.phi_sand_deg),
+                          exact(c.clay_thickness_m), exact(c.fault_trace_length_m),
+                          exact(c.smear_thickness_mean_m), exact((*measured_lf)[i]),
+                          exact(c.grain_diameter_m)});
+    else
+      append_record(out, {csv_field(c.id), exact(c.phi_clay_deg), exact(c.phi_sand_deg),
+                          exact(c.clay_thickness_m), exact(c.fault_trace_length_m),
+                          exact(c.smear_thickness_mean_m), exact(c.grain_diameter_m)});
+  }
+  return out;
+}
+
+std::string profiles_to_csv(const std::vector<calibrate::SmearProfile>& profiles,
+                            const std::vector<std::string>& comments) {
+  std::string out;
+  for (const auto& c : comments) out.append("# ").append(c).append("\n");
+  out += "id,clay_thickness_m,fault_trace_length_m,d_over_lf,thickness_m\n";
+  for (const auto& p : profiles)
+    for (const auto& pt : p.points)
+      append_record(out, {csv_field(p.id), exact(p.clay_thickness_m), exact(p.fault_trace_length_m),
+                          exact(pt.d_over_lf), exact(pt.thickness_m)});
+  return out;
 }
 
 calibrate::FrictionMap load_friction_map(const std::string& path) {

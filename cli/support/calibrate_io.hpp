@@ -113,6 +113,25 @@ enum class LfChoice { measured, model };
 std::vector<calibrate::SmearCase> load_cases_csv(const std::string& path,
                                                  bool grain_diameter_required = false);
 
+/// PROFILES.csv: measured along-fault smear profiles, one station per line, read by
+/// `smear calibrate fit --profiles` for c of Eq. 1 (docs/calibration.md). Header (any order,
+/// other columns ignored): id, clay_thickness_m, fault_trace_length_m, d_over_lf,
+/// thickness_m. The stations of one id form one profile, in file order, and share its Tc and
+/// Lf. Same comment, BOM and error rules as CASES.csv; ranges: Tc and Lf as there,
+/// d_over_lf [0, 1], thickness_m [0, 1e5] m.
+std::vector<calibrate::SmearProfile> load_profiles_csv(const std::string& path);
+
+/// CASES.csv text of `cases` (what load_cases_csv reads back, every number exact): the
+/// `comments` as '#' lines, then id, the five required columns, fault_trace_length_measured_m
+/// when `measured_lf` is given, and grain_diameter_m.
+std::string cases_to_csv(const std::vector<calibrate::SmearCase>& cases,
+                         const std::vector<double>* measured_lf,
+                         const std::vector<std::string>& comments);
+
+/// PROFILES.csv text of `profiles` (what load_profiles_csv reads back, every number exact).
+std::string profiles_to_csv(const std::vector<calibrate::SmearProfile>& profiles,
+                            const std::vector<std::string>& comments);
+
 /// MEASURED_FRICTION.json: {"source": "...", "points": [{"assigned_deg": 5,
 /// "measured_deg": 4.3}, ...]} (assigned angles increasing): the biaxially measured friction
 /// angles of the SDEM material settings (docs/design/SDEM.md §5).

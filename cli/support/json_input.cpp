@@ -397,6 +397,15 @@ AtomicOutput::AtomicOutput(std::string final_path) : final_(std::move(final_path
   const fs::file_status st = fs::status(target, ec);
   direct_ = !ec && fs::exists(st) && !fs::is_regular_file(st) && !fs::is_directory(st);
   target_ = target.string();
+  // /dev/stdout on a pipe ends in /proc/self/fd/1 -> "pipe:[N]", a link no path resolves:
+  // what the kernel opens through the name as given decides (helper qa)
+  if (std::error_code ec2; !direct_ && !fs::exists(st)) {
+    const fs::file_status given = fs::status(final_, ec2);
+    if (!ec2 && fs::exists(given) && !fs::is_regular_file(given) && !fs::is_directory(given)) {
+      direct_ = true;
+      target_ = final_;
+    }
+  }
   std::string name = ".";
   name += target.filename().string();
   name += ".tmp-";
@@ -425,6 +434,13 @@ AtomicOutput::~AtomicOutput() {
     std::filesystem::remove(tmp_, ec);
   }
   unregister_temporary(temporary_slot_);
+}
+
+void AtomicOutput::commit_all(std::initializer_list<AtomicOutput*> outputs) {
+  for (AtomicOutput* o : outputs)
+    if (o != nullptr && o->direct_) o->commit();
+  for (AtomicOutput* o : outputs)
+    if (o != nullptr && !o->direct_) o->commit();
 }
 
 void AtomicOutput::commit() {

@@ -156,6 +156,11 @@ class AtomicOutput {
   /// Writes `content` to tmp() (OutputError when it cannot be opened or written).
   void write(std::string_view content) const;
   void commit();
+  /// Whether commit() writes into a device or FIFO (which can fail) rather than renaming.
+  bool direct() const { return direct_; }
+  /// Commits every output of one run: those written into devices or FIFOs first, since
+  /// their write can fail, then the renames; a failure leaves none of the renamed files.
+  static void commit_all(std::initializer_list<AtomicOutput*> outputs);
 
  private:
   std::string final_;   // as given (messages)

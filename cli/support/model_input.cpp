@@ -54,6 +54,14 @@ Layer load_layer(const JsonNode& node, std::size_t index, double clay_cutoff,
     notes.push_back(where + ": lithology " + to_string(layer.lithology) + " from vshale " +
                     format_value(*vshale) + " (clay when vshale >= " + format_value(clay_cutoff) + ")");
   }
+  if (vshale && has_lithology &&
+      analytic::is_clay_by_vshale(*vshale, clay_cutoff) != (layer.lithology == Lithology::clay))
+    // both given and on opposite sides of the cutoff: the lithology rules, but say so (helper qa)
+    notes.push_back(where + ": lithology " + to_string(layer.lithology) + " with vshale " +
+                    format_value(*vshale) + ", on the " +
+                    (layer.lithology == Lithology::clay ? "sand" : "clay") +
+                    " side of the clay cutoff " + format_value(clay_cutoff) +
+                    ": the lithology is used (it decides whether the bed is a smear source)");
   if (vshale) {
     layer.vshale = *vshale;
   } else {

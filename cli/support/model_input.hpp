@@ -24,7 +24,9 @@ const NumberReader& plain_number_reader();
 
 /// Allowed ranges, shared by the loaders, their docs and the probabilistic reader.
 namespace input_range {
-inline Range thickness_m() { return Range::open_closed(0.0, 1.0e5); }
+// from 1 µm: a thinner bed is none, and SSF = throw/Tc of a subnormal Tc overflowed to
+// infinity (written as null; helper qa). The same floor as CASES.csv's clay_thickness_m.
+inline Range thickness_m() { return Range::closed(1.0e-6, 1.0e5); }
 inline Range friction_angle_deg() { return Range::half_open(0.0, 90.0); }
 inline Range cohesion_pa() { return Range::closed(0.0, 1.0e10); }
 inline Range vshale() { return Range::closed(0.0, 1.0); }

@@ -153,6 +153,47 @@ SettleConfig load_settle_config(const JsonNode& root) {
   return c;
 }
 
+/// Smallest ratio of the largest to the smallest σ3 for an envelope worth its c.
+constexpr double kMinConfiningRatio = 1.5;
+
+std::vector<std::string> envelope_warnings(const std::vector<sdem::BiaxialResult>& runs) {
+  std::vector<std::string> out;
+  if (runs.size() < 2) return out;
+  double lo = runs.front().confining_pa, hi = lo;
+  for (const auto& r : runs) {
+    lo = std::min(lo, r.confining_pa);
+    hi = std::max(hi, r.confining_pa);
+  }
+  if (hi < kMinConfiningRatio * lo)
+    out.push_back("envelope: the confining stresses span a factor of " + format_value(hi / lo, 5) +
+                  " only (less than " + format_value(kMinConfiningRatio) +
+                  "), so its cohesion and friction angle are ill-determined: run sigma3 a factor "
+                  "of 2 or more apart (docs/design/SDEM.md: 5, 10 and 20 kPa)");
+  if (runs.size() == 2)
+    out.push_back("envelope: a line through two points fits exactly, so its r2 (1) says "
+                  "nothing about the fit: run three confining stresses or more to test it");
+  return out;
+}
+
+std::vector<std::string> biaxial_summary_notes(const std::vector<sdem::BiaxialResult>& runs) {
+  std::vector<std::string> out;
+  if (runs.size() < 2) return out;
+  std::string angles;
+  std::size_t localised = 0;
+  for (const auto& r : runs) {
+    angles += (angles.empty() ? "" : ", ") + format_value(r.shear_band_angle_deg, 3);
+    localised += r.shear_band_localised ? 1 : 0;
+  }
+  out.push_back(localised == 0
+                    ? "shear_band_angle_deg is the mean of scans of fields none of which "
+                      "localised (" + angles + " deg): not a band angle"
+                    : "shear_band_angle_deg is the mean over the " + std::to_string(localised) +
+                          " localised run(s) only (all runs: " + angles + " deg)");
+  out.push_back("peak_stress_ratio, particles and dt_s are those of the first run (sigma3 " +
+                format_value(runs.front().confining_pa) + " Pa); runs[] has each run's");
+  return out;
+}
+
 std::string biaxial_result_json(const sdem::BiaxialOptions& o,
                                 const std::vector<sdem::BiaxialResult>& runs,
                                 const sdem::EnvelopeFit* env, double wall_time_s) {
@@ -163,11 +204,12 @@ std::string biaxial_result_json(const sdem::BiaxialOptions& o,
   out["cohesion_assigned_pa"] = o.cohesion_pa;
   // headline numbers: the envelope when several σ3 were run, else the single test
   const auto& first = runs.front();
-  double phi_peak_mean = 0, phi_res_mean = 0, band_mean = 0, psi_mean = 0;
+  double phi_peak_mean = 0, phi_res_mean = 0, band_mean = 0, psi_mean = 0, band_localised_sum = 0;
   for (const auto& r : runs) {
     phi_peak_mean += r.friction_angle_peak_deg;
     phi_res_mean += r.friction_angle_residual_deg;
     band_mean += r.shear_band_angle_deg;
+    if (r.shear_band_localised) band_localised_sum += r.shear_band_angle_deg;
     psi_mean += r.dilatancy_angle_deg;
   }
   const double n = static_cast<double>(runs.size());
@@ -177,15 +219,19 @@ std::string biaxial_result_json(const sdem::BiaxialOptions& o,
   out["dilatancy_angle_deg"] = psi_mean / n;  // NaN (null) when a run had none
   if (env) {
     out["cohesion_measured_pa"] = env->cohesion_pa;
+    // r² of a two-point line is 1 whatever the points: null (envelope_warnings says why)
     out["envelope"] = {{"friction_angle_deg", env->friction_angle_deg},
-                       {"cohesion_pa", env->cohesion_pa}, {"r2", env->r2},
+                       {"cohesion_pa", env->cohesion_pa},
+                       {"r2", runs.size() > 2 ? json(env->r2) : json(nullptr)},
                        {"method", "least squares q = p sin(phi) + c cos(phi) on peak (p, q)"}};
   }
-  out["shear_band_angle_deg"] = band_mean / n;
-  out["shear_band_expected_deg"] = analytic::failure_plane_angle_deg(o.friction_angle_deg);
-  // with several sigma3: true only when every run's field stands out of its shuffled self
   std::size_t localised_runs = 0;
   for (const auto& r : runs) localised_runs += r.shear_band_localised ? 1 : 0;
+  // the mean over the localised runs when there are any (notes say which)
+  out["shear_band_angle_deg"] =
+      localised_runs > 0 ? band_localised_sum / static_cast<double>(localised_runs) : band_mean / n;
+  out["shear_band_expected_deg"] = analytic::failure_plane_angle_deg(o.friction_angle_deg);
+  // with several sigma3: true only when every run's field stands out of its shuffled self
   out["shear_band_localised"] = localised_runs == runs.size();
   out["shear_band_localised_runs"] = localised_runs;
   out["shear_band_method"] =
@@ -193,7 +239,7 @@ std::string biaxial_result_json(const sdem::BiaxialOptions& o,
       "neighbours within 2.5 mean diameters); orientation scan for the 3-diameter strip whose "
       "share of the shear strain above the median most exceeds its share of the particles "
       "(shear_band_score, 1 for a sharp band); dip from the sigma3 (horizontal) direction "
-      "(shear_band_angle_deg, here the mean over the runs: meaningful only when localised); "
+      "(shear_band_angle_deg, here the mean over the localised runs, else over all, see notes); "
       + std::to_string(sdem::kShearBandNullDraws) +
       " scans of the same field with its non-affine displacements shuffled among the scanned "
       "particles give shear_band_null_score (their median), shear_band_null_score_max and "
@@ -270,7 +316,9 @@ std::string biaxial_result_json(const sdem::BiaxialOptions& o,
   json all = json::array();
   for (const auto& r : runs)
     for (const auto& w : r.warnings) all.push_back("sigma3 " + format_value(r.confining_pa) + " Pa: " + w);
+  for (const auto& w : envelope_warnings(runs)) all.push_back(w);
   out["warnings"] = all;
+  out["notes"] = biaxial_summary_notes(runs);
   return out.dump(2) + "\n";
 }
 

@@ -550,8 +550,7 @@ BiaxialResult run_biaxial(const BiaxialOptions& o, const BiaxialProgress& progre
   }
   SimulationOptions eo = o.engine;
   eo.gravity_x = eo.gravity_y = 0;
-  // small specimens: one thread (OpenMP barriers cost more than they save below ~20k discs)
-  eo.threads = o.threads > 0 ? o.threads : (o.particles < 20000 ? 1 : 0);
+  eo.threads = o.threads > 0 ? o.threads : default_threads(o.particles);
   eo.seed = o.seed;
   const bool regulation = eo.regulation;
   eo.regulation = false;
@@ -819,6 +818,11 @@ BiaxialResult run_biaxial(const BiaxialOptions& o, const BiaxialProgress& progre
     }
   res.friction_angle_residual_deg = rn ? std::asin(std::clamp(rs / rn, -1.0, 1.0)) / kDeg : 0.0;
   res.dilatancy_angle_deg = dilatancy_angle_deg(res.curve, last_third);
+  if (std::isnan(res.dilatancy_angle_deg))  // written as null: say why (helper qa)
+    res.notes.push_back("dilatancy_angle_deg: not measured: the last third of the strain holds " +
+                        std::to_string(rn) + " record(s) of the stress-strain curve, and the slope of "
+                        "its volume change needs three or more apart in strain; run to a larger "
+                        "--strain");
   if (const std::string note =
           dilatancy_exceeds_friction_note(res.dilatancy_angle_deg, res.friction_angle_residual_deg,
                                           o.engine.regulation);

@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstddef>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -39,6 +40,24 @@ struct Writer {
   void str(const std::string& s) {
     pod<std::uint64_t>(s.size());
     out.append(s);
+  }
+  // Wall has 6 bytes of padding after `material`: written as zeros, field by field, so that
+  // two runs that end in the same state write the same bytes (the raw copy carried whatever
+  // the stack held there; helper qa). The layout, and so the reader, is unchanged.
+  void vec(const std::vector<Wall>& v) {
+    pod<std::uint64_t>(v.size());
+    for (const Wall& w : v) {
+      char bytes[sizeof(Wall)] = {};
+      auto put = [&bytes](std::size_t at, const auto& field) { std::memcpy(bytes + at, &field, sizeof field); };
+      put(offsetof(Wall, x0), w.x0);
+      put(offsetof(Wall, y0), w.y0);
+      put(offsetof(Wall, x1), w.x1);
+      put(offsetof(Wall, y1), w.y1);
+      put(offsetof(Wall, material), w.material);
+      put(offsetof(Wall, vx), w.vx);
+      put(offsetof(Wall, vy), w.vy);
+      out.append(bytes, sizeof bytes);
+    }
   }
 };
 

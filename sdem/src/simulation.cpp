@@ -78,6 +78,8 @@ DampingMode damping_mode_from_string(const std::string& name) {
                               "' (none, local_absolute, local_affine, local_mean)");
 }
 
+int default_threads(std::size_t particles) { return particles < 20000 ? 1 : 0; }
+
 void Material::validate() const {
   if (!(friction_angle_deg >= 0 && friction_angle_deg <= 89))
     bad("material '" + name + "' friction_angle_deg", friction_angle_deg, "must be in [0, 89]");

@@ -43,6 +43,9 @@ class Column {
   /// Depth of the top of layer i [m].
   double layer_top_m(std::size_t i) const { return i == 0 ? top_ : base_[i - 1]; }
   double layer_base_m(std::size_t i) const { return base_[i]; }
+  /// Thickness of the layers above layer i [m], summed from 0 (not a difference of depths:
+  /// two walls with the same layers above a bed give the same value, bit for bit).
+  double thickness_above_m(std::size_t i) const { return i == 0 ? 0.0 : above_[i - 1]; }
 
   /// Index of the layer at depth z (end layers extended; a boundary belongs to the layer below).
   std::size_t layer_at(double depth_m) const;
@@ -96,6 +99,7 @@ class Column {
 
   double top_ = 0.0;
   std::vector<double> base_;     // base depth of each layer, ascending
+  std::vector<double> above_;    // thickness of layers 0..i, summed from 0
   std::vector<Cumulative> cum_;  // cumulative values at each layer base
   std::vector<double> vshale_;
   std::vector<double> phi_;

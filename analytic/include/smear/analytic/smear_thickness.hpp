@@ -6,7 +6,8 @@
 namespace smear::analytic {
 
 /// Length of fault trace the smear of one bed is spread over (docs/design/MODELS.md):
-///   Lf = (throw + Tc) / sin δ,
+///   Lf = (throw + Tc) / sin δ.
+/// Purpose: the Lf of Eq. 5, over which the unstable clay is spread:
 /// the along-fault distance from the top of the footwall cutoff to the base of the
 /// hanging-wall cutoff (Egholm et al., Fig. 2D).
 /// Inputs: throw_m [m] >= 0; clay_thickness_m Tc [m] >= 0 (throw + Tc > 0); dip_deg δ [deg]
@@ -17,6 +18,8 @@ double fault_trace_length_m(double throw_m, double clay_thickness_m, double dip_
 
 /// Mean clay smear thickness, Eq. 5: T̄cs = k · V / Lf.
 ///
+/// Purpose: the unstable clay V of Eq. 4 is dragged along the fault and spread over the
+///   trace length Lf, so the smear's mean thickness scales with V/Lf (the paper's Fig. 4).
 /// Reference: Egholm et al., Eq. 5 (T̄cs ∝ V/Lf; the constant k is fitted to SDEM runs,
 ///   k = 1 when uncalibrated).
 /// Inputs: k [-] > 0; unstable_volume_m2 V [m²] (Eq. 4) >= 0; fault_trace_length_m Lf [m] > 0.

@@ -106,6 +106,13 @@ struct SimulationOptions {
   void validate() const;
 };
 
+/// Thread count for a run of `particles` discs when the user gives none: 1 below 20,000
+/// discs, else 0 (all cores). Below that size a step lasts tens of microseconds, less than
+/// the OpenMP barriers of its sweeps cost, and on a shared machine a thread that waits for a
+/// busy core stalls every step (a 948-disc settle took 272 s on 2 threads against 6 s on 1,
+/// helper qa 13 Dec). Results do not depend on the thread count.
+int default_threads(std::size_t particles);
+
 /// What the engine has done so far (ceres-style summary).
 struct SimulationSummary {
   std::uint64_t steps = 0;
