@@ -68,6 +68,14 @@ TEST_F(SdemBiaxialNotes, SettleTakesThreadsAndGivesTheSameStateOnEach) {
   EXPECT_EQ(smear::test::slurp(path("t1/state.vtp")), smear::test::slurp(path("t2/state.vtp")));
   EXPECT_EQ(run("sdem settle '" + cfg + "' --threads 300 --out '" + path("t3") + "'").code, 2);
   EXPECT_FALSE(std::filesystem::exists(path("t3")));
+  // a settle saves its state as it goes (here every 0.01 s of wall time), so that a stopped
+  // one can go on with --from; the finished directory is the same as without
+  const CliResult saving = run("sdem settle '" + cfg + "' --threads 1 --checkpoint-every 0.01 --out '" +
+                               path("t4") + "'");
+  ASSERT_EQ(saving.code, 0) << saving.err;
+  EXPECT_NE(saving.err.find("if stopped, go on with --from"), std::string::npos) << saving.err;
+  EXPECT_EQ(smear::test::slurp(path("t4/state.vtp")), smear::test::slurp(path("t1/state.vtp")));
+  EXPECT_TRUE(std::filesystem::exists(path("t4/settle.json")));
   EXPECT_EQ(smear::sdem::default_threads(19999), 1);
   EXPECT_EQ(smear::sdem::default_threads(20000), 0);
 }

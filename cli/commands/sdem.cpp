@@ -38,6 +38,7 @@ struct SettleArgs {
   std::string config, out;
   std::string from;  ///< a saved state (an earlier settle's state.ckpt) to settle further
   int threads = -1;  ///< --threads; -1 = not given
+  double checkpoint_every_s = 30;  ///< --checkpoint-every: wall seconds between saved states
 };
 
 void run_settle(const SettleArgs& a) {
@@ -118,6 +119,27 @@ void run_settle(const SettleArgs& a) {
               << (done > 0 ? std::max(0.0, wall_s / done * (c.settling.max_time_s - done)) : 0.0)
               << " s left\n";
   };
+  // A long settle saves its state every --checkpoint-every seconds of wall time, so that a
+  // stopped one can go on with --from (helper qa: a stopped settle left an empty directory).
+  // The first save removes an earlier settle.json, which would no longer describe state.ckpt.
+  const std::string state_file = (std::filesystem::path(a.out) / "state.ckpt").string();
+  const double kSettleCheckpointS = a.checkpoint_every_s;
+  double last_save_s = 0;
+  bool saved = false;
+  auto save_now_and_then = [&] {
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (wall_s - last_save_s < kSettleCheckpointS) return;
+    last_save_s = wall_s;
+    if (!saved) {
+      std::error_code ec;
+      std::filesystem::remove(std::filesystem::path(a.out) / "settle.json", ec);
+      std::cerr << "sdem settle: saving the state to " << state_file << " every "
+                << kSettleCheckpointS << " s; if stopped, go on with --from " << state_file
+                << " --out " << a.out << "\n";
+      saved = true;
+    }
+    sim.save_checkpoint(state_file);
+  };
   sdem::SettleSummary sum = sdem::settle(sim, c.settling, [&](std::uint64_t n) {
     // In slices, so that a check interval of millions of steps (kn = 1e13: dt 3e-9 s) still
     // shows progress every 2 s (it showed nothing for minutes; helper qa). The same steps.
@@ -126,6 +148,7 @@ void run_settle(const SettleArgs& a) {
       sim.step(slice);
       n -= slice;
       report(false);
+      save_now_and_then();
     }
   });
   report(true);
@@ -433,6 +456,12 @@ void add_sdem_commands(CLI::App& root) {
                      "further; CONFIG.json then gives only the settling block")
       ->check(CLI::ExistingFile)
       ->type_name("STATE.ckpt");
+  settle->add_option("--checkpoint-every", settle_args->checkpoint_every_s,
+                     "save the state to OUT/state.ckpt every this many seconds of wall time, so "
+                     "that a stopped settle can go on with --from")
+      ->check(kFinite)
+      ->check(CLI::Range(0.01, 1e6))
+      ->capture_default_str();
   settle->add_option("--threads", settle_args->threads,
                      "OpenMP threads (default: engine.threads of CONFIG.json, else 1 thread below "
                      "20,000 discs, where a second thread gains nothing, else all; 0 = that rule); "
