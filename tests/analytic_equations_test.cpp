@@ -144,7 +144,6 @@ TEST(ArgumentChecks, EveryEquationRefusesArgumentsOutsideItsRange) {
   EXPECT_EQ(invalid_argument_of([] { fault_trace_length_m(0, 0, 70); }),
             "fault_trace_length_m: throw_m + clay_thickness_m = 0 must be > 0 (a zero throw "
             "needs a clay bed of some thickness)");
-  EXPECT_NE(invalid_argument_of([] { fault_trace_length_m(0, 0, 70); }), "");  // Lf would be 0
   EXPECT_NE(invalid_argument_of([] { mean_smear_thickness_m(1, 0, 0); }), "");
   EXPECT_NE(invalid_argument_of([] { mean_smear_thickness_m(-1, 28.9, 63.9); }), "");
   EXPECT_NE(invalid_argument_of([] { mean_smear_thickness_m(1, -1, 63.9); }), "");

@@ -965,3 +965,53 @@ TEST_F(CalibrateCli, ProfileTableErrorsNameFileRowAndColumn) {
   EXPECT_NE(r.err.find("missing column(s) clay_thickness_m, fault_trace_length_m, thickness_m"), std::string::npos)
       << r.err;
 }
+
+TEST_F(CalibrateCli, WrittenTablesSurviveOddIdsNotesAndFailedRuns) {
+  // review, 13 Dec: ids starting with '#' came back as comments, a --note with a line break
+  // started a record, a dangling link let two outputs share one file, a failed print left
+  // the files in place, and a failed fit unlinked a symbolic link given as an output.
+  const std::string cases = write("odd.csv", "id," + std::string(kHeader) +
+                                                 "\"#1\",5,35,0.1,0.6,0.02\n\" b \",15,35,0.1,0.6,0.015\n"
+                                                 "c3,25,35,0.1,0.6,0.012\n");
+  auto r = run("calibrate fit --table '" + cases + "' --bootstrap 0 --out '" + path("a.json") +
+               "' --write-cases '" + path("copy.csv") + "' --note $'first line\\nid,bogus'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = run("calibrate fit --table '" + path("copy.csv") + "' --bootstrap 0 --out '" + path("b.json") + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto a = nlohmann::json::parse(slurp(path("a.json")));
+  const auto b = nlohmann::json::parse(slurp(path("b.json")));
+  EXPECT_EQ(b["n_cases"], 3);
+  EXPECT_EQ(a["k"], b["k"]);
+  EXPECT_EQ(b["cases"][0]["id"], "#1");
+
+  EXPECT_EQ(run("calibrate fit --table '" + cases + "' --out '" + path("c.json") + "' --write-cases ''").code, 2);
+  // a dangling link and the name it points to are one output
+  fs::create_symlink("d.json", path("link.csv"));
+  r = run("calibrate fit --table '" + cases + "' --bootstrap 0 --out '" + path("d.json") +
+          "' --write-cases '" + path("link.csv") + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("are the same file"), std::string::npos) << r.err;
+  // a print that fails leaves no output; a link given as an output is kept
+  fs::create_symlink("target.csv", path("keep.csv"));
+  const int status = std::system(("'" + std::string(SMEAR_EXE) + "' calibrate fit --table '" + cases +
+                                   "' --bootstrap 0 --out '" + path("e.json") + "' --write-cases '" +
+                                   path("keep.csv") + "' > /dev/full 2>/dev/null").c_str());
+  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 1);
+  EXPECT_FALSE(fs::exists(path("e.json")));
+  EXPECT_TRUE(fs::is_symlink(path("keep.csv")));
+  EXPECT_FALSE(fs::exists(path("target.csv")));
+
+  // profiles: one id in two files is refused; asked-for c that cannot be fitted is an error
+  const std::string head = "id,clay_thickness_m,fault_trace_length_m,d_over_lf,thickness_m\n";
+  const std::string p1 = write("p1.csv", head + "a,0.1,0.6,0.25,0.01\na,0.1,0.6,0.5,0.008\n");
+  const std::string p2 = write("p2.csv", head + "a,0.1,0.6,0.25,0.01\n");
+  r = run("calibrate fit --table '" + cases + "' --profiles '" + p1 + "' --profiles '" + p2 +
+          "' --out '" + path("f.json") + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("profile id \"a\" is also in"), std::string::npos) << r.err;
+  const std::string p0 = write("p0.csv", head + "a,0.1,0.6,0.5,0\n");
+  r = run("calibrate fit --table '" + cases + "' --profiles '" + p0 + "' --out '" + path("f.json") + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--profiles: cannot fit c of Eq. 1"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(path("f.json")));
+}

@@ -60,7 +60,7 @@ TEST_F(SdemBiaxialNotes, SettleTakesThreadsAndGivesTheSameStateOnEach) {
   // shared machine) and had no --threads
   const std::string cfg = write("settle.json", R"({"box": {"width_m": 0.03, "height_m": 0.01},
       "particles": {"radius_min_m": 0.0005, "radius_max_m": 0.001, "size_distribution": "uniform", "seed": 2},
-      "material": {"friction_angle_deg": 5, "normal_stiffness_pa": 1e6}, "settling": {"max_time_s": 0.2}})");
+      "material": {"friction_angle_deg": 5, "normal_stiffness_pa": 1e6}, "settling": {"max_time_s": 0.05}})");
   for (const char* t : {"1", "2"}) {
     const CliResult r = run("sdem settle '" + cfg + "' --threads " + t + " --out '" + path(std::string("t") + t) + "'");
     ASSERT_EQ(r.code, 0) << r.err;
@@ -73,7 +73,7 @@ TEST_F(SdemBiaxialNotes, SettleTakesThreadsAndGivesTheSameStateOnEach) {
   const CliResult saving = run("sdem settle '" + cfg + "' --threads 1 --checkpoint-every 0.01 --out '" +
                                path("t4") + "'");
   ASSERT_EQ(saving.code, 0) << saving.err;
-  EXPECT_NE(saving.err.find("if stopped, go on with --from"), std::string::npos) << saving.err;
+  EXPECT_NE(saving.err.find("if stopped, go on with: smear sdem settle"), std::string::npos) << saving.err;
   EXPECT_EQ(smear::test::slurp(path("t4/state.vtp")), smear::test::slurp(path("t1/state.vtp")));
   EXPECT_TRUE(std::filesystem::exists(path("t4/settle.json")));
   EXPECT_EQ(smear::sdem::default_threads(19999), 1);

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -218,10 +219,15 @@ void run_batch(const RunOptions& o) {
     if (exe.empty()) throw std::runtime_error("cannot find the running smear (/proc/self/exe)");
   }
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-  const int threads = o.threads > 0 ? o.threads : std::max(1, static_cast<int>(hw) / o.jobs);
+  // OMP_NUM_THREADS: --threads, else the cores shared out among the jobs (at most 256, the
+  // range of sdem run). Without --threads each run gets `--threads 0`, sdem run's own rule:
+  // one thread below 20,000 discs, else OMP_NUM_THREADS (review: a tiny case on 2 threads of a
+  // shared machine is many times slower than on 1).
+  const int threads =
+      o.threads > 0 ? o.threads : std::clamp(static_cast<int>(hw) / o.jobs, 1, 256);
   if (o.runner.empty()) {
     runner = {cal::self_executable().string(), "sdem", "run", "--resume", "--threads",
-              std::to_string(threads)};
+              o.threads > 0 ? std::to_string(threads) : std::string("0")};
   } else {
     runner = {o.runner};
   }
@@ -304,6 +310,7 @@ struct FitCliOptions {
   std::uint64_t seed = 1;
   std::vector<std::string> notes;
   bool plot_given = false, friction_given = false;  // given on the command line, maybe as ""
+  bool write_cases_given = false, write_profiles_given = false;
 };
 
 /// Fewest bootstrap resamples for a percentile interval (0: none): with fewer, the 2.5 % tails
@@ -317,23 +324,25 @@ void run_fit(const FitCliOptions& o) {
   if (!o.batch.empty() && !o.tables.empty())
     throw InputError("give either a batch directory or --table CASES.csv (one or more tables), "
                      "not both");
-  for (std::size_t i = 0; i < o.tables.size(); ++i) {
-    if (o.tables[i].empty()) throw InputError("--table: the path is empty");
-    // the same cases twice would be counted twice and narrow the interval (found by helper qa)
-    for (std::size_t j = 0; j < i; ++j)
-      if (same_file(o.tables[i], o.tables[j]))
-        throw InputError("--table " + o.tables[i] + " is given twice (also as " + o.tables[j] + ")");
-  }
-  for (std::size_t i = 0; i < o.profile_tables.size(); ++i) {
-    if (o.profile_tables[i].empty()) throw InputError("--profiles: the path is empty");
-    for (std::size_t j = 0; j < i; ++j)
-      if (same_file(o.profile_tables[i], o.profile_tables[j]))
-        throw InputError("--profiles " + o.profile_tables[i] + " is given twice (also as " +
-                         o.profile_tables[j] + ")");
-  }
+  // the same cases twice would be counted twice and narrow the interval (found by helper qa)
+  auto refuse_repeats = [](const char* option, const std::vector<std::string>& paths) {
+    for (std::size_t i = 0; i < paths.size(); ++i) {
+      if (paths[i].empty()) throw InputError(std::string(option) + ": the path is empty");
+      for (std::size_t j = 0; j < i; ++j)
+        if (same_file(paths[i], paths[j]))
+          throw InputError(std::string(option) + " " + paths[i] + " is given twice (also as " +
+                           paths[j] + ")");
+    }
+  };
+  refuse_repeats("--table", o.tables);
+  refuse_repeats("--profiles", o.profile_tables);
   if (!o.profile_tables.empty() && !o.batch.empty())
     throw InputError("--profiles goes with --table: a batch's profiles are read from its results");
   if (o.plot_given && o.plot.empty()) throw InputError("--plot: the output path is empty");
+  if (o.write_cases_given && o.write_cases.empty())
+    throw InputError("--write-cases: the output path is empty");
+  if (o.write_profiles_given && o.write_profiles.empty())
+    throw InputError("--write-profiles: the output path is empty");
   if (o.friction_given && o.measured_friction.empty())
     throw InputError("--measured-friction: the path is empty");
   if (o.out.empty()) throw InputError("--out: the output path is empty");
@@ -414,8 +423,13 @@ void run_fit(const FitCliOptions& o) {
     provenance["source"] = o.tables.size() > 1 ? "tables" : "table";
     if (!o.profile_tables.empty()) {
       ojson profile_inputs = ojson::array();
+      std::map<std::string, std::string> id_file;  // a profile id -> the file it came from
       for (const auto& t : o.profile_tables) {
         const auto more = load_profiles_csv(t);
+        for (const auto& p : more)
+          if (const auto [it, fresh] = id_file.emplace(p.id, t); !fresh)
+            throw InputError(t + ": profile id \"" + p.id + "\" is also in " + it->second +
+                             " (two batches of one sweep share their ids: rename one file's ids)");
         profiles.insert(profiles.end(), more.begin(), more.end());
         profile_inputs.push_back(fs::path(t).lexically_normal().string());
       }
@@ -538,6 +552,10 @@ void run_fit(const FitCliOptions& o) {
   if (!profiles.empty()) {
     csp = cal::fit_csp_constant(profiles, options);
     std::cerr << csp->brief_report() << "\n";
+    // asked for with --profiles, c must come out (a batch's profiles are a by-product)
+    if (!o.profile_tables.empty() && !csp->ok())
+      throw InputError("--profiles: cannot fit c of Eq. 1: " + std::string(cal::to_string(csp->status)) +
+                       ": " + csp->message + ": nothing written");
   }
   const ojson doc = calibration_to_json(fit, cases, assigned.empty() ? nullptr : &assigned,
                                          measured_lf.empty() ? nullptr : &measured_lf,
@@ -553,6 +571,8 @@ void run_fit(const FitCliOptions& o) {
   // where the rows come from, and the user's --note lines
   std::string source = o.batch.empty() ? std::string() : "the batch " + o.batch;
   for (const auto& t : o.tables) source += (source.empty() ? "the table " : ", ") + t;
+  for (std::size_t i = 0; i < o.profile_tables.size(); ++i)
+    source += (i == 0 ? "; profiles from " : ", ") + o.profile_tables[i];
   std::vector<std::string> origin = {std::string("Written by `smear calibrate fit` (smear ") +
                                      version_string() + ", " + provenance["date"].get<std::string>() +
                                      ") from " + source + "."};
@@ -564,6 +584,9 @@ void run_fit(const FitCliOptions& o) {
                          "(--lf model); the sandbox's measured Lf is fault_trace_length_measured_m.");
     comments.push_back("grain_diameter_m: mean particle diameter of each run (0 = not known), "
                        "for --grain-floor.");
+    if (!assigned.empty())
+      comments.push_back("The angles are the assigned ones: fit this table with --measured-friction " +
+                         o.measured_friction + " to get the same k.");
     tables_out.push_back(std::make_unique<AtomicOutput>(o.write_cases));
     tables_out.back()->write(cases_to_csv(assigned.empty() ? cases : assigned,
                                           measured_lf.empty() ? nullptr : &measured_lf, comments));
@@ -594,25 +617,25 @@ void run_fit(const FitCliOptions& o) {
     }
     figures::draw_calibration_plot(o.plot, pin);
   }
-  std::vector<std::string> committed;
-  try {
-    for (std::size_t i = 0; i < tables_out.size(); ++i) {
-      tables_out[i]->commit();
-      committed.push_back(written[i]);
-    }
-    json_out.commit();
-  } catch (...) {
-    std::error_code ec;
-    if (!o.plot.empty()) fs::remove(o.plot, ec);  // no figure without its calibration.json
-    for (const auto& c : committed) fs::remove(c, ec);
-    throw;
-  }
+  // The report first: a print that fails (a full disk) fails the run before any file is in
+  // place. Then every output together; a failure removes the figure and whatever was renamed.
   std::cout << fit.brief_report() << "\n";
   if (csp && csp->ok()) std::cout << "CSP (Eq. 1): " << csp->brief_report() << "\n";
   std::cout << "wrote " << o.out;
   if (!o.plot.empty()) std::cout << ", " << o.plot;
   for (const auto& w : written) std::cout << ", " << w;
-  std::cout << "\n";
+  std::cout << "\n" << std::flush;
+  std::vector<AtomicOutput*> files;
+  for (auto& t : tables_out) files.push_back(t.get());
+  files.push_back(&json_out);
+  try {
+    if (!std::cout) throw OutputError("standard output: write failed");
+    AtomicOutput::commit_all(files);
+  } catch (...) {
+    std::error_code ec;
+    if (!o.plot.empty()) fs::remove(resolved_output_path(o.plot), ec);  // no figure without its calibration.json
+    throw;
+  }
 }
 
 void add_calibrate_command(CLI::App& root) {
@@ -634,7 +657,9 @@ void add_calibrate_command(CLI::App& root) {
   r->add_option("--jobs,-j", run->jobs, "cases run at the same time")->check(CLI::Range(1, 256));
   r->add_option("--shard", run->shard, "run only shard I of N (1-based, case i in shard i mod N + 1)");
   r->add_option("--threads", run->threads,
-                "--threads and OMP_NUM_THREADS of each run, as smear sdem run takes them (default: cores / jobs)")->check(CLI::Range(1, 256));
+                "--threads and OMP_NUM_THREADS of each run (default: OMP_NUM_THREADS cores / jobs, "
+                "and sdem run's own rule, 1 thread below 20,000 discs)")
+      ->check(CLI::Range(1, 256));
   r->add_option("--timeout", run->timeout_s, "wall-clock limit per case [s] (default: none)")
       ->check(CLI::Range(0.0, 1e7));
   r->add_option("--runner", run->runner,
@@ -654,9 +679,9 @@ void add_calibrate_command(CLI::App& root) {
                 "with --table: CSV of measured smear profiles (id, clay_thickness_m, "
                 "fault_trace_length_m, d_over_lf, thickness_m; one station per line) for c of "
                 "Eq. 1 (csp_c); repeatable");
-  f->add_option("--write-cases", fit->write_cases,
+  auto* cases_opt = f->add_option("--write-cases", fit->write_cases,
                 "also write the fitted cases as CASES.csv (what --table reads back)");
-  f->add_option("--write-profiles", fit->write_profiles,
+  auto* profiles_opt = f->add_option("--write-profiles", fit->write_profiles,
                 "also write the smear profiles behind csp_c as PROFILES.csv (what --profiles "
                 "reads back)");
   f->add_flag("--grain-floor", fit->grain_floor,
@@ -681,9 +706,11 @@ void add_calibrate_command(CLI::App& root) {
   auto* friction_opt = f->add_option("--measured-friction", fit->measured_friction,
                 "JSON of biaxially measured friction angles per assigned angle (docs/design/SDEM.md §5); "
                 "Eq. 5 then uses the measured angles");
-  f->callback([fit, plot_opt, friction_opt] {
+  f->callback([fit, plot_opt, friction_opt, cases_opt, profiles_opt] {
     fit->plot_given = plot_opt->count() > 0;
     fit->friction_given = friction_opt->count() > 0;
+    fit->write_cases_given = cases_opt->count() > 0;
+    fit->write_profiles_given = profiles_opt->count() > 0;
     run_fit(*fit);
   });
 }

@@ -134,8 +134,8 @@ void run_settle(const SettleArgs& a) {
       std::error_code ec;
       std::filesystem::remove(std::filesystem::path(a.out) / "settle.json", ec);
       std::cerr << "sdem settle: saving the state to " << state_file << " every "
-                << kSettleCheckpointS << " s; if stopped, go on with --from " << state_file
-                << " --out " << a.out << "\n";
+                << kSettleCheckpointS << " s; if stopped, go on with: smear sdem settle "
+                << a.config << " --from " << state_file << " --out " << a.out << "\n";
       saved = true;
     }
     sim.save_checkpoint(state_file);
@@ -365,6 +365,7 @@ void run_biaxial_cmd(const BiaxialArgs& a) {
                     env->friction_angle_deg, env->cohesion_pa);
     std::cerr << line;
     for (const auto& w : envelope_warnings(runs)) std::cerr << "sdem biaxial: warning: " << w << "\n";
+    for (const auto& w : biaxial_summary_notes(runs)) std::cerr << "sdem biaxial: note: " << w << "\n";
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_file_atomic(a.out, biaxial_result_json(o, runs, env.get(), wall));

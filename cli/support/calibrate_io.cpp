@@ -517,7 +517,8 @@ class CsvTable {
                        "nonzero value below 4.9e-324)");
     if (!std::isfinite(v)) throw InputError(at + "\"" + cell + "\" is not a finite number");
     if (!range.contains(v))
-      throw InputError(at + std::string(digits) + " is outside " + range.describe() + " " + unit);
+      throw InputError(at + std::string(digits) + " is outside " + range.describe() +
+                       (*unit ? std::string(" ") + unit : std::string()));
     return v;
   }
 
@@ -534,16 +535,21 @@ class CsvTable {
   std::string where_;
 };
 
-/// A double as text that reads back to the same double.
+/// A double as the shortest text that reads back to the same double (0.2, not
+/// 0.20000000000000001).
 std::string exact(double v) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return ec == std::errc() ? std::string(buf, end) : std::string("nan");
 }
 
-/// Quotes a CSV field when it needs it.
+/// Quotes a CSV field when it needs it: a comma, quote or line break inside, or a leading
+/// '#' (the reader would skip the line as a comment) or blank (it trims unquoted fields).
 std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  const bool plain = s.find_first_of(",\"\n\r") == std::string::npos &&
+                     (s.empty() || (s.front() != '#' && s.front() != ' ' && s.front() != '\t' &&
+                                    s.back() != ' ' && s.back() != '\t'));
+  if (plain) return s;
   std::string q = "\"";
   for (const char ch : s) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
   return q + "\"";
@@ -621,6 +627,21 @@ std::vector<calibrate::SmearProfile> load_profiles_csv(const std::string& path) 
 }
 
 namespace {
+/// Appends `comments` as '#' lines, each line of each (a --note may hold line breaks,
+/// which would otherwise start records of their own; review).
+void append_comments(std::string& out, const std::vector<std::string>& comments) {
+  for (const auto& c : comments) {
+    std::size_t from = 0;
+    while (true) {
+      const std::size_t to = c.find_first_of("\r\n", from);
+      out.append("# ").append(c, from, to == std::string::npos ? std::string::npos : to - from).append("\n");
+      if (to == std::string::npos) break;
+      from = to + 1;
+      if (c[to] == '\r' && from < c.size() && c[from] == '\n') ++from;
+    }
+  }
+}
+
 /// Appends one record: the fields, comma-separated, and a newline.
 void append_record(std::string& out, std::initializer_list<std::string> fields) {
   bool first = true;
@@ -637,7 +658,7 @@ std::string cases_to_csv(const std::vector<calibrate::SmearCase>& cases,
                          const std::vector<double>* measured_lf,
                          const std::vector<std::string>& comments) {
   std::string out;
-  for (const auto& c : comments) out.append("# ").append(c).append("\n");
+  append_comments(out, comments);
   out += "id,phi_clay_deg,phi_sand_deg,clay_thickness_m,fault_trace_length_m,smear_thickness_mean_m";
   if (measured_lf) out += ",fault_trace_length_measured_m";
   out += ",grain_diameter_m\n";
@@ -659,7 +680,7 @@ std::string cases_to_csv(const std::vector<calibrate::SmearCase>& cases,
 std::string profiles_to_csv(const std::vector<calibrate::SmearProfile>& profiles,
                             const std::vector<std::string>& comments) {
   std::string out;
-  for (const auto& c : comments) out.append("# ").append(c).append("\n");
+  append_comments(out, comments);
   out += "id,clay_thickness_m,fault_trace_length_m,d_over_lf,thickness_m\n";
   for (const auto& p : profiles)
     for (const auto& pt : p.points)

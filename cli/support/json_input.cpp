@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cctype>
+#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -383,31 +384,57 @@ void require_creatable_output(const std::string& option, const std::string& path
   std::fclose(f);
 }
 
-AtomicOutput::AtomicOutput(std::string final_path) : final_(std::move(final_path)) {
+namespace {
+/// A path that names one of this process's open descriptors (/dev/stdout, /dev/fd/1,
+/// /proc/self/fd/1): written through the descriptor, never replaced, whatever it points
+/// to (a shell's `> log` file is appended to, not swapped for a new one; review).
+bool names_a_descriptor(const std::string& path) {
+  return path == "/dev/stdout" || path == "/dev/stderr" || path.rfind("/dev/fd/", 0) == 0 ||
+         path.rfind("/proc/self/fd/", 0) == 0;
+}
+}  // namespace
+
+namespace {
+/// `path` with its symbolic links followed by hand (weakly_canonical leaves a dangling link
+/// itself, which a rename would then replace): at most 40 hops, like the kernel.
+std::filesystem::path follow_links(const std::string& path) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  fs::path target(final_);
-  // Follow symbolic links by hand (weakly_canonical leaves a dangling link itself, which
-  // the rename would then replace): at most 40 hops, like the kernel.
+  fs::path target(path);
   for (int hop = 0; hop < 40 && fs::is_symlink(fs::symlink_status(target, ec)); ++hop) {
     const fs::path next = fs::read_symlink(target, ec);
     if (ec) break;
     target = next.is_absolute() ? next : target.parent_path() / next;
   }
+  return target;
+}
+}  // namespace
+
+std::string resolved_output_path(const std::string& path) {
+  std::error_code ec;
+  const std::filesystem::path target = follow_links(path);
+  const std::filesystem::path canonical = std::filesystem::weakly_canonical(target, ec);
+  return ec ? target.string() : canonical.string();
+}
+
+AtomicOutput::AtomicOutput(std::string final_path) : final_(std::move(final_path)) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path target = follow_links(final_);
   const fs::file_status st = fs::status(target, ec);
   direct_ = !ec && fs::exists(st) && !fs::is_regular_file(st) && !fs::is_directory(st);
   target_ = target.string();
-  // /dev/stdout on a pipe ends in /proc/self/fd/1 -> "pipe:[N]", a link no path resolves:
-  // what the kernel opens through the name as given decides (helper qa)
-  if (std::error_code ec2; !direct_ && !fs::exists(st)) {
-    const fs::file_status given = fs::status(final_, ec2);
-    if (!ec2 && fs::exists(given) && !fs::is_regular_file(given) && !fs::is_directory(given)) {
-      direct_ = true;
-      target_ = final_;
-    }
+  // /dev/stdout on a pipe ends in /proc/self/fd/1 -> "pipe:[N]", a link no path resolves,
+  // and on a file it ends in the file: either way it is written through the descriptor
+  if (names_a_descriptor(final_) && fs::exists(fs::status(final_, ec))) {
+    direct_ = true;
+    target_ = final_;
   }
+  // two outputs of one run that resolve to one file get two temporaries (review)
+  static std::atomic<unsigned> serial{0};
   std::string name = ".";
   name += target.filename().string();
+  if (const unsigned k = serial.fetch_add(1); k > 0) name += "." + std::to_string(k);
   name += ".tmp-";
   name += std::to_string(::getpid());
   fs::path dir = target.parent_path();
@@ -436,11 +463,25 @@ AtomicOutput::~AtomicOutput() {
   unregister_temporary(temporary_slot_);
 }
 
-void AtomicOutput::commit_all(std::initializer_list<AtomicOutput*> outputs) {
+void AtomicOutput::commit_all(const std::vector<AtomicOutput*>& outputs) {
   for (AtomicOutput* o : outputs)
     if (o != nullptr && o->direct_) o->commit();
-  for (AtomicOutput* o : outputs)
-    if (o != nullptr && !o->direct_) o->commit();
+  std::vector<AtomicOutput*> renamed;
+  try {
+    for (AtomicOutput* o : outputs)
+      if (o != nullptr && !o->direct_) {
+        o->commit();
+        renamed.push_back(o);
+      }
+  } catch (...) {
+    // the files renamed into place before the failure go again (by the path they were
+    // renamed to: a symbolic link the user gave stays, a device is never removed)
+    for (AtomicOutput* o : renamed) {
+      std::error_code ec;
+      std::filesystem::remove(o->target_, ec);
+    }
+    throw;
+  }
 }
 
 void AtomicOutput::commit() {

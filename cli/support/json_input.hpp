@@ -7,7 +7,6 @@
 // physics: it only checks types, ranges, required and unknown keys.
 #pragma once
 
-#include <initializer_list>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -138,6 +137,10 @@ void require_writable_output(const std::string& option, const std::string& path)
 /// probe is the AtomicOutput temporary name and is removed again.
 void require_creatable_output(const std::string& option, const std::string& path);
 
+/// The file an output `path` writes: symbolic links followed (a dangling one too), made
+/// absolute. Two outputs of one run with the same resolved path are the same file.
+std::string resolved_output_path(const std::string& path);
+
 /// RAII temporary path beside `final_path` for writers that need a file name (Cairo, VTK):
 /// write to tmp(), then commit() renames it into place; otherwise it is removed.
 /// A symbolic link is followed (the file it points to is replaced, the link kept). A path
@@ -158,9 +161,11 @@ class AtomicOutput {
   void commit();
   /// Whether commit() writes into a device or FIFO (which can fail) rather than renaming.
   bool direct() const { return direct_; }
-  /// Commits every output of one run: those written into devices or FIFOs first, since
-  /// their write can fail, then the renames; a failure leaves none of the renamed files.
-  static void commit_all(std::initializer_list<AtomicOutput*> outputs);
+  /// Commits every output of one run (null entries skipped): those written into devices,
+  /// FIFOs or descriptors first, since their write can fail, then the renames; when one
+  /// fails, the files already renamed into place are removed again (an earlier file of the
+  /// same name is then gone too), so none of them outlives the failed run.
+  static void commit_all(const std::vector<AtomicOutput*>& outputs);
 
  private:
   std::string final_;   // as given (messages)

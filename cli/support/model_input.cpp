@@ -61,7 +61,8 @@ Layer load_layer(const JsonNode& node, std::size_t index, double clay_cutoff,
                     format_value(*vshale) + ", on the " +
                     (layer.lithology == Lithology::clay ? "sand" : "clay") +
                     " side of the clay cutoff " + format_value(clay_cutoff) +
-                    ": the lithology is used (it decides whether the bed is a smear source)");
+                    ": the lithology decides whether the bed is a smear source; a default "
+                    "friction angle still follows vshale");
   if (vshale) {
     layer.vshale = *vshale;
   } else {

@@ -1,4 +1,5 @@
 #include "support/predict_extras.hpp"
+#include "support/json_input.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -36,7 +37,9 @@ bool same_file(const std::string& a, const std::string& b) {
     const bool same = fs::equivalent(a, b, ec);
     if (!ec) return same;
   }
-  return fs::absolute(a, ec).lexically_normal() == fs::absolute(b, ec).lexically_normal();
+  // not both there yet: the files they would write, links followed (a dangling link and
+  // the name it points to are one file; review)
+  return resolved_output_path(a) == resolved_output_path(b);
 }
 
 void add_predict_extras(CLI::App& cmd, PredictExtras& extras) {

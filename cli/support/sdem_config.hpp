@@ -48,7 +48,6 @@ void read_engine_options(const JsonNode& node, sdem::SimulationOptions& engine);
 /// rotations. Shared by CONFIG.json and the sandbox's CASE.json.
 void read_contact_laws(const JsonNode& node, sdem::SimulationOptions& engine);
 
-/// R.json of `smear sdem biaxial` (schema "smear-biaxial/1").
 /// What R.json and stderr say about the envelope fit over `runs` (two runs or more): r² of
 /// two points is 1 whatever they are, and confining stresses less than a factor 1.5 apart
 /// leave c and φ of the envelope ill-determined (σ3 10,000 and 10,001 Pa fitted c = 2106 Pa
@@ -57,6 +56,7 @@ std::vector<std::string> envelope_warnings(const std::vector<sdem::BiaxialResult
 /// Notes on R.json's top-level numbers that summarise several runs.
 std::vector<std::string> biaxial_summary_notes(const std::vector<sdem::BiaxialResult>& runs);
 
+/// R.json of `smear sdem biaxial` (schema "smear-biaxial/1").
 std::string biaxial_result_json(const sdem::BiaxialOptions& options,
                                 const std::vector<sdem::BiaxialResult>& runs,
                                 const sdem::EnvelopeFit* envelope, double wall_time_s);

@@ -41,9 +41,10 @@ struct Writer {
     pod<std::uint64_t>(s.size());
     out.append(s);
   }
-  // Wall has 6 bytes of padding after `material`: written as zeros, field by field, so that
-  // two runs that end in the same state write the same bytes (the raw copy carried whatever
-  // the stack held there; helper qa). The layout, and so the reader, is unchanged.
+  // Wall has 6 bytes of padding after `material`: written as zeros, field by field (the raw
+  // copy carried whatever memory held there; helper qa). The layout, and so the reader, is
+  // unchanged. Two runs that end in the same state still differ in the bytes of wall_time
+  // (the engine's elapsed seconds) and of the checksum over them.
   void vec(const std::vector<Wall>& v) {
     pod<std::uint64_t>(v.size());
     for (const Wall& w : v) {

@@ -18,4 +18,10 @@ step("${CMAKE_COMMAND}" -S "${SOURCE_DIR}/tests/consumer" -B "${WORK_DIR}/build"
      -DCMAKE_BUILD_TYPE=Release "-DCMAKE_PREFIX_PATH=${prefix}")
 step("${CMAKE_COMMAND}" --build "${WORK_DIR}/build")
 step("${WORK_DIR}/build/smear_consumer")
+# the analytic library alone, with NLopt and OpenMP out of reach: configures, links, runs
+step("${CMAKE_COMMAND}" -S "${SOURCE_DIR}/tests/consumer/analytic_only" -B "${WORK_DIR}/build-analytic"
+     ${generator_args} -DCMAKE_BUILD_TYPE=Release "-DCMAKE_PREFIX_PATH=${prefix}"
+     -DCMAKE_DISABLE_FIND_PACKAGE_NLopt=ON -DCMAKE_DISABLE_FIND_PACKAGE_OpenMP=ON)
+step("${CMAKE_COMMAND}" --build "${WORK_DIR}/build-analytic")
+step("${WORK_DIR}/build-analytic/smear_analytic_consumer")
 file(REMOVE_RECURSE "${WORK_DIR}")
