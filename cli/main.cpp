@@ -43,12 +43,25 @@ int main(int argc, char** argv) {
         if (sub->get_name() == word) next = sub;
       }
       if (next == nullptr) {
-        std::cerr << "smear: error: " << path << ": unknown command '" << word
-                  << "' (commands: " << names << "; see " << path << " --help)\n";
+        std::cerr << "smear: error: " << (path == "smear" ? std::string() : path + ": ")
+                  << "unknown command '" << word << "' (commands: " << names << "; see " << path
+                  << " --help)\n";
         return 2;
       }
       level = next;
       path += " " + word;
+      if (i + 1 == argc && level->get_require_subcommand_min() > 0) {
+        // `smear calibrate` alone: CLI11 says only "A subcommand is required"
+        std::string subs;
+        for (CLI::App* sub : level->get_subcommands({})) subs += (subs.empty() ? "" : ", ") + sub->get_name();
+        std::cerr << "smear: error: " << path << ": give one of its commands (" << subs << "; see "
+                  << path << " --help)\n";
+        return 2;
+      }
+    }
+    if (argc == 1) {
+      std::cerr << "smear: error: give a command (see smear --help)\n";
+      return 2;
     }
   }
   try {

@@ -463,6 +463,14 @@ TEST_F(PredictCli, UnknownCommandWordIsNamed) {
   r = run("sdem foo");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("smear sdem: unknown command 'foo'"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("smear: error: smear: "), std::string::npos) << r.err;  // the prefix once
+  // a command word that needs one of its own (helper qa: "A subcommand is required")
+  r = run("calibrate");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("smear calibrate: give one of its commands (plan, run, fit"), std::string::npos) << r.err;
+  r = run("");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("give a command"), std::string::npos) << r.err;
 }
 
 TEST_F(PredictCli, StandardOutputThatFailsOrIsAPipeIsHandled) {
@@ -484,4 +492,13 @@ TEST_F(PredictCli, StandardOutputThatFailsOrIsAPipeIsHandled) {
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("/dev/full: write failed"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(path("r.json")));
+}
+
+TEST_F(PredictCli, SamplesWithoutAnUncertainInputSaySo) {
+  const auto r = run("predict --strat '" + example("stratigraphy.json") + "' --fault '" +
+                     example("fault.json") + "' --samples 10");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["uncertainty"]["notes"].size(), 1u);
+  EXPECT_NE(j["uncertainty"]["notes"][0].get<std::string>().find("no input is uncertain"), std::string::npos);
 }

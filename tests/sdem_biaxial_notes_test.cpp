@@ -80,3 +80,35 @@ TEST_F(SdemBiaxialNotes, SettleTakesThreadsAndGivesTheSameStateOnEach) {
   EXPECT_EQ(smear::sdem::default_threads(20000), 0);
 }
 }  // namespace
+
+namespace {
+// R.json without the fields that hold wall-clock times.
+nlohmann::json without_wall_times(nlohmann::json j) {
+  j.erase("wall_time_s");
+  for (auto& r : j["runs"]) r.erase("wall_time_s");
+  return j;
+}
+}  // namespace
+
+TEST_F(SdemBiaxialNotes, AStoppedRunOfSeveralConfiningStressesGoesOnWithResume) {
+  // helper qa: a stopped multi-sigma3 run lost every finished test. Each is now kept in
+  // R.json.partial/ and --resume takes it from there: the same R.json as an unbroken run.
+  const std::string args = " --phi 25 --particles 100 --strain 0.02 --threads 1 --confining 5000"
+                           " --confining 10000 --confining 20000 --out ";
+  const CliResult whole = run("sdem biaxial" + args + path("whole.json"));
+  ASSERT_EQ(whole.code, 0) << whole.err;
+  EXPECT_FALSE(std::filesystem::exists(path("whole.json.partial")));
+  // stop a second run as soon as its first test is kept
+  const std::string cmd = "'" + std::string(SMEAR_EXE) + "' sdem biaxial" + args + "'" + path("cut.json") +
+                          "' 2>/dev/null & pid=$!; i=0; while [ ! -f '" + path("cut.json.partial/test-1.json") +
+                          "' ] && [ $i -lt 600 ]; do sleep 0.05; i=$((i+1)); done; kill -TERM $pid; wait $pid";
+  std::system(cmd.c_str());
+  if (std::filesystem::exists(path("cut.json"))) GTEST_SKIP() << "the run finished before it was stopped";
+  ASSERT_TRUE(std::filesystem::exists(path("cut.json.partial/test-1.json")));
+  const CliResult resumed = run("sdem biaxial --resume" + args + path("cut.json"));
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("taken from"), std::string::npos) << resumed.err;
+  EXPECT_FALSE(std::filesystem::exists(path("cut.json.partial")));
+  EXPECT_EQ(without_wall_times(nlohmann::json::parse(smear::test::slurp(path("cut.json")))),
+            without_wall_times(nlohmann::json::parse(smear::test::slurp(path("whole.json")))));
+}

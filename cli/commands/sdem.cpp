@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -204,6 +205,7 @@ struct BiaxialArgs {
   double band_start = -1, band_window = 0;  // < 0: default
   std::string band_figure;
   std::string out;
+  bool resume = false;  ///< --resume: reuse the finished tests kept in OUT.partial/
 };
 
 void run_biaxial_cmd(const BiaxialArgs& a) {
@@ -299,8 +301,49 @@ void run_biaxial_cmd(const BiaxialArgs& a) {
               << " s per confining stress; progress comes with each 0.25 % of strain\n";
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<sdem::BiaxialResult> runs;
+  // Each finished test is kept in OUT.partial/ (with what decided it), so that a stopped
+  // run of several sigma3 goes on with --resume from the first one not finished; the
+  // directory goes once R.json is written (helper qa: a stopped run lost every test).
+  namespace fs = std::filesystem;
+  const fs::path partial = a.out + ".partial";
+  std::error_code pec;
+  // an --out that is a device or FIFO (/dev/stdout) keeps nothing beside it
+  const bool special_out = fs::exists(a.out, pec) && !fs::is_regular_file(a.out, pec);
+  if (!a.resume && !special_out) fs::remove_all(partial, pec);
+  if (!special_out) fs::create_directories(partial, pec);
+  // nor does one in a directory that takes no new directory: it still runs, unkept
+  const bool keep = !special_out && !pec && fs::is_directory(partial);
+  if (!keep && conf.size() > 1)
+    std::cerr << "sdem biaxial: note: cannot create " << partial.string()
+              << ": finished tests are not kept, and --resume has nothing to take\n";
+  else if (conf.size() > 1 && !a.resume)
+    std::cerr << "sdem biaxial: each finished test is kept in " << partial.string()
+              << "; if stopped, run the same command with --resume\n";
   for (std::size_t k = 0; k < conf.size(); ++k) {
     o.confining_pa = conf[k];
+    nlohmann::json settings = biaxial_settings_json(o);
+    settings.erase("threads");  // the result does not depend on it: a resume may use others
+    const nlohmann::json key = {{"smear_version", version_string()}, {"friction_angle_deg", o.friction_angle_deg},
+                                {"cohesion_pa", o.cohesion_pa}, {"confining_pa", o.confining_pa},
+                                {"settings", settings}};
+    const fs::path kept = partial / ("test-" + std::to_string(k + 1) + ".json");
+    if (keep && a.resume && fs::is_regular_file(kept, pec)) {
+      try {
+        std::ifstream in(kept);
+        const auto j = nlohmann::json::parse(in);
+        if (j.at("key") == key) {
+          runs.push_back(biaxial_run_from_state(j.at("result")));
+          std::cerr << "sdem biaxial: sigma3 " << format_value(conf[k]) << " Pa: taken from "
+                    << kept.string() << " (--resume)\n";
+          continue;
+        }
+        std::cerr << "sdem biaxial: note: " << kept.string()
+                  << " was made with other settings: this test runs again\n";
+      } catch (const std::exception& e) {
+        std::cerr << "sdem biaxial: note: " << kept.string() << " cannot be read (" << e.what()
+                  << "): this test runs again\n";
+      }
+    }
     const auto tr = std::chrono::steady_clock::now();
     double last_report = 0;
     // The rate is that of the compression alone (the callback starts with it; the
@@ -343,6 +386,9 @@ void run_biaxial_cmd(const BiaxialArgs& a) {
       std::cerr << line;
     };
     runs.push_back(sdem::run_biaxial(o, progress));
+    if (keep)
+      write_file_atomic(kept.string(),
+                        nlohmann::json({{"key", key}, {"result", biaxial_run_state(runs.back())}}).dump() + "\n");
     std::cerr << "sdem biaxial: " << runs.back().summary << "\n";
     for (const auto& w : runs.back().warnings) std::cerr << "sdem biaxial: warning: " << w << "\n";
     for (const auto& w : runs.back().notes) std::cerr << "sdem biaxial: note: " << w << "\n";
@@ -370,6 +416,7 @@ void run_biaxial_cmd(const BiaxialArgs& a) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_file_atomic(a.out, biaxial_result_json(o, runs, env.get(), wall));
   if (!a.band_figure.empty()) figures::draw_biaxial_band_plot(a.band_figure, o, runs);
+  if (keep) fs::remove_all(partial, pec);
 }
 
 struct PlotArgs {
@@ -532,6 +579,9 @@ void add_sdem_commands(CLI::App& root) {
                  "figure (.png/.svg/.pdf) of the incremental shear-strain field the band angle is measured on")
       ->check(kNonEmptyPath);
   bx->add_option("--out", b->out, "result file R.json")->required();
+  bx->add_flag("--resume", b->resume,
+               "reuse the tests a stopped run finished (kept in R.json.partial/ until R.json is "
+               "written) and run the others");
   bx->callback([b] { run_biaxial_cmd(*b); });
 
   auto p = std::make_shared<PlotArgs>();

@@ -1,6 +1,8 @@
 #include "support/sdem_config.hpp"
 
 #include <cmath>
+#include <utility>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include "smear/analytic/mohr_coulomb.hpp"
@@ -153,6 +155,110 @@ SettleConfig load_settle_config(const JsonNode& root) {
   return c;
 }
 
+nlohmann::json biaxial_settings_json(const sdem::BiaxialOptions& o) {
+  return nlohmann::json({{"particles", o.particles}, {"radius_min_m", o.radius_min_m},
+                     {"radius_max_m", o.radius_max_m}, {"density_kg_m3", o.density_kg_m3},
+                     {"stiffness_over_confining", o.stiffness_over_confining},
+                     {"inertial_number", o.inertial_number},
+                     {"final_axial_strain", o.final_axial_strain}, {"seed", o.seed},
+                     {"lateral_segment_diameters", o.lateral_segment_diameters},
+                     {"regulation", o.engine.regulation},
+                     {"smoothing_passes", o.engine.regulation_smoothing_passes},
+                     {"correction_passes", o.engine.regulation_correction_passes},
+                     {"regulation_interval", o.engine.regulation_interval},
+                     {"damping", sdem::to_string(o.engine.damping)},
+                     {"damping_coefficient", o.engine.damping_coefficient},
+                     {"density_scaling", o.engine.density_scaling},
+                     {"rotations", o.engine.rotations},
+                     {"contact_friction", o.engine.contact_friction},
+                     {"rolling_resistance", o.engine.rolling_resistance},
+                     {"band_start_strain", o.band_start_strain},
+                     {"band_window_strain", o.band_window_strain}, {"threads", o.threads}});
+}
+
+namespace {
+// A run's state file holds every field of a BiaxialResult; NaN, which JSON cannot hold,
+// is written as null and read back as NaN.
+nlohmann::json number_or_null(double v) { return std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v); }
+double number_from(const nlohmann::json& j, const char* key) {
+  const auto& v = j.at(key);
+  return v.is_null() ? std::numeric_limits<double>::quiet_NaN() : v.get<double>();
+}
+}  // namespace
+
+namespace {
+// The fields of a BiaxialResult by name, for its state file in both directions.
+using Result = sdem::BiaxialResult;
+constexpr std::pair<const char*, double Result::*> kResultNumbers[] = {
+    {"confining_pa", &Result::confining_pa}, {"peak_stress_ratio", &Result::peak_stress_ratio},
+    {"peak_axial_strain", &Result::peak_axial_strain},
+    {"friction_angle_peak_deg", &Result::friction_angle_peak_deg},
+    {"friction_angle_residual_deg", &Result::friction_angle_residual_deg},
+    {"peak_p_pa", &Result::peak_p_pa}, {"peak_q_pa", &Result::peak_q_pa},
+    {"shear_band_angle_deg", &Result::shear_band_angle_deg},
+    {"shear_band_theta_deg", &Result::shear_band_theta_deg},
+    {"shear_band_offset_m", &Result::shear_band_offset_m},
+    {"shear_band_score", &Result::shear_band_score},
+    {"shear_band_null_score", &Result::shear_band_null_score},
+    {"shear_band_null_score_max", &Result::shear_band_null_score_max},
+    {"shear_band_p_value", &Result::shear_band_p_value},
+    {"shear_band_correlation_angle_deg", &Result::shear_band_correlation_angle_deg},
+    {"band_from_strain", &Result::band_from_strain}, {"band_to_strain", &Result::band_to_strain},
+    {"porosity_initial", &Result::porosity_initial}, {"dt_s", &Result::dt_s},
+    {"strain_rate_per_s", &Result::strain_rate_per_s}, {"wall_time_s", &Result::wall_time_s},
+    {"max_overlap_ratio", &Result::max_overlap_ratio},
+    {"dilatancy_angle_deg", &Result::dilatancy_angle_deg}};
+constexpr std::pair<const char*, std::vector<double> Result::*> kResultSeries[] = {
+    {"shear_band_correlation", &Result::shear_band_correlation}, {"band_x", &Result::band_x},
+    {"band_y", &Result::band_y}, {"band_shear_strain", &Result::band_shear_strain},
+    {"lateral_profile_y", &Result::lateral_profile_y},
+    {"lateral_profile_left_x", &Result::lateral_profile_left_x},
+    {"lateral_profile_right_x", &Result::lateral_profile_right_x}};
+}  // namespace
+
+nlohmann::json biaxial_run_state(const sdem::BiaxialResult& r) {
+  nlohmann::json j;
+  nlohmann::json curve = nlohmann::json::array();
+  for (const auto& c : r.curve) curve.push_back({c.axial_strain, c.volumetric_strain, c.sigma1_pa, c.sigma3_pa});
+  j["curve"] = curve;
+  for (const auto& [key, field] : kResultNumbers) j[key] = number_or_null(r.*field);
+  for (const auto& [key, field] : kResultSeries) {
+    nlohmann::json a = nlohmann::json::array();
+    for (double x : r.*field) a.push_back(number_or_null(x));
+    j[key] = a;
+  }
+  j["shear_band_localised"] = r.shear_band_localised;
+  j["consolidated"] = r.consolidated;
+  j["lateral_segments"] = r.lateral_segments;
+  j["particles"] = r.particles;
+  j["steps"] = r.steps;
+  j["consolidation_steps"] = r.consolidation_steps;
+  j["warnings"] = r.warnings;
+  j["notes"] = r.notes;
+  j["summary"] = r.summary;
+  return j;
+}
+
+sdem::BiaxialResult biaxial_run_from_state(const nlohmann::json& j) {
+  sdem::BiaxialResult r;
+  for (const auto& c : j.at("curve"))
+    r.curve.push_back({c.at(0).get<double>(), c.at(1).get<double>(), c.at(2).get<double>(), c.at(3).get<double>()});
+  for (const auto& [key, field] : kResultNumbers) r.*field = number_from(j, key);
+  for (const auto& [key, field] : kResultSeries)
+    for (const auto& x : j.at(key))
+      (r.*field).push_back(x.is_null() ? std::numeric_limits<double>::quiet_NaN() : x.get<double>());
+  r.shear_band_localised = j.at("shear_band_localised").get<bool>();
+  r.consolidated = j.at("consolidated").get<bool>();
+  r.lateral_segments = j.at("lateral_segments").get<std::size_t>();
+  r.particles = j.at("particles").get<std::size_t>();
+  r.steps = j.at("steps").get<std::uint64_t>();
+  r.consolidation_steps = j.at("consolidation_steps").get<std::uint64_t>();
+  r.warnings = j.at("warnings").get<std::vector<std::string>>();
+  r.notes = j.at("notes").get<std::vector<std::string>>();
+  r.summary = j.at("summary").get<std::string>();
+  return r;
+}
+
 /// Smallest ratio of the largest to the smallest σ3 for an envelope worth its c.
 constexpr double kMinConfiningRatio = 1.5;
 
@@ -256,24 +362,7 @@ std::string biaxial_result_json(const sdem::BiaxialOptions& o,
   for (const auto& r : runs) steps += r.steps;
   out["steps"] = steps;
   out["wall_time_s"] = wall_time_s;
-  out["settings"] = {{"particles", o.particles}, {"radius_min_m", o.radius_min_m},
-                     {"radius_max_m", o.radius_max_m}, {"density_kg_m3", o.density_kg_m3},
-                     {"stiffness_over_confining", o.stiffness_over_confining},
-                     {"inertial_number", o.inertial_number},
-                     {"final_axial_strain", o.final_axial_strain}, {"seed", o.seed},
-                     {"lateral_segment_diameters", o.lateral_segment_diameters},
-                     {"regulation", o.engine.regulation},
-                     {"smoothing_passes", o.engine.regulation_smoothing_passes},
-                     {"correction_passes", o.engine.regulation_correction_passes},
-                     {"regulation_interval", o.engine.regulation_interval},
-                     {"damping", sdem::to_string(o.engine.damping)},
-                     {"damping_coefficient", o.engine.damping_coefficient},
-                     {"density_scaling", o.engine.density_scaling},
-                     {"rotations", o.engine.rotations},
-                     {"contact_friction", o.engine.contact_friction},
-                     {"rolling_resistance", o.engine.rolling_resistance},
-                     {"band_start_strain", o.band_start_strain},
-                     {"band_window_strain", o.band_window_strain}, {"threads", o.threads}};
+  out["settings"] = biaxial_settings_json(o);
   json arr = json::array();
   for (const auto& r : runs) {
     json j;

@@ -16,6 +16,8 @@
 // }
 #pragma once
 
+#include <nlohmann/json.hpp>
+
 #include <string>
 
 #include "smear/sdem/biaxial.hpp"
@@ -55,6 +57,13 @@ void read_contact_laws(const JsonNode& node, sdem::SimulationOptions& engine);
 std::vector<std::string> envelope_warnings(const std::vector<sdem::BiaxialResult>& runs);
 /// Notes on R.json's top-level numbers that summarise several runs.
 std::vector<std::string> biaxial_summary_notes(const std::vector<sdem::BiaxialResult>& runs);
+
+/// R.json's "settings" of a biaxial test (what, with φ, c and σ3, decides its result).
+nlohmann::json biaxial_settings_json(const sdem::BiaxialOptions& options);
+/// One finished biaxial test as `smear sdem biaxial --resume` keeps it (OUT.partial/), every
+/// field of the result, exact (NaN as null), and back.
+nlohmann::json biaxial_run_state(const sdem::BiaxialResult& result);
+sdem::BiaxialResult biaxial_run_from_state(const nlohmann::json& state);
 
 /// R.json of `smear sdem biaxial` (schema "smear-biaxial/1").
 std::string biaxial_result_json(const sdem::BiaxialOptions& options,
