@@ -60,7 +60,9 @@ int main(int argc, char** argv) {
       }
     }
     if (argc == 1) {
-      std::cerr << "smear: error: give a command (see smear --help)\n";
+      std::string subs;
+      for (CLI::App* sub : app.get_subcommands({})) subs += (subs.empty() ? "" : ", ") + sub->get_name();
+      std::cerr << "smear: error: give a command (" << subs << "; see smear --help)\n";
       return 2;
     }
   }

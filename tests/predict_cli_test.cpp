@@ -459,18 +459,21 @@ TEST_F(PredictCli, UnknownCommandWordIsNamed) {
   auto r = run("figures");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("unknown command 'figures'"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("smear: error: smear: "), std::string::npos) << r.err;  // the prefix once
   EXPECT_NE(r.err.find("predict"), std::string::npos) << r.err;
   r = run("sdem foo");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("smear sdem: unknown command 'foo'"), std::string::npos) << r.err;
-  EXPECT_EQ(r.err.find("smear: error: smear: "), std::string::npos) << r.err;  // the prefix once
   // a command word that needs one of its own (helper qa: "A subcommand is required")
   r = run("calibrate");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("smear calibrate: give one of its commands (plan, run, fit"), std::string::npos) << r.err;
+  r = run("sdem");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("smear sdem: give one of its commands (settle, biaxial"), std::string::npos) << r.err;
   r = run("");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("give a command"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("give a command (predict, triangle"), std::string::npos) << r.err;
 }
 
 TEST_F(PredictCli, StandardOutputThatFailsOrIsAPipeIsHandled) {

@@ -1,6 +1,8 @@
 // Notes `smear sdem biaxial` prints before a run whose settings change what its numbers mean.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -8,6 +10,7 @@
 #include "smear/sdem/simulation.hpp"
 
 #include "support/cli_fixture.hpp"
+#include "support/sdem_config.hpp"
 
 namespace {
 using smear::test::CliResult;
@@ -82,10 +85,12 @@ TEST_F(SdemBiaxialNotes, SettleTakesThreadsAndGivesTheSameStateOnEach) {
 }  // namespace
 
 namespace {
-// R.json without the fields that hold wall-clock times.
-nlohmann::json without_wall_times(nlohmann::json j) {
+// R.json without what says how it was run: wall-clock times, and whether tests were resumed.
+nlohmann::json without_run_details(nlohmann::json j) {
   j.erase("wall_time_s");
   for (auto& r : j["runs"]) r.erase("wall_time_s");
+  if (j["resumed_tests"].get<std::size_t>() > 0) j["notes"].erase(j["notes"].size() - 1);
+  j.erase("resumed_tests");
   return j;
 }
 }  // namespace
@@ -93,22 +98,103 @@ nlohmann::json without_wall_times(nlohmann::json j) {
 TEST_F(SdemBiaxialNotes, AStoppedRunOfSeveralConfiningStressesGoesOnWithResume) {
   // helper qa: a stopped multi-sigma3 run lost every finished test. Each is now kept in
   // R.json.partial/ and --resume takes it from there: the same R.json as an unbroken run.
-  const std::string args = " --phi 25 --particles 100 --strain 0.02 --threads 1 --confining 5000"
-                           " --confining 10000 --confining 20000 --out ";
-  const CliResult whole = run("sdem biaxial" + args + path("whole.json"));
+  const std::string opts = " --phi 25 --particles 100 --strain 0.02 --threads 1 --out ";
+  const std::string sigmas = " --confining 5000 --confining 10000 --confining 20000";
+  const CliResult whole = run("sdem biaxial" + sigmas + opts + path("whole.json"));
   ASSERT_EQ(whole.code, 0) << whole.err;
   EXPECT_FALSE(std::filesystem::exists(path("whole.json.partial")));
   // stop a second run as soon as its first test is kept
-  const std::string cmd = "'" + std::string(SMEAR_EXE) + "' sdem biaxial" + args + "'" + path("cut.json") +
-                          "' 2>/dev/null & pid=$!; i=0; while [ ! -f '" + path("cut.json.partial/test-1.json") +
-                          "' ] && [ $i -lt 600 ]; do sleep 0.05; i=$((i+1)); done; kill -TERM $pid; wait $pid";
+  const std::string dir = path("cut.json.partial");
+  const std::string cmd = "'" + std::string(SMEAR_EXE) + "' sdem biaxial" + sigmas + opts + "'" + path("cut.json") +
+                          "' 2>/dev/null & pid=$!; i=0; while [ -z \"$(ls '" + dir +
+                          "'/test-*.json 2>/dev/null)\" ] && [ $i -lt 600 ]; do sleep 0.05; i=$((i+1)); done; "
+                          "kill -TERM $pid; wait $pid";
   std::system(cmd.c_str());
   if (std::filesystem::exists(path("cut.json"))) GTEST_SKIP() << "the run finished before it was stopped";
-  ASSERT_TRUE(std::filesystem::exists(path("cut.json.partial/test-1.json")));
-  const CliResult resumed = run("sdem biaxial --resume" + args + path("cut.json"));
+  ASSERT_TRUE(std::filesystem::exists(dir + "/.smear-biaxial-tests"));
+  // resumed with the sigma3 in another order: each finds its own kept test
+  const CliResult resumed =
+      run("sdem biaxial --resume --confining 20000 --confining 5000 --confining 10000" + opts + path("cut.json"));
   ASSERT_EQ(resumed.code, 0) << resumed.err;
-  EXPECT_NE(resumed.err.find("taken from"), std::string::npos) << resumed.err;
-  EXPECT_FALSE(std::filesystem::exists(path("cut.json.partial")));
-  EXPECT_EQ(without_wall_times(nlohmann::json::parse(smear::test::slurp(path("cut.json")))),
-            without_wall_times(nlohmann::json::parse(smear::test::slurp(path("whole.json")))));
+  EXPECT_NE(resumed.err.find("(kept) phi 25.0 c 0 s3 5000"), std::string::npos) << resumed.err;
+  EXPECT_FALSE(std::filesystem::exists(dir));
+  auto reordered = nlohmann::json::parse(smear::test::slurp(path("cut.json")));
+  EXPECT_GE(reordered["resumed_tests"].get<int>(), 1);
+  // the same tests, listed in another order
+  const CliResult again = run("sdem biaxial --confining 20000 --confining 5000 --confining 10000" + opts +
+                              path("again.json"));
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_EQ(without_run_details(reordered),
+            without_run_details(nlohmann::json::parse(smear::test::slurp(path("again.json")))));
+
+  // a directory of that name that smear did not make is left alone, and nothing is kept
+  std::filesystem::create_directories(path("mine.json.partial"));
+  write("mine.json.partial/notes.txt", "precious");
+  const CliResult mine = run("sdem biaxial" + sigmas + opts + path("mine.json"));
+  ASSERT_EQ(mine.code, 0) << mine.err;
+  EXPECT_NE(mine.err.find("was not made by smear"), std::string::npos) << mine.err;
+  EXPECT_EQ(smear::test::slurp(path("mine.json.partial/notes.txt")), "precious");
+  // a single test keeps nothing
+  const CliResult one = run("sdem biaxial --confining 5000" + opts + path("one.json"));
+  ASSERT_EQ(one.code, 0) << one.err;
+  EXPECT_FALSE(std::filesystem::exists(path("one.json.partial")));
+}
+
+TEST(BiaxialRunState, EveryFieldComesBackAsItWas) {
+  // review: the resume test compares R.json, which leaves out the band field and the
+  // lateral profile that --band-figure draws; here every field differs and must return.
+  smear::sdem::BiaxialResult r;
+  double v = 1.0;
+  auto next = [&v] { return v += 0.125; };
+  r.confining_pa = next();
+  r.curve = {{next(), next(), next(), next()}, {next(), -0.0, HUGE_VAL, next()}};
+  using R = smear::sdem::BiaxialResult;
+  const std::vector<double R::*> numbers = {
+      &R::peak_stress_ratio, &R::peak_axial_strain, &R::friction_angle_peak_deg,
+      &R::friction_angle_residual_deg, &R::peak_p_pa, &R::peak_q_pa, &R::shear_band_angle_deg,
+      &R::shear_band_theta_deg, &R::shear_band_offset_m, &R::shear_band_score,
+      &R::shear_band_null_score_max, &R::shear_band_p_value, &R::shear_band_correlation_angle_deg,
+      &R::band_from_strain, &R::band_to_strain, &R::porosity_initial, &R::dt_s,
+      &R::strain_rate_per_s, &R::wall_time_s, &R::max_overlap_ratio};
+  for (auto f : numbers) r.*f = next();
+  r.shear_band_null_score = std::numeric_limits<double>::quiet_NaN();
+  r.dilatancy_angle_deg = -HUGE_VAL;
+  const std::vector<std::vector<double> R::*> series = {
+      &R::shear_band_correlation, &R::band_x, &R::band_y, &R::band_shear_strain,
+      &R::lateral_profile_y, &R::lateral_profile_left_x, &R::lateral_profile_right_x};
+  for (auto f : series) r.*f = {next(), next(), 5e-324};
+  r.shear_band_localised = true;
+  r.consolidated = false;
+  r.lateral_segments = 7;
+  r.particles = 1234;
+  r.steps = (1ull << 60) + 3;
+  r.consolidation_steps = 99;
+  r.warnings = {"w \"1\"\n", "w2"};
+  r.notes = {"n"};
+  r.summary = "phi 25 \u00b0";
+  const auto text = smear::cli::biaxial_run_state(r).dump();
+  const auto b = smear::cli::biaxial_run_from_state(nlohmann::json::parse(text));
+  // the same state again, bit for bit (NaN, -0 and ±inf included)
+  EXPECT_EQ(smear::cli::biaxial_run_state(b).dump(), text);
+  EXPECT_TRUE(std::isnan(b.shear_band_null_score));
+  EXPECT_EQ(b.dilatancy_angle_deg, -HUGE_VAL);
+  EXPECT_EQ(b.curve[1].sigma1_pa, HUGE_VAL);
+  EXPECT_TRUE(std::signbit(b.curve[1].volumetric_strain));
+  // every field set above, one by one (a field the state left out would come back as 0)
+  EXPECT_EQ(b.confining_pa, r.confining_pa);
+  for (std::size_t k = 0; k < numbers.size(); ++k) EXPECT_EQ(b.*numbers[k], r.*numbers[k]) << k;
+  for (std::size_t k = 0; k < series.size(); ++k) EXPECT_EQ(b.*series[k], r.*series[k]) << k;
+  EXPECT_EQ(b.curve.size(), 2u);
+  EXPECT_EQ(b.curve[0].axial_strain, r.curve[0].axial_strain);
+  EXPECT_EQ(b.curve[1].sigma3_pa, r.curve[1].sigma3_pa);
+  EXPECT_TRUE(b.shear_band_localised);
+  EXPECT_EQ(b.lateral_segments, 7u);
+  EXPECT_EQ(b.particles, 1234u);
+  EXPECT_EQ(b.consolidation_steps, 99u);
+  EXPECT_EQ(b.notes, r.notes);
+  EXPECT_EQ(b.steps, r.steps);
+  EXPECT_EQ(b.summary, r.summary);
+  EXPECT_EQ(b.warnings, r.warnings);
+  EXPECT_EQ(b.shear_band_offset_m, r.shear_band_offset_m);
+  EXPECT_FALSE(b.consolidated);
 }

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -188,6 +189,109 @@ void run_settle(const SettleArgs& a) {
   if (!sum.settled) std::cerr << "sdem settle: warning: not static within max_time_s\n";
 }
 
+/// The finished tests of a biaxial run over several sigma3, kept beside R.json in OUT.partial/
+/// so that a stopped run goes on with --resume. Only a directory smear made (it holds the
+/// marker file) is ever cleared; one it did not make is left alone and nothing is kept.
+/// Each test's file is named by a hash of its key (what decided the result: the build, φ, c,
+/// σ3 and the settings), so reordered or added σ3 still find theirs. Keeping is best effort:
+/// a file that cannot be written is a note, not a failed run.
+class KeptTests {
+ public:
+  KeptTests(const std::string& out, std::size_t tests, bool resume)
+      : dir_(out + ".partial"), resume_(resume) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    // nothing beside a device, FIFO or descriptor (/dev/stdout), nor for a single test
+    const bool special = out.rfind("/dev/", 0) == 0 || out.rfind("/proc/", 0) == 0 ||
+                         (fs::exists(fs::symlink_status(out, ec)) && !fs::is_regular_file(fs::symlink_status(out, ec)));
+    on_ = tests >= 2 && !special;
+    if (!on_) return;
+    if (fs::exists(fs::symlink_status(dir_, ec))) {
+      if (!ours()) {
+        std::cerr << "sdem biaxial: note: " << dir_.string() << " exists and was not made by smear: "
+                  << "finished tests are not kept (move it to keep them)\n";
+        on_ = false;
+        return;
+      }
+      if (!resume_) clear();
+    }
+    if (!resume_)
+      std::cerr << "sdem biaxial: each finished test is kept in " << dir_.string()
+                << "; if stopped, run the same command with --resume\n";
+  }
+  /// Identifies the running binary (size and modification time): a kept test from another
+  /// build is run again, since the version number does not change with the engine (review).
+  static std::string build_identity() {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    const auto size = fs::file_size(exe, ec);
+    const auto when = fs::last_write_time(exe, ec).time_since_epoch().count();
+    return std::string(version_string()) + "/" + std::to_string(size) + "/" + std::to_string(when);
+  }
+  std::optional<sdem::BiaxialResult> find(const nlohmann::json& key) const {
+    if (!on_ || !resume_) return std::nullopt;
+    const std::filesystem::path file = file_of(key);
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(file, ec)) return std::nullopt;
+    try {
+      std::ifstream in(file);
+      const auto j = nlohmann::json::parse(in);
+      if (j.at("key") == key) return biaxial_run_from_state(j.at("result"));
+    } catch (const std::exception& e) {
+      std::cerr << "sdem biaxial: note: " << file.string() << " cannot be read (" << e.what()
+                << "): this test runs again\n";
+    }
+    return std::nullopt;
+  }
+  void keep(const nlohmann::json& key, const sdem::BiaxialResult& r) {
+    if (!on_) return;
+    namespace fs = std::filesystem;
+    try {
+      std::error_code ec;
+      if (!fs::is_directory(dir_, ec)) {
+        fs::create_directories(dir_, ec);
+        write_file_atomic((dir_ / kMarker).string(), "made by smear sdem biaxial: finished tests of a run, for --resume\n");
+      }
+      write_file_atomic(file_of(key).string(),
+                        nlohmann::json({{"key", key}, {"result", biaxial_run_state(r)}}).dump() + "\n");
+    } catch (const std::exception& e) {
+      std::cerr << "sdem biaxial: note: cannot keep the finished test in " << dir_.string() << " ("
+                << e.what() << "): the run goes on, but --resume will not find it\n";
+      on_ = false;
+    }
+  }
+  /// Removes the kept tests and the directory (only smear's files, and only from its own).
+  void clear() const {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (!ours()) return;
+    for (const auto& e : fs::directory_iterator(dir_, ec)) {
+      const std::string name = e.path().filename().string();
+      if ((name.rfind("test-", 0) == 0 && e.path().extension() == ".json") || name == kMarker)
+        fs::remove(e.path(), ec);
+    }
+    fs::remove(dir_, ec);  // only when empty
+  }
+
+ private:
+  static constexpr const char* kMarker = ".smear-biaxial-tests";
+  bool ours() const {
+    std::error_code ec;
+    return std::filesystem::is_directory(std::filesystem::symlink_status(dir_, ec)) &&
+           std::filesystem::is_regular_file(dir_ / kMarker, ec);
+  }
+  std::filesystem::path file_of(const nlohmann::json& key) const {
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx",
+                  static_cast<unsigned long long>(std::hash<std::string>{}(key.dump())));
+    return dir_ / (std::string("test-") + hex + ".json");
+  }
+  std::filesystem::path dir_;
+  bool resume_ = false;
+  bool on_ = false;
+};
+
 struct BiaxialArgs {
   double phi = 25, cohesion = 0;
   std::vector<double> confining;
@@ -302,47 +406,24 @@ void run_biaxial_cmd(const BiaxialArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<sdem::BiaxialResult> runs;
   // Each finished test is kept in OUT.partial/ (with what decided it), so that a stopped
-  // run of several sigma3 goes on with --resume from the first one not finished; the
-  // directory goes once R.json is written (helper qa: a stopped run lost every test).
-  namespace fs = std::filesystem;
-  const fs::path partial = a.out + ".partial";
-  std::error_code pec;
-  // an --out that is a device or FIFO (/dev/stdout) keeps nothing beside it
-  const bool special_out = fs::exists(a.out, pec) && !fs::is_regular_file(a.out, pec);
-  if (!a.resume && !special_out) fs::remove_all(partial, pec);
-  if (!special_out) fs::create_directories(partial, pec);
-  // nor does one in a directory that takes no new directory: it still runs, unkept
-  const bool keep = !special_out && !pec && fs::is_directory(partial);
-  if (!keep && conf.size() > 1)
-    std::cerr << "sdem biaxial: note: cannot create " << partial.string()
-              << ": finished tests are not kept, and --resume has nothing to take\n";
-  else if (conf.size() > 1 && !a.resume)
-    std::cerr << "sdem biaxial: each finished test is kept in " << partial.string()
-              << "; if stopped, run the same command with --resume\n";
+  // run of several sigma3 goes on with --resume (helper qa: a stopped run lost every test).
+  KeptTests kept(a.out, conf.size(), a.resume);
+  std::size_t taken = 0;
   for (std::size_t k = 0; k < conf.size(); ++k) {
     o.confining_pa = conf[k];
     nlohmann::json settings = biaxial_settings_json(o);
     settings.erase("threads");  // the result does not depend on it: a resume may use others
-    const nlohmann::json key = {{"smear_version", version_string()}, {"friction_angle_deg", o.friction_angle_deg},
+    const nlohmann::json key = {{"format", 1}, {"smear_build", KeptTests::build_identity()},
+                                {"friction_angle_deg", o.friction_angle_deg},
                                 {"cohesion_pa", o.cohesion_pa}, {"confining_pa", o.confining_pa},
                                 {"settings", settings}};
-    const fs::path kept = partial / ("test-" + std::to_string(k + 1) + ".json");
-    if (keep && a.resume && fs::is_regular_file(kept, pec)) {
-      try {
-        std::ifstream in(kept);
-        const auto j = nlohmann::json::parse(in);
-        if (j.at("key") == key) {
-          runs.push_back(biaxial_run_from_state(j.at("result")));
-          std::cerr << "sdem biaxial: sigma3 " << format_value(conf[k]) << " Pa: taken from "
-                    << kept.string() << " (--resume)\n";
-          continue;
-        }
-        std::cerr << "sdem biaxial: note: " << kept.string()
-                  << " was made with other settings: this test runs again\n";
-      } catch (const std::exception& e) {
-        std::cerr << "sdem biaxial: note: " << kept.string() << " cannot be read (" << e.what()
-                  << "): this test runs again\n";
-      }
+    if (auto found = kept.find(key)) {
+      runs.push_back(std::move(*found));
+      ++taken;
+      std::cerr << "sdem biaxial: (kept) " << runs.back().summary << "\n";
+      for (const auto& w : runs.back().warnings) std::cerr << "sdem biaxial: (kept) warning: " << w << "\n";
+      for (const auto& w : runs.back().notes) std::cerr << "sdem biaxial: (kept) note: " << w << "\n";
+      continue;
     }
     const auto tr = std::chrono::steady_clock::now();
     double last_report = 0;
@@ -386,9 +467,7 @@ void run_biaxial_cmd(const BiaxialArgs& a) {
       std::cerr << line;
     };
     runs.push_back(sdem::run_biaxial(o, progress));
-    if (keep)
-      write_file_atomic(kept.string(),
-                        nlohmann::json({{"key", key}, {"result", biaxial_run_state(runs.back())}}).dump() + "\n");
+    kept.keep(key, runs.back());
     std::cerr << "sdem biaxial: " << runs.back().summary << "\n";
     for (const auto& w : runs.back().warnings) std::cerr << "sdem biaxial: warning: " << w << "\n";
     for (const auto& w : runs.back().notes) std::cerr << "sdem biaxial: note: " << w << "\n";
@@ -414,9 +493,9 @@ void run_biaxial_cmd(const BiaxialArgs& a) {
     for (const auto& w : biaxial_summary_notes(runs)) std::cerr << "sdem biaxial: note: " << w << "\n";
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  write_file_atomic(a.out, biaxial_result_json(o, runs, env.get(), wall));
+  write_file_atomic(a.out, biaxial_result_json(o, runs, env.get(), wall, taken));
+  kept.clear();  // R.json holds them now
   if (!a.band_figure.empty()) figures::draw_biaxial_band_plot(a.band_figure, o, runs);
-  if (keep) fs::remove_all(partial, pec);
 }
 
 struct PlotArgs {

@@ -181,8 +181,8 @@ std::optional<analytic::PredictionDistribution> add_probabilistic_keys(
   std::vector<std::string> notes = um.notes;
   notes.insert(notes.end(), d.notes.begin(), d.notes.end());
   if (um.inputs.empty())  // helper qa: a silent run of identical samples
-    notes.push_back("no input is uncertain (no \"dist\" object in the stratigraphy or fault): "
-                    "every sample is the base case, so P10 = P50 = P90");
+    notes.push_back("no input is uncertain (no \"dist\" object with any spread in the "
+                    "stratigraphy or fault): every sample is the base case, so P10 = P50 = P90");
   u["notes"] = notes;
   doc["uncertainty"] = std::move(u);
   return d;

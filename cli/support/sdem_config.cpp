@@ -177,13 +177,19 @@ nlohmann::json biaxial_settings_json(const sdem::BiaxialOptions& o) {
 }
 
 namespace {
-// A run's state file holds every field of a BiaxialResult; NaN, which JSON cannot hold,
-// is written as null and read back as NaN.
-nlohmann::json number_or_null(double v) { return std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v); }
-double number_from(const nlohmann::json& j, const char* key) {
-  const auto& v = j.at(key);
-  return v.is_null() ? std::numeric_limits<double>::quiet_NaN() : v.get<double>();
+// A run's state file holds every field of a BiaxialResult; NaN and ±inf, which JSON cannot
+// hold, are written as null and "inf"/"-inf" and read back as they were.
+nlohmann::json number_or_null(double v) {
+  if (std::isnan(v)) return nullptr;
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  return v;
 }
+double number_of(const nlohmann::json& v) {
+  if (v.is_null()) return std::numeric_limits<double>::quiet_NaN();
+  if (v.is_string()) return v.get<std::string>() == "-inf" ? -HUGE_VAL : HUGE_VAL;
+  return v.get<double>();
+}
+double number_from(const nlohmann::json& j, const char* key) { return number_of(j.at(key)); }
 }  // namespace
 
 namespace {
@@ -219,7 +225,9 @@ constexpr std::pair<const char*, std::vector<double> Result::*> kResultSeries[] 
 nlohmann::json biaxial_run_state(const sdem::BiaxialResult& r) {
   nlohmann::json j;
   nlohmann::json curve = nlohmann::json::array();
-  for (const auto& c : r.curve) curve.push_back({c.axial_strain, c.volumetric_strain, c.sigma1_pa, c.sigma3_pa});
+  for (const auto& c : r.curve)
+    curve.push_back({number_or_null(c.axial_strain), number_or_null(c.volumetric_strain),
+                     number_or_null(c.sigma1_pa), number_or_null(c.sigma3_pa)});
   j["curve"] = curve;
   for (const auto& [key, field] : kResultNumbers) j[key] = number_or_null(r.*field);
   for (const auto& [key, field] : kResultSeries) {
@@ -242,11 +250,11 @@ nlohmann::json biaxial_run_state(const sdem::BiaxialResult& r) {
 sdem::BiaxialResult biaxial_run_from_state(const nlohmann::json& j) {
   sdem::BiaxialResult r;
   for (const auto& c : j.at("curve"))
-    r.curve.push_back({c.at(0).get<double>(), c.at(1).get<double>(), c.at(2).get<double>(), c.at(3).get<double>()});
+    r.curve.push_back({number_of(c.at(0)), number_of(c.at(1)), number_of(c.at(2)), number_of(c.at(3))});
   for (const auto& [key, field] : kResultNumbers) r.*field = number_from(j, key);
   for (const auto& [key, field] : kResultSeries)
     for (const auto& x : j.at(key))
-      (r.*field).push_back(x.is_null() ? std::numeric_limits<double>::quiet_NaN() : x.get<double>());
+      (r.*field).push_back(number_of(x));
   r.shear_band_localised = j.at("shear_band_localised").get<bool>();
   r.consolidated = j.at("consolidated").get<bool>();
   r.lateral_segments = j.at("lateral_segments").get<std::size_t>();
@@ -302,7 +310,8 @@ std::vector<std::string> biaxial_summary_notes(const std::vector<sdem::BiaxialRe
 
 std::string biaxial_result_json(const sdem::BiaxialOptions& o,
                                 const std::vector<sdem::BiaxialResult>& runs,
-                                const sdem::EnvelopeFit* env, double wall_time_s) {
+                                const sdem::EnvelopeFit* env, double wall_time_s,
+                                std::size_t resumed_tests) {
   using nlohmann::json;
   json out;
   out["schema"] = "smear-biaxial/1";
@@ -407,7 +416,13 @@ std::string biaxial_result_json(const sdem::BiaxialOptions& o,
     for (const auto& w : r.warnings) all.push_back("sigma3 " + format_value(r.confining_pa) + " Pa: " + w);
   for (const auto& w : envelope_warnings(runs)) all.push_back(w);
   out["warnings"] = all;
-  out["notes"] = biaxial_summary_notes(runs);
+  std::vector<std::string> notes = biaxial_summary_notes(runs);
+  if (resumed_tests > 0)
+    notes.push_back(std::to_string(resumed_tests) + " of the " + std::to_string(runs.size()) +
+                    " tests were taken from a stopped run (--resume): wall_time_s is this run's, "
+                    "each run's own is in runs[]");
+  out["notes"] = notes;
+  out["resumed_tests"] = resumed_tests;
   return out.dump(2) + "\n";
 }
 

@@ -65,10 +65,12 @@ nlohmann::json biaxial_settings_json(const sdem::BiaxialOptions& options);
 nlohmann::json biaxial_run_state(const sdem::BiaxialResult& result);
 sdem::BiaxialResult biaxial_run_from_state(const nlohmann::json& state);
 
-/// R.json of `smear sdem biaxial` (schema "smear-biaxial/1").
+/// R.json of `smear sdem biaxial` (schema "smear-biaxial/1"); `resumed_tests` of the runs
+/// were taken from a stopped run's kept tests (--resume), which R.json then says.
 std::string biaxial_result_json(const sdem::BiaxialOptions& options,
                                 const std::vector<sdem::BiaxialResult>& runs,
-                                const sdem::EnvelopeFit* envelope, double wall_time_s);
+                                const sdem::EnvelopeFit* envelope, double wall_time_s,
+                                std::size_t resumed_tests = 0);
 
 /// The curves of an R.json file for plotting: per run (σ3, ε, σ1, σ3, εv).
 struct BiaxialCurves {
