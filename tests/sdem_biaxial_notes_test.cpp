@@ -127,16 +127,25 @@ TEST_F(SdemBiaxialNotes, AStoppedRunOfSeveralConfiningStressesGoesOnWithResume) 
   EXPECT_EQ(without_run_details(reordered),
             without_run_details(nlohmann::json::parse(smear::test::slurp(path("again.json")))));
 
-  // a directory of that name that smear did not make is left alone, and nothing is kept
+  // a directory of that name that smear did not make is left alone, even its test-*.json,
+  // and nothing is kept
   std::filesystem::create_directories(path("mine.json.partial"));
-  write("mine.json.partial/notes.txt", "precious");
+  write("mine.json.partial/test-1.json", "precious");
   const CliResult mine = run("sdem biaxial" + sigmas + opts + path("mine.json"));
   ASSERT_EQ(mine.code, 0) << mine.err;
   EXPECT_NE(mine.err.find("was not made by smear"), std::string::npos) << mine.err;
-  EXPECT_EQ(smear::test::slurp(path("mine.json.partial/notes.txt")), "precious");
-  // a single test keeps nothing
+  EXPECT_EQ(smear::test::slurp(path("mine.json.partial/test-1.json")), "precious");
+  // smear's own directory with a temporary a killed write left: cleared all the same
+  std::filesystem::create_directories(path("k.json.partial"));
+  write("k.json.partial/.smear-biaxial-tests", "marker");
+  write("k.json.partial/.test-0123456789abcdef.json.tmp-99999", "cut short");
+  const CliResult k = run("sdem biaxial --resume" + sigmas + opts + path("k.json"));
+  ASSERT_EQ(k.code, 0) << k.err;
+  EXPECT_FALSE(std::filesystem::exists(path("k.json.partial")));
+  // a single test keeps nothing and says nothing of keeping
   const CliResult one = run("sdem biaxial --confining 5000" + opts + path("one.json"));
   ASSERT_EQ(one.code, 0) << one.err;
+  EXPECT_EQ(one.err.find("is kept in"), std::string::npos) << one.err;
   EXPECT_FALSE(std::filesystem::exists(path("one.json.partial")));
 }
 

@@ -200,36 +200,37 @@ class KeptTests {
   KeptTests(const std::string& out, std::size_t tests, bool resume)
       : dir_(out + ".partial"), resume_(resume) {
     namespace fs = std::filesystem;
+    if (tests < 2) return;  // one test: nothing to resume
     std::error_code ec;
-    // nothing beside a device, FIFO or descriptor (/dev/stdout), nor for a single test
-    const bool special = out.rfind("/dev/", 0) == 0 || out.rfind("/proc/", 0) == 0 ||
-                         (fs::exists(fs::symlink_status(out, ec)) && !fs::is_regular_file(fs::symlink_status(out, ec)));
-    on_ = tests >= 2 && !special;
-    if (!on_) return;
-    if (fs::exists(fs::symlink_status(dir_, ec))) {
-      if (!ours()) {
-        std::cerr << "sdem biaxial: note: " << dir_.string() << " exists and was not made by smear: "
-                  << "finished tests are not kept (move it to keep them)\n";
-        on_ = false;
-        return;
-      }
-      if (!resume_) clear();
+    // nothing beside a device, FIFO or descriptor (/dev/stdout); a link to a file is a file
+    const fs::file_status st = fs::status(out, ec);
+    const bool descriptor = out == "/dev/stdout" || out == "/dev/stderr" ||
+                            out.rfind("/dev/fd/", 0) == 0 || out.rfind("/proc/self/fd/", 0) == 0;
+    const bool special = descriptor || (fs::exists(st) && !fs::is_regular_file(st));
+    build_ = build_identity();
+    if (special || build_.empty()) {
+      std::cerr << "sdem biaxial: note: finished tests are not kept ("
+                << (special ? "--out is not a file" : "this binary cannot be identified")
+                << "), so --resume would have nothing to take\n";
+      return;
     }
+    if (fs::exists(fs::symlink_status(dir_, ec)) && !ours()) {
+      std::cerr << "sdem biaxial: note: " << dir_.string() << " exists and was not made by smear: "
+                << "finished tests are not kept (move it to keep them)\n";
+      return;
+    }
+    on_ = true;
+    if (!resume_) clear();
+    if (resume_)  // what a stopped run left, to say afterwards which of it went unused
+      for (const auto& e : fs::directory_iterator(dir_, ec))
+        if (is_test_file(e.path())) found_.push_back(e.path().filename().string());
     if (!resume_)
       std::cerr << "sdem biaxial: each finished test is kept in " << dir_.string()
                 << "; if stopped, run the same command with --resume\n";
   }
-  /// Identifies the running binary (size and modification time): a kept test from another
-  /// build is run again, since the version number does not change with the engine (review).
-  static std::string build_identity() {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-    const auto size = fs::file_size(exe, ec);
-    const auto when = fs::last_write_time(exe, ec).time_since_epoch().count();
-    return std::string(version_string()) + "/" + std::to_string(size) + "/" + std::to_string(when);
-  }
-  std::optional<sdem::BiaxialResult> find(const nlohmann::json& key) const {
+  /// What identifies the build in a key ("" if unknown: then nothing is kept).
+  const std::string& build() const { return build_; }
+  std::optional<sdem::BiaxialResult> find(const nlohmann::json& key) {
     if (!on_ || !resume_) return std::nullopt;
     const std::filesystem::path file = file_of(key);
     std::error_code ec;
@@ -237,22 +238,34 @@ class KeptTests {
     try {
       std::ifstream in(file);
       const auto j = nlohmann::json::parse(in);
-      if (j.at("key") == key) return biaxial_run_from_state(j.at("result"));
+      if (j.at("key") == key) {
+        used_.push_back(file.filename().string());
+        return biaxial_run_from_state(j.at("result"));
+      }
     } catch (const std::exception& e) {
       std::cerr << "sdem biaxial: note: " << file.string() << " cannot be read (" << e.what()
                 << "): this test runs again\n";
     }
     return std::nullopt;
   }
+  /// After a resumed run: says how many kept tests matched none of its tests.
+  void note_unused() const {
+    if (!on_ || !resume_) return;
+    std::size_t unused = 0;
+    for (const auto& name : found_)
+      if (std::find(used_.begin(), used_.end(), name) == used_.end()) ++unused;
+    if (unused > 0)
+      std::cerr << "sdem biaxial: note: " << unused << " kept test(s) in " << dir_.string()
+                << " were made by another build or with other settings, and their tests ran again\n";
+  }
   void keep(const nlohmann::json& key, const sdem::BiaxialResult& r) {
     if (!on_) return;
     namespace fs = std::filesystem;
     try {
       std::error_code ec;
-      if (!fs::is_directory(dir_, ec)) {
-        fs::create_directories(dir_, ec);
+      fs::create_directories(dir_, ec);
+      if (!fs::is_regular_file(dir_ / kMarker, ec))
         write_file_atomic((dir_ / kMarker).string(), "made by smear sdem biaxial: finished tests of a run, for --resume\n");
-      }
       write_file_atomic(file_of(key).string(),
                         nlohmann::json({{"key", key}, {"result", biaxial_run_state(r)}}).dump() + "\n");
     } catch (const std::exception& e) {
@@ -261,25 +274,48 @@ class KeptTests {
       on_ = false;
     }
   }
-  /// Removes the kept tests and the directory (only smear's files, and only from its own).
+  /// Removes what smear wrote there (kept tests, their temporaries, then the marker) and the
+  /// directory once it is empty; anything else in it stays, and so does the marker.
   void clear() const {
     namespace fs = std::filesystem;
     std::error_code ec;
     if (!ours()) return;
-    for (const auto& e : fs::directory_iterator(dir_, ec)) {
-      const std::string name = e.path().filename().string();
-      if ((name.rfind("test-", 0) == 0 && e.path().extension() == ".json") || name == kMarker)
+    for (const auto& e : fs::directory_iterator(dir_, ec))
+      if (is_test_file(e.path()) || AtomicOutput::is_temporary_name(e.path().filename().string()))
         fs::remove(e.path(), ec);
+    if (fs::is_empty(dir_, ec)) return void(fs::remove(dir_, ec));
+    bool only_marker = true;
+    for (const auto& e : fs::directory_iterator(dir_, ec))
+      only_marker = only_marker && e.path().filename() == kMarker;
+    if (only_marker) {
+      fs::remove(dir_ / kMarker, ec);
+      fs::remove(dir_, ec);
     }
-    fs::remove(dir_, ec);  // only when empty
   }
 
  private:
   static constexpr const char* kMarker = ".smear-biaxial-tests";
+  /// The running binary's size and modification time (through /proc/self/exe, which still
+  /// resolves when the file was replaced meanwhile): a kept test from another build runs
+  /// again, since the version number does not change with the engine (review).
+  static std::string build_identity() {
+    namespace fs = std::filesystem;
+    std::error_code ec1, ec2;
+    const auto size = fs::file_size("/proc/self/exe", ec1);
+    const auto when = fs::last_write_time("/proc/self/exe", ec2);
+    if (ec1 || ec2) return {};
+    return std::string(version_string()) + "/" + std::to_string(size) + "/" +
+           std::to_string(when.time_since_epoch().count());
+  }
+  static bool is_test_file(const std::filesystem::path& p) {
+    return p.filename().string().rfind("test-", 0) == 0 && p.extension() == ".json";
+  }
+  /// smear's directory: it holds the marker, or nothing at all (a run stopped between
+  /// making it and writing the marker)
   bool ours() const {
     std::error_code ec;
-    return std::filesystem::is_directory(std::filesystem::symlink_status(dir_, ec)) &&
-           std::filesystem::is_regular_file(dir_ / kMarker, ec);
+    if (!std::filesystem::is_directory(std::filesystem::symlink_status(dir_, ec))) return false;
+    return std::filesystem::is_regular_file(dir_ / kMarker, ec) || std::filesystem::is_empty(dir_, ec);
   }
   std::filesystem::path file_of(const nlohmann::json& key) const {
     char hex[17];
@@ -290,6 +326,9 @@ class KeptTests {
   std::filesystem::path dir_;
   bool resume_ = false;
   bool on_ = false;
+  std::string build_;
+  std::vector<std::string> found_;  // kept files there when a resumed run started
+  std::vector<std::string> used_;   // those of them it took
 };
 
 struct BiaxialArgs {
@@ -413,7 +452,7 @@ void run_biaxial_cmd(const BiaxialArgs& a) {
     o.confining_pa = conf[k];
     nlohmann::json settings = biaxial_settings_json(o);
     settings.erase("threads");  // the result does not depend on it: a resume may use others
-    const nlohmann::json key = {{"format", 1}, {"smear_build", KeptTests::build_identity()},
+    const nlohmann::json key = {{"format", 1}, {"smear_build", kept.build()},
                                 {"friction_angle_deg", o.friction_angle_deg},
                                 {"cohesion_pa", o.cohesion_pa}, {"confining_pa", o.confining_pa},
                                 {"settings", settings}};
@@ -493,6 +532,7 @@ void run_biaxial_cmd(const BiaxialArgs& a) {
     for (const auto& w : biaxial_summary_notes(runs)) std::cerr << "sdem biaxial: note: " << w << "\n";
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  kept.note_unused();
   write_file_atomic(a.out, biaxial_result_json(o, runs, env.get(), wall, taken));
   kept.clear();  // R.json holds them now
   if (!a.band_figure.empty()) figures::draw_biaxial_band_plot(a.band_figure, o, runs);
