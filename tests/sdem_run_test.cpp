@@ -360,9 +360,10 @@ TEST(SdemRun, CorruptOrMismatchedCheckpointOnResumeExitsTwoNamingTheFile) {
   expect_refused("driver of another engine", [&](const fs::path& ckpt) {
     fs::copy_file(early, ckpt / engine_name, fs::copy_options::overwrite_existing);
   }, engine_name);
+  // said as such (helper qa: it read "not the engine checkpoint driver.txt was written with")
   expect_refused("truncated engine", [&](const fs::path& ckpt) {
     fs::resize_file(ckpt / engine_name, fs::file_size(ckpt / engine_name) / 2);
-  }, engine_name);
+  }, "truncated or altered");
   expect_refused("flipped byte", [&](const fs::path& ckpt) {
     std::fstream f(ckpt / engine_name, std::ios::in | std::ios::out | std::ios::binary);
     f.seekg(100);

@@ -116,10 +116,17 @@ void run_settle(const SettleArgs& a) {
     last_report_s = wall_s;
     const double done = sim.time() - t_sim0;
     // this run's settling time (the cap counts from its start; --from starts at the state's t)
-    std::cerr << "  t = " << done << " s of at most " << c.settling.max_time_s
-              << " s, KE = " << sim.kinetic_energy() << " J/m, " << wall_s << " s wall, at most "
-              << (done > 0 ? std::max(0.0, wall_s / done * (c.settling.max_time_s - done)) : 0.0)
-              << " s left\n";
+    // the cap is checked every check interval, so the last one may run past it (helper qa:
+    // "t = 0.06 s of at most 0.05 s")
+    if (done < c.settling.max_time_s)
+      std::cerr << "  t = " << done << " s of at most " << c.settling.max_time_s
+                << " s, KE = " << sim.kinetic_energy() << " J/m, " << wall_s << " s wall, at most "
+                << (done > 0 ? std::max(0.0, wall_s / done * (c.settling.max_time_s - done)) : 0.0)
+                << " s left\n";
+    else
+      std::cerr << "  t = " << done << " s (max_time_s " << c.settling.max_time_s
+                << " s, reached within the last check interval), KE = " << sim.kinetic_energy()
+                << " J/m, " << wall_s << " s wall\n";
   };
   // A long settle saves its state every --checkpoint-every seconds of wall time, so that a
   // stopped one can go on with --from (helper qa: a stopped settle left an empty directory).

@@ -258,7 +258,7 @@ Simulation Simulation::load_checkpoint(const std::string& path) {
   std::uint64_t stored = 0;
   std::memcpy(&stored, bytes.data() + bytes.size() - 8, 8);
   if (fnv1a(std::string_view(bytes).substr(0, bytes.size() - 8)) != stored)
-    throw std::runtime_error(path + ": checkpoint checksum mismatch (corrupt file)");
+    throw std::runtime_error(path + ": checkpoint checksum mismatch: the file is truncated or altered");
   Reader r{bytes, sizeof kMagic, path};
   std::uint32_t version = 0;
   r.pod(version);

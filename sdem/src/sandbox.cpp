@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <fstream>
 #include <future>
 #include <limits>
@@ -525,6 +526,17 @@ Simulation load_engine_checkpoint(const std::string& driver_path, const std::str
   if (!fs::exists(status))
     bad_checkpoint(driver_path, "names the engine checkpoint " + engine_path + ", which does not exist");
   if (!fs::is_regular_file(status)) bad_checkpoint(engine_path, "not a regular file");
+  // The file's own integrity first (helper qa: a truncated file was reported as "not the
+  // engine checkpoint driver.txt was written with"), then that it is the one the driver
+  // state names.
+  std::optional<Simulation> sim;
+  try {
+    sim.emplace(Simulation::load_checkpoint(engine_path));
+  } catch (const std::exception& e) {
+    const std::string what = e.what();
+    if (what.find(engine_path) != std::string::npos) throw SandboxCheckpointError(what);
+    bad_checkpoint(engine_path, "cannot be loaded: " + what);
+  }
   if (d.version >= 2) {
     std::uint64_t sum = 0;
     if (!engine_checksum_of(engine_path, sum))
@@ -537,13 +549,7 @@ Simulation load_engine_checkpoint(const std::string& driver_path, const std::str
       bad_checkpoint(engine_path, "not the engine checkpoint " + driver_path + " was written with" + buf);
     }
   }
-  try {
-    return Simulation::load_checkpoint(engine_path);
-  } catch (const std::exception& e) {
-    const std::string what = e.what();
-    if (what.find(engine_path) != std::string::npos) throw SandboxCheckpointError(what);
-    bad_checkpoint(engine_path, "cannot be loaded: " + what);
-  }
+  return std::move(*sim);
 }
 
 /// What only the loaded engine can tell about the driver state: that the two files belong
