@@ -31,17 +31,21 @@ int main(int argc, char** argv) {
   // An unknown command word gets its own message (CLI11 says only "A subcommand is
   // required"): `smear figures`, `smear sdem foo`.
   {
+    // "predict, triangle, ...": the commands under one level
+    auto command_names = [](CLI::App& level) {
+      std::string names;
+      for (CLI::App* sub : level.get_subcommands({})) names += (names.empty() ? "" : ", ") + sub->get_name();
+      return names;
+    };
     CLI::App* level = &app;
     std::string path = "smear";
     for (int i = 1; i < argc && level->get_require_subcommand_min() > 0; ++i) {
       const std::string word = argv[i];
       if (word.empty() || word[0] == '-') break;
       CLI::App* next = nullptr;
-      std::string names;
-      for (CLI::App* sub : level->get_subcommands({})) {
-        names += (names.empty() ? "" : ", ") + sub->get_name();
+      for (CLI::App* sub : level->get_subcommands({}))
         if (sub->get_name() == word) next = sub;
-      }
+      const std::string names = command_names(*level);
       if (next == nullptr) {
         std::cerr << "smear: error: " << (path == "smear" ? std::string() : path + ": ")
                   << "unknown command '" << word << "' (commands: " << names << "; see " << path
@@ -52,17 +56,13 @@ int main(int argc, char** argv) {
       path += " " + word;
       if (i + 1 == argc && level->get_require_subcommand_min() > 0) {
         // `smear calibrate` alone: CLI11 says only "A subcommand is required"
-        std::string subs;
-        for (CLI::App* sub : level->get_subcommands({})) subs += (subs.empty() ? "" : ", ") + sub->get_name();
-        std::cerr << "smear: error: " << path << ": give one of its commands (" << subs << "; see "
+        std::cerr << "smear: error: " << path << ": give one of its commands (" << command_names(*level) << "; see "
                   << path << " --help)\n";
         return 2;
       }
     }
     if (argc == 1) {
-      std::string subs;
-      for (CLI::App* sub : app.get_subcommands({})) subs += (subs.empty() ? "" : ", ") + sub->get_name();
-      std::cerr << "smear: error: give a command (" << subs << "; see smear --help)\n";
+      std::cerr << "smear: error: give a command (" << command_names(app) << "; see smear --help)\n";
       return 2;
     }
   }

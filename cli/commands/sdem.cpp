@@ -132,18 +132,17 @@ void run_settle(const SettleArgs& a) {
   // stopped one can go on with --from (helper qa: a stopped settle left an empty directory).
   // The first save removes an earlier settle.json, which would no longer describe state.ckpt.
   const std::string state_file = (std::filesystem::path(a.out) / "state.ckpt").string();
-  const double kSettleCheckpointS = a.checkpoint_every_s;
   double last_save_s = 0;
   bool saved = false;
   auto save_now_and_then = [&] {
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (wall_s - last_save_s < kSettleCheckpointS) return;
+    if (wall_s - last_save_s < a.checkpoint_every_s) return;
     last_save_s = wall_s;
     if (!saved) {
       std::error_code ec;
       std::filesystem::remove(std::filesystem::path(a.out) / "settle.json", ec);
       std::cerr << "sdem settle: saving the state to " << state_file << " every "
-                << kSettleCheckpointS << " s; if stopped, go on with: smear sdem settle "
+                << a.checkpoint_every_s << " s; if stopped, go on with: smear sdem settle "
                 << a.config << " --from " << state_file << " --out " << a.out << "\n";
       saved = true;
     }
@@ -211,9 +210,7 @@ class KeptTests {
     std::error_code ec;
     // nothing beside a device, FIFO or descriptor (/dev/stdout); a link to a file is a file
     const fs::file_status st = fs::status(out, ec);
-    const bool descriptor = out == "/dev/stdout" || out == "/dev/stderr" ||
-                            out.rfind("/dev/fd/", 0) == 0 || out.rfind("/proc/self/fd/", 0) == 0;
-    const bool special = descriptor || (fs::exists(st) && !fs::is_regular_file(st));
+    const bool special = names_a_descriptor(out) || (fs::exists(st) && !fs::is_regular_file(st));
     build_ = build_identity();
     if (special || build_.empty()) {
       std::cerr << "sdem biaxial: note: finished tests are not kept ("
@@ -227,13 +224,14 @@ class KeptTests {
       return;
     }
     on_ = true;
-    if (!resume_) clear();
-    if (resume_)  // what a stopped run left, to say afterwards which of it went unused
+    if (resume_) {  // what a stopped run left, to say afterwards which of it went unused
       for (const auto& e : fs::directory_iterator(dir_, ec))
         if (is_test_file(e.path())) found_.push_back(e.path().filename().string());
-    if (!resume_)
+    } else {
+      clear();
       std::cerr << "sdem biaxial: each finished test is kept in " << dir_.string()
                 << "; if stopped, run the same command with --resume\n";
+    }
   }
   /// What identifies the build in a key ("" if unknown: then nothing is kept).
   const std::string& build() const { return build_; }
@@ -287,17 +285,17 @@ class KeptTests {
     namespace fs = std::filesystem;
     std::error_code ec;
     if (!ours()) return;
-    for (const auto& e : fs::directory_iterator(dir_, ec))
-      if (is_test_file(e.path()) || AtomicOutput::is_temporary_name(e.path().filename().string()))
+    bool others = false;  // files smear did not write there
+    for (const auto& e : fs::directory_iterator(dir_, ec)) {
+      const std::string name = e.path().filename().string();
+      if (is_test_file(e.path()) || AtomicOutput::is_temporary_name(name))
         fs::remove(e.path(), ec);
-    if (fs::is_empty(dir_, ec)) return void(fs::remove(dir_, ec));
-    bool only_marker = true;
-    for (const auto& e : fs::directory_iterator(dir_, ec))
-      only_marker = only_marker && e.path().filename() == kMarker;
-    if (only_marker) {
-      fs::remove(dir_ / kMarker, ec);
-      fs::remove(dir_, ec);
+      else if (name != kMarker)
+        others = true;
     }
+    if (others) return;
+    fs::remove(dir_ / kMarker, ec);
+    fs::remove(dir_, ec);
   }
 
  private:
@@ -455,6 +453,12 @@ void run_biaxial_cmd(const BiaxialArgs& a) {
   // run of several sigma3 goes on with --resume (helper qa: a stopped run lost every test).
   KeptTests kept(a.out, conf.size(), a.resume);
   std::size_t taken = 0;
+  // a test's summary, warnings and notes on stderr ("(kept) " for one taken from a stopped run)
+  auto print_run = [](const sdem::BiaxialResult& r, const char* kept_mark) {
+    std::cerr << "sdem biaxial: " << kept_mark << r.summary << "\n";
+    for (const auto& w : r.warnings) std::cerr << "sdem biaxial: " << kept_mark << "warning: " << w << "\n";
+    for (const auto& w : r.notes) std::cerr << "sdem biaxial: " << kept_mark << "note: " << w << "\n";
+  };
   for (std::size_t k = 0; k < conf.size(); ++k) {
     o.confining_pa = conf[k];
     nlohmann::json settings = biaxial_settings_json(o);
@@ -466,9 +470,7 @@ void run_biaxial_cmd(const BiaxialArgs& a) {
     if (auto found = kept.find(key)) {
       runs.push_back(std::move(*found));
       ++taken;
-      std::cerr << "sdem biaxial: (kept) " << runs.back().summary << "\n";
-      for (const auto& w : runs.back().warnings) std::cerr << "sdem biaxial: (kept) warning: " << w << "\n";
-      for (const auto& w : runs.back().notes) std::cerr << "sdem biaxial: (kept) note: " << w << "\n";
+      print_run(runs.back(), "(kept) ");
       continue;
     }
     const auto tr = std::chrono::steady_clock::now();
@@ -514,9 +516,7 @@ void run_biaxial_cmd(const BiaxialArgs& a) {
     };
     runs.push_back(sdem::run_biaxial(o, progress));
     kept.keep(key, runs.back());
-    std::cerr << "sdem biaxial: " << runs.back().summary << "\n";
-    for (const auto& w : runs.back().warnings) std::cerr << "sdem biaxial: warning: " << w << "\n";
-    for (const auto& w : runs.back().notes) std::cerr << "sdem biaxial: note: " << w << "\n";
+    print_run(runs.back(), "");
   }
   std::unique_ptr<sdem::EnvelopeFit> env;
   if (runs.size() >= 2) {

@@ -384,15 +384,10 @@ void require_creatable_output(const std::string& option, const std::string& path
   std::fclose(f);
 }
 
-namespace {
-/// A path that names one of this process's open descriptors (/dev/stdout, /dev/fd/1,
-/// /proc/self/fd/1): written through the descriptor, never replaced, whatever it points
-/// to (a shell's `> log` file is appended to, not swapped for a new one; review).
 bool names_a_descriptor(const std::string& path) {
   return path == "/dev/stdout" || path == "/dev/stderr" || path.rfind("/dev/fd/", 0) == 0 ||
          path.rfind("/proc/self/fd/", 0) == 0;
 }
-}  // namespace
 
 namespace {
 /// `path` with its symbolic links followed by hand (weakly_canonical leaves a dangling link

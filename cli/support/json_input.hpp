@@ -137,6 +137,12 @@ void require_writable_output(const std::string& option, const std::string& path)
 /// probe is the AtomicOutput temporary name and is removed again.
 void require_creatable_output(const std::string& option, const std::string& path);
 
+/// Whether `path` names one of this process's open descriptors (/dev/stdout, /dev/stderr,
+/// /dev/fd/N, /proc/self/fd/N): such an output is written through the descriptor, never
+/// replaced or given files beside it, whatever it points to (a shell's `> log` file is
+/// appended to, not swapped for a new one; review).
+bool names_a_descriptor(const std::string& path);
+
 /// The file an output `path` writes: symbolic links followed (a dangling one too), made
 /// absolute. Two outputs of one run with the same resolved path are the same file.
 std::string resolved_output_path(const std::string& path);
@@ -159,8 +165,6 @@ class AtomicOutput {
   /// Writes `content` to tmp() (OutputError when it cannot be opened or written).
   void write(std::string_view content) const;
   void commit();
-  /// Whether commit() writes into a device or FIFO (which can fail) rather than renaming.
-  bool direct() const { return direct_; }
   /// Commits every output of one run (null entries skipped): those written into devices,
   /// FIFOs or descriptors first, since their write can fail, then the renames; when one
   /// fails, the files already renamed into place are removed again (an earlier file of the

@@ -190,9 +190,7 @@ double number_of(const nlohmann::json& v) {
   return v.get<double>();
 }
 double number_from(const nlohmann::json& j, const char* key) { return number_of(j.at(key)); }
-}  // namespace
 
-namespace {
 // The fields of a BiaxialResult by name, for its state file in both directions.
 using Result = sdem::BiaxialResult;
 constexpr std::pair<const char*, double Result::*> kResultNumbers[] = {
