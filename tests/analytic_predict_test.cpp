@@ -178,6 +178,8 @@ TEST(Predict, ReverseOffsetBedHasNoNegativeLengths) {
   ASSERT_EQ(p.beds.size(), 1u);
   const auto& b = p.beds[0];
   EXPECT_NEAR(b.throw_m, -25.0, 1e-12);
+  EXPECT_EQ(b.unstable_volume_m2, 0.0);  // not Eq. 4's value of a normal offset (helper qa)
+  EXPECT_NEAR(b.phi_sand_deg, 35.0, 1e-12);  // the sand between the cutoffs
   EXPECT_EQ(b.fault_trace_length_m, 0.0);
   EXPECT_EQ(b.ssf, 0.0);
   EXPECT_EQ(b.smear_thickness_mean_m, 0.0);
@@ -229,6 +231,14 @@ TEST(Predict, ReverseOffsetAllClayBedGivesTheReverseNoteAndNoNegativeLength) {
   EXPECT_EQ(b.ssf, 0.0);
   EXPECT_EQ(b.smear_thickness_mean_m, 0.0);
   EXPECT_NE(b.note.find("reverse offset"), std::string::npos);
+  // c1 is offset normally (throw 1) but no sand bounds it: θs is undefined and reported as
+  // 0, as for an unmatched bed (it used to copy the clay's angle; helper qa)
+  const auto& c1 = p.beds[0];
+  EXPECT_NEAR(c1.throw_m, 1.0, 1e-12);
+  EXPECT_EQ(c1.phi_sand_deg, 0.0);
+  EXPECT_EQ(c1.theta_sand_deg, 0.0);
+  EXPECT_EQ(c1.unstable_volume_m2, 0.0);
+  EXPECT_NE(c1.note.find("no friction contrast"), std::string::npos);
 }
 
 TEST(Predict, FrictionAnglesJustBelowNinetyStayBelowNinetyInTheirMeans) {

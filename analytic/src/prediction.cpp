@@ -337,18 +337,22 @@ Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibrat
     b.ssf = reverse ? 0.0 : shale_smear_factor(b.throw_m, b.clay_thickness_m);
     const char* reverse_note =
         "the hanging-wall cutoff lies above the footwall cutoff (reverse offset, bed_throw_m "
-        "< 0): not modelled, no smear (fault_trace_length_m and ssf reported as 0)";
+        "< 0): not modelled, no smear (fault_trace_length_m, ssf and unstable_volume_m2 "
+        "reported as 0)";
     if (std::isnan(phi_sand)) {
-      b.phi_sand_deg = b.phi_clay_deg;
-      b.theta_sand_deg = b.theta_clay_deg;
+      // no sand anywhere: θs is undefined, reported as 0 like an unmatched bed's (helper qa;
+      // it used to copy the clay's angle)
       b.note = reverse ? reverse_note
-                       : "no non-clay layer bounds the bed: no friction contrast, no smear";
+                       : "no non-clay layer bounds the bed: no friction contrast, no smear "
+                         "(theta_sand_deg and phi_sand_deg are not defined and reported as 0)";
       out.beds.push_back(std::move(b));
       continue;
     }
     b.phi_sand_deg = phi_sand;
     b.theta_sand_deg = failure_plane_angle_deg(phi_sand);
-    b.unstable_volume_m2 = unstable_clay_volume_m2(b.theta_clay_deg, b.theta_sand_deg, t_fw, t_hw);
+    // a reverse offset has no unstable clay in this model (V is reported as 0, helper qa)
+    b.unstable_volume_m2 =
+        reverse ? 0.0 : unstable_clay_volume_m2(b.theta_clay_deg, b.theta_sand_deg, t_fw, t_hw);
     if (reverse) {
       b.note = reverse_note;
     } else if (b.throw_m == 0.0) {
