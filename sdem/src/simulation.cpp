@@ -147,15 +147,16 @@ std::string SimulationSummary::one_line() const {
 // Setup
 
 void Simulation::Impl::resize_particle_arrays(std::size_t n) {
-  for (auto* v : {&inv_mass, &grav_mass, &fx, &fy, &torque, &x_ref, &y_ref, &area})
+  for (auto* v : {&inv_mass, &grav_mass, &x_ref, &y_ref, &area})
     v->resize(n, 0.0);
   for (auto& v : smooth) v.resize(n);
-  for (auto& v : lam) v.resize(n, 0.0);
+  lam.resize(n);
   for (auto& v : fabric) v.resize(n, 0.0);
   weight_sum.resize(n, 0.0);
   vref_x.resize(n, 0.0);
   vref_y.resize(n, 0.0);
   corrected.resize(n, 0);
+  has_wall_slot.resize(n, 0);
   wall_id.resize(n * kWallSlots, -1);
   for (auto* v : {&wall_ft, &wall_dp, &wall_fn, &wall_nx, &wall_ny, &wall_a, &wall_delta})
     v->resize(n * kWallSlots, 0.0);
@@ -527,10 +528,12 @@ void Simulation::Impl::build_adjacency() {
 
 void Simulation::Impl::collect_wall_particles() {
   wall_particles.clear();
+  has_wall_slot.assign(s.size(), 0);
   for (std::size_t i = 0; i < s.size(); ++i)
     for (int q = 0; q < kWallSlots; ++q)
       if (wall_id[i * kWallSlots + q] >= 0) {
         wall_particles.push_back(static_cast<std::uint32_t>(i));
+        has_wall_slot[i] = 1;
         break;
       }
 }
@@ -605,7 +608,7 @@ void Simulation::Impl::compute_stress(std::vector<double>* out[3], bool fabric_t
       add(ri - 0.5 * c.delta, c.fn, ft[k], c.nx, c.ny);
       if (fabric_too) w += area[tadj_other[e]];
     }
-    for (int q = 0; q < kWallSlots; ++q) {
+    for (int q = 0; q < (has_wall_slot[i] ? kWallSlots : 0); ++q) {
       const std::size_t slot = i * kWallSlots + q;
       if (wall_fn[slot] != 0)
         add(wall_a[slot], wall_fn[slot], wall_ft[slot], wall_nx[slot], wall_ny[slot]);
@@ -639,7 +642,7 @@ void Simulation::Impl::regulate() {
     const std::uint16_t m = s.material[i];
     const Stress2 E = mohr_coulomb_excess({sxx, syy, sxy}, sin_phi[m], cos_phi[m],
                                           materials[m].cohesion_pa);
-    lam[0][i] = lam[1][i] = lam[2][i] = 0;
+    lam[i] = {0.0, 0.0, 0.0, s.radius[i]};
     corrected[i] = 0;
     if (E.xx == 0 && E.yy == 0 && E.xy == 0) return 0;
     Stress2 G{fabric[0][i], fabric[1][i], fabric[2][i]};
@@ -649,9 +652,9 @@ void Simulation::Impl::regulate() {
     G.yy += 0.05 * tr;
     const double A = area[i];
     const Stress2 L = solve_fabric_sylvester(G, {-A * E.xx, -A * E.yy, -A * E.xy});
-    lam[0][i] = L.xx;
-    lam[1][i] = L.yy;
-    lam[2][i] = L.xy;
+    lam[i].xx = L.xx;
+    lam[i].yy = L.yy;
+    lam[i].xy = L.xy;
     corrected[i] = 1;
     return 1;
   };
@@ -713,13 +716,16 @@ void Simulation::Impl::regulate() {
         if (!corrected[i] && !corrected[j]) continue;
         PairStep& pk = pc[k];
         const double ux = pk.nx, uy = pk.ny;
-        const double ai = ri - 0.5 * pk.delta, aj = s.radius[j] - 0.5 * pk.delta;
-        const double lxx = 0.5 * (ai * lam[0][i] + aj * lam[0][j]);
-        const double lyy = 0.5 * (ai * lam[1][i] + aj * lam[1][j]);
-        const double lxy = 0.5 * (ai * lam[2][i] + aj * lam[2][j]);
+        const LambdaRecord& li_ = lam[i];
+        const LambdaRecord& lj = lam[j];  // Λ and radius of j: one cache line
+        const double rj = lj.radius;
+        const double ai = ri - 0.5 * pk.delta, aj = rj - 0.5 * pk.delta;
+        const double lxx = 0.5 * (ai * li_.xx + aj * lj.xx);
+        const double lyy = 0.5 * (ai * li_.yy + aj * lj.yy);
+        const double lxy = 0.5 * (ai * li_.xy + aj * lj.xy);
         const double dfx = lxx * ux + lxy * uy, dfy = lxy * ux + lyy * uy;
         const PairParams& pp = pair_params[s.material[i] * nm + s.material[j]];
-        const double limit = bonded[k] ? contact::tension_limit(pp.cohesion, ri, s.radius[j]) : 0.0;
+        const double limit = bonded[k] ? contact::tension_limit(pp.cohesion, ri, rj) : 0.0;
         double fel = pk.fn - fn_damp[k] - (dfx * ux + dfy * uy);
         // frictionless pairs (kt = 0) carry no tangential force, corrected or not
         double f_t = pp.kt > 0 ? ft[k] + (-dfx * uy + dfy * ux) : 0.0;
@@ -727,7 +733,7 @@ void Simulation::Impl::regulate() {
           fel = -limit;
           f_t = 0;
         }
-        const double cap = cap_frac * 0.5 * (ri + s.radius[j]);
+        const double cap = cap_frac * 0.5 * (ri + rj);
         double plastic = pk.delta - fel / pp.kn;
         if (plastic > cap) {
           plastic = cap;
@@ -740,14 +746,14 @@ void Simulation::Impl::regulate() {
         ft[k] = f_t;
         pk.fn = fel + fn_damp[k];
       }
-      if (!corrected[i]) continue;
+      if (!corrected[i] || !has_wall_slot[i]) continue;
       for (int q = 0; q < kWallSlots; ++q) {
         const std::size_t slot = i * kWallSlots + q;
         if (wall_fn[slot] == 0) continue;
         const int w = wall_id[slot];
         const double ux = wall_nx[slot], uy = wall_ny[slot], a = wall_a[slot];
-        const double dfx = a * (lam[0][i] * ux + lam[2][i] * uy);
-        const double dfy = a * (lam[2][i] * ux + lam[1][i] * uy);
+        const double dfx = a * (lam[i].xx * ux + lam[i].xy * uy);
+        const double dfy = a * (lam[i].xy * ux + lam[i].yy * uy);
         const PairParams& pp = wall_params[walls[static_cast<std::size_t>(w)].material * nm + s.material[i]];
         double fel = wall_fn[slot] - (dfx * ux + dfy * uy);
         double f_t = pp.kt > 0 ? wall_ft[slot] + (-dfx * uy + dfy * ux) : 0.0;
@@ -822,17 +828,16 @@ void Simulation::Impl::integrate() {
       ti += (ri - 0.5 * c.delta) * ft[k];
       if (rolling) ti -= mr[k];
     }
-    for (int q = 0; q < kWallSlots; ++q) {
+    for (int q = 0; q < (has_wall_slot[i] ? kWallSlots : 0); ++q) {
       const std::size_t slot = i * kWallSlots + q;
       if (wall_fn[slot] == 0) continue;
       fxi += -wall_fn[slot] * wall_nx[slot] - wall_ft[slot] * wall_ny[slot];
       fyi += -wall_fn[slot] * wall_ny[slot] + wall_ft[slot] * wall_nx[slot];
       ti += wall_a[slot] * wall_ft[slot];
     }
-    fx[i] = fxi + grav_mass[i] * opt.gravity_x;
-    fy[i] = fyi + grav_mass[i] * opt.gravity_y;
-    torque[i] = ti;
-    advance_particle(s, i, fx[i], fy[i], torque[i], inv_mass[i], zero_ref ? 0.0 : vref_x[i],
+    // the net force and torque are used here only, so they are not stored per particle
+    advance_particle(s, i, fxi + grav_mass[i] * opt.gravity_x, fyi + grav_mass[i] * opt.gravity_y,
+                     ti, inv_mass[i], zero_ref ? 0.0 : vref_x[i],
                      zero_ref ? 0.0 : vref_y[i], alpha, dt, opt.rotations);
     const double ddx = s.x[i] - x_ref[i], ddy = s.y[i] - y_ref[i];
     if (ddx * ddx + ddy * ddy > half_skin2) moved_far = 1;
@@ -929,17 +934,17 @@ SimulationSummary Simulation::summary() const {
   std::size_t bytes = 0;
   auto add = [&](const auto& v) { bytes += v.capacity() * sizeof(v[0]); };
   for (const auto* v : {&m.s.x, &m.s.y, &m.s.vx, &m.s.vy, &m.s.radius, &m.s.ux, &m.s.uy, &m.s.sxx,
-                        &m.s.syy, &m.s.sxy, &m.s.omega, &m.inv_mass, &m.grav_mass, &m.fx, &m.fy,
-                        &m.torque, &m.x_ref, &m.y_ref, &m.area, &m.wall_ft, &m.wall_dp, &m.wall_fn,
+                        &m.s.syy, &m.s.sxy, &m.s.omega, &m.inv_mass, &m.grav_mass,
+                        &m.x_ref, &m.y_ref, &m.area, &m.wall_ft, &m.wall_dp, &m.wall_fn,
                         &m.wall_nx, &m.wall_ny, &m.wall_a, &m.wall_delta, &m.ft, &m.dp, &m.mr, &m.fn_damp})
     add(*v);
   for (const auto& v : m.smooth) add(v);
-  for (const auto& v : m.lam) add(v);
+  add(m.lam);
   for (const auto& v : m.fabric) add(v);
   add(m.weight_sum); add(m.vref_x); add(m.vref_y); add(m.pc); add(m.adj_start); add(m.adj_pair); add(m.adj_other);
   add(m.touch_rows); add(m.touch_count); add(m.tadj_pair); add(m.tadj_other);
   add(m.s.material); add(m.s.tag); add(m.s.id); add(m.corrected); add(m.list_slot);
-  add(m.wall_id); add(m.bonded); add(m.touching); add(m.touch_dirty); add(m.index_of_id);
+  add(m.wall_id); add(m.has_wall_slot); add(m.bonded); add(m.touching); add(m.touch_dirty); add(m.index_of_id);
   add(m.nl.row_start); add(m.nl.partner); add(m.nl.first); add(m.nl.col_start); add(m.nl.col_pair);
   out.memory_bytes = bytes;
   return out;

@@ -40,7 +40,6 @@ struct Simulation::Impl {
   // per particle
   std::vector<double> inv_mass;      // 1 / inertial mass
   std::vector<double> grav_mass;     // gravitational mass
-  std::vector<double> fx, fy, torque;
   std::vector<double> x_ref, y_ref;  // positions at the last neighbour-list build
   std::vector<double> area;          // Love–Weber area Ap
   /// One particle's smoothing iterate Ap σp (xx, yy, xy; padded to 32 bytes so that a
@@ -49,7 +48,12 @@ struct Simulation::Impl {
     double xx = 0, yy = 0, xy = 0, pad = 0;
   };
   std::vector<SmoothIterate> smooth[2];  // ping-pong smoothing iterates
-  std::vector<double> lam[3];        // Λ per particle (regulation)
+  /// One particle's Λ of the regulation (xx, yy, xy) and its radius, in one 32-byte record
+  /// so that the correction sweep reads a neighbour's with one cache-line fetch.
+  struct alignas(32) LambdaRecord {
+    double xx = 0, yy = 0, xy = 0, radius = 0;
+  };
+  std::vector<LambdaRecord> lam;     // Λ per particle (regulation)
   std::vector<double> fabric[3];     // G = Σ a² n⊗n per particle (regulation), xx yy xy
   std::vector<double> weight_sum;    // Ap + Σ Aq over contact neighbours (smoothing)
   std::vector<double> vref_x, vref_y;  // reference velocity of local damping this step
@@ -59,6 +63,9 @@ struct Simulation::Impl {
   std::vector<std::int16_t> wall_id;  // −1 = empty
   std::vector<double> wall_ft, wall_dp, wall_fn, wall_nx, wall_ny, wall_a, wall_delta;
   std::vector<std::uint32_t> wall_particles;  // particles with a wall slot, increasing (derived)
+  /// 1 for the particles of wall_particles (derived with it): the particle sweeps test this
+  /// byte instead of reading three wall slots of every particle (only these have wall_fn ≠ 0).
+  std::vector<std::uint8_t> has_wall_slot;
 
   // per pair (aligned with nl.partner)
   NeighbourList nl;
