@@ -2,8 +2,8 @@
 # Whole-process time of `smear predict` on the 20-layer, 200-station benchmark case
 # (bench/data/bench20_*.json): median over N runs (default 50), JSON written to a file.
 #   bash bench/predict_process.sh [SMEAR_EXE] [N]
-# Uses hyperfine when installed (its median), else (or with NO_HYPERFINE=1) a loop with
-# `date +%s%N`.
+# Uses hyperfine when installed (its median), else (or with NO_HYPERFINE=1) a Python loop
+# timing each run around its fork and wait.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 exe="${1:-build/cli/smear}"
@@ -29,12 +29,21 @@ print(f"hyperfine: CPU time per run (mean) user {1e3*r['user']:.2f} ms + system 
       f"= {1e3*(r['user']+r['system']):.2f} ms")
 PY
 else
-  times=()
-  for _ in $(seq 5); do $cmd; done
-  for _ in $(seq "$runs"); do
-    t0=$(date +%s%N); $cmd; t1=$(date +%s%N)
-    times+=($(( (t1 - t0) / 1000 )))
-  done
-  printf '%s\n' "${times[@]}" | sort -n | awk '{a[NR]=$1} END {m = (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2;
-    printf "date loop: %d runs, median %.2f ms, min %.2f ms, max %.2f ms\n", NR, m/1000, a[1]/1000, a[NR]/1000}'
+  # Python times each run from just before the fork to just after the wait: a `date +%s%N`
+  # loop also counted starting `date` itself, which doubled the figure on a VM where any
+  # process start costs milliseconds (helper review).
+  python3 - "$runs" $cmd <<'PY'
+import subprocess, sys, time
+runs, cmd = int(sys.argv[1]), sys.argv[2:]
+for _ in range(5):
+    subprocess.run(cmd, check=True)
+t = []
+for _ in range(runs):
+    t0 = time.perf_counter()
+    subprocess.run(cmd, check=True)
+    t.append(time.perf_counter() - t0)
+t.sort()
+m = t[len(t) // 2] if len(t) % 2 else 0.5 * (t[len(t) // 2 - 1] + t[len(t) // 2])
+print(f"python loop: {len(t)} runs, median {1e3*m:.2f} ms, min {1e3*t[0]:.2f} ms, max {1e3*t[-1]:.2f} ms")
+PY
 fi

@@ -122,6 +122,27 @@ TEST(CalibrateSweep, GridReplicatesAndOptionalAxes) {
   EXPECT_TRUE(p2.notes.empty());
 }
 
+TEST(CalibrateSweep, AGridOverTheCaseLimitIsRefusedAtOnceAndRepeatedValuesCountOnce) {
+  // 110 x 110 x 112 = 1.355 million grid points: refused before any is built (they were
+  // merged pair by pair for minutes first; helper qa). Repeated values make no new case.
+  cal::BaseCase base;
+  cal::SweepSpec spec;
+  spec.design = cal::SweepDesign::grid;
+  for (int i = 0; i < 110; ++i) spec.phi_clay_deg.push_back(0.1 * i);
+  for (int i = 0; i < 110; ++i) spec.clay_thickness_m.push_back(0.05 + 0.0001 * i);
+  for (int i = 0; i < 112; ++i) spec.phi_sand_deg.push_back(30 + 0.01 * i);
+  const auto big = cal::plan_sweep(base, spec);
+  EXPECT_FALSE(big.ok());
+  EXPECT_NE(big.error.find("number of cases"), std::string::npos) << big.error;
+  cal::SweepSpec dup;
+  dup.design = cal::SweepDesign::grid;
+  dup.phi_clay_deg = {5, 15, 5, 15.0000000000001};
+  dup.clay_thickness_m = {0.1, 0.1};
+  const auto plan = cal::plan_sweep(base, dup);
+  ASSERT_TRUE(plan.ok()) << plan.error;
+  EXPECT_EQ(plan.cases.size(), 2u);
+}
+
 TEST(CalibrateSweep, SaysHowManyCasesHaveAThrowNoLargerThanTheClay) {
   // Base Tc 0.1 m; throws 0.05 (< Tc), 0.1 (= Tc: the HW clay top meets the FW clay base)
   // and 0.42: two of the three cases keep the clay in contact across the fault.

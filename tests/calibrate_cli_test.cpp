@@ -99,7 +99,7 @@ TEST_F(CalibrateCli, CsvErrorsNameFileRowAndColumn) {
   }
   const auto r = run("calibrate fit --table '" + path("nope.csv") + "' --out '" + path("cal.json") + "'");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("cannot read"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("nope.csv: cannot open file for reading"), std::string::npos) << r.err;
 }
 
 TEST_F(CalibrateCli, DegenerateTablesExitTwo) {

@@ -205,13 +205,18 @@ TEST(CalibrateFitOptions, ValidateNamesTheField) {
   EXPECT_NE(s.message.find("min_cases"), std::string::npos);
 }
 
-TEST(CalibrateFitK, NloptExceptionsBecomeAStatus) {
-  // AUGLAG without a local optimiser makes NLopt throw std::invalid_argument.
-  cal::FitOptions o;
-  o.algorithm = "AUGLAG";
-  const auto s = cal::fit_k(synthetic_cases(1, 0.01, 1), o);
-  EXPECT_EQ(s.status, cal::FitStatus::optimizer_failure) << s.full_report();
-  EXPECT_NE(s.message.find("NLopt"), std::string::npos);
+TEST(CalibrateFitK, AnAlgorithmNloptRefusesIsABadOption) {
+  // AUGLAG without a local optimiser and GD_STOGO here make NLopt throw
+  // std::invalid_argument: the user's option is refused (invalid_options, exit 2 in the
+  // CLI), not reported as an internal failure (it was optimizer_failure, exit 1; helper qa).
+  for (const char* alg : {"AUGLAG", "GD_STOGO"}) {
+    cal::FitOptions o;
+    o.algorithm = alg;
+    const auto s = cal::fit_k(synthetic_cases(1, 0.01, 1), o);
+    EXPECT_EQ(s.status, cal::FitStatus::invalid_options) << alg << ": " << s.full_report();
+    EXPECT_NE(s.message.find("NLopt refused"), std::string::npos) << s.message;
+    EXPECT_NE(s.message.find(alg), std::string::npos) << s.message;
+  }
 }
 
 TEST(CalibrateFitStatus, RoundTripsThroughStrings) {

@@ -88,6 +88,24 @@ static std::string figure_temporary(const std::filesystem::path& dir, const std:
   return (dir / ("." + name + ".tmp-" + std::to_string(::getpid()))).string();
 }
 
+TEST(SameFile, NamesOfOneFileNotYetWrittenAreOneFile) {
+  // "a.json" and "./a.json" with nothing there yet were two files, so --out a.json --csv
+  // ./a.json wrote the CSV over the JSON and exited 0 (helper qa)
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("smear-same-file-" + std::to_string(::getpid()));
+  fs::create_directories(dir / "sub");
+  const fs::path old = fs::current_path();
+  fs::current_path(dir);
+  EXPECT_TRUE(smear::cli::same_file("a.json", "./a.json"));
+  EXPECT_TRUE(smear::cli::same_file("a.json", (dir / "a.json").string()));
+  EXPECT_TRUE(smear::cli::same_file("sub/../z.json", "z.json"));
+  EXPECT_TRUE(smear::cli::same_file("missing/../z.json", "./z.json"));
+  EXPECT_FALSE(smear::cli::same_file("a.json", "sub/a.json"));
+  EXPECT_FALSE(smear::cli::same_file("a.json", "a.csv"));
+  fs::current_path(old);
+  fs::remove_all(dir);
+}
+
 TEST(AtomicOutput, AStopSignalRemovesTheTemporariesOfOutputsAndFiguresInFlight) {
   // SIGTERM while an output was being written left ".NAME.tmp-PID" files (helper qa). A
   // child writes an output and a figure to their temporaries, then is stopped.

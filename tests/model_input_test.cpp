@@ -118,6 +118,24 @@ TEST(ModelInput, CalibrationFields) {
           JsonNode::parse(R"({"schema":"smear-calibration/1","k":1,"cases":[1]})", "c.json"),
           "c.json"),
       cli::InputError);  // cases are objects
+  // an interval must hold its estimate and stay in the estimate's range (helper qa: k_ci95
+  // [-5, 2] and [3, 4] for k = 1.5 loaded)
+  const std::pair<const char*, const char*> bad[] = {
+      {R"("k":1.5,"k_ci95":[-5,2])", "k_ci95[0]: -5 is outside (0, 1000000]"},
+      {R"("k":1.5,"k_ci95":[3,4])", "k_ci95: [3, 4] does not hold the estimate 1.5"},
+      {R"("k":1.5,"csp_c":0.07,"csp_c_ci95":[0.08,0.09])", "csp_c_ci95: [0.08, 0.09] does not hold"},
+      {R"("k":1.5,"grain_floor_diameters":1.7,"grain_floor_diameters_ci95":[-1,2])",
+       "grain_floor_diameters_ci95[0]: -1 is outside"}};
+  for (const auto& [fields, message] : bad) {
+    try {
+      cli::load_calibration(
+          JsonNode::parse(std::string(R"({"schema":"smear-calibration/1",)") + fields + "}", "c.json"),
+          "c.json");
+      ADD_FAILURE() << fields << " loaded";
+    } catch (const cli::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(ModelInput, DefaultCalibrationLookupOrder) {

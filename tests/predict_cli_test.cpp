@@ -446,6 +446,14 @@ TEST_F(PredictCli, EmptyOutputPathsAndBadSeedsAreRefused) {
     EXPECT_NE(r.err.find("the path is empty"), std::string::npos) << opt << ": " << r.err;
     EXPECT_TRUE(r.out.empty()) << opt;
   }
+  // an empty --calibration silently meant "the default calibration", and an empty --strat
+  // was reported without the option's name (helper qa)
+  const auto cal = run(base + " --calibration ''");
+  EXPECT_EQ(cal.code, 2) << cal.err;
+  EXPECT_NE(cal.err.find("--calibration: the path is empty"), std::string::npos) << cal.err;
+  const auto st = run("predict --strat '' --fault '" + example("fault.json") + "'");
+  EXPECT_EQ(st.code, 2) << st.err;
+  EXPECT_NE(st.err.find("--strat: the path is empty"), std::string::npos) << st.err;
   for (const char* seed : {"-1", "-5", "99999999999999999999999", "9007199254740992", "1.5", "x"}) {
     const auto r = run(base + " --samples 1 --seed " + seed);
     EXPECT_EQ(r.code, 2) << seed << ": " << r.err;
@@ -453,6 +461,14 @@ TEST_F(PredictCli, EmptyOutputPathsAndBadSeedsAreRefused) {
   }
   EXPECT_EQ(run(base + " --samples 1 --seed 9007199254740991").code, 0);
   EXPECT_EQ(run(base + " --samples 1 --seed 0").code, 0);
+}
+
+TEST_F(PredictCli, AnEndlessOrHugeInputIsRefusedNotReadUntilMemoryRunsOut) {
+  // /dev/zero was read without a limit (2.5 GB after 20 s; helper qa): its first chunk holds
+  // a NUL byte, so it is refused at once.
+  const auto z = run("predict --strat /dev/zero --fault '" + example("fault.json") + "'");
+  EXPECT_EQ(z.code, 2) << z.err;
+  EXPECT_NE(z.err.find("/dev/zero: not valid JSON: a NUL byte at offset 0"), std::string::npos) << z.err;
 }
 
 TEST_F(PredictCli, UnknownCommandWordIsNamed) {

@@ -185,6 +185,12 @@ TEST(BiaxialRunState, EveryFieldComesBackAsItWas) {
   const auto b = smear::cli::biaxial_run_from_state(nlohmann::json::parse(text));
   // the same state again, bit for bit (NaN, -0 and ±inf included)
   EXPECT_EQ(smear::cli::biaxial_run_state(b).dump(), text);
+  // an altered kept test is refused (so it runs again), not read as +inf (helper qa)
+  for (const char* bad : {R"("x")", "true", "[1]"}) {
+    auto altered = nlohmann::json::parse(text);
+    altered["friction_angle_peak_deg"] = nlohmann::json::parse(bad);
+    EXPECT_THROW(smear::cli::biaxial_run_from_state(altered), std::exception) << bad;
+  }
   EXPECT_TRUE(std::isnan(b.shear_band_null_score));
   EXPECT_EQ(b.dilatancy_angle_deg, -HUGE_VAL);
   EXPECT_EQ(b.curve[1].sigma1_pa, HUGE_VAL);

@@ -318,6 +318,16 @@ FitSummary fit_proportional(const std::vector<Observation>& obs, const FitOption
   s.timings.fit_s = seconds_since(t_fit);
   s.evaluations = objective.evaluations;
   s.optimizer_result = main.result;
+  if (!main.ok && main.usage_error) {
+    // NLopt refused the algorithm for this problem (e.g. GD_STOGO, which needs other
+    // settings): a bad option, not an internal failure (helper qa)
+    s.status = FitStatus::invalid_options;
+    s.message = "algorithm: NLopt refused " + o.algorithm + " for this bound-constrained fit (" +
+                main.result + "); use a local algorithm such as LD_LBFGS, LD_MMA, LN_COBYLA or LN_BOBYQA";
+    s.k = nan;
+    s.timings.total_s = seconds_since(t0);
+    return s;
+  }
   if (!main.ok) {
     s.status = FitStatus::optimizer_failure;
     s.message = "NLopt (" + o.algorithm + ") failed: " + main.result;

@@ -59,16 +59,32 @@ SweepPlan plan_sweep(const BaseCase& base, const SweepSpec& spec) {
   if (!(spec.min_upper_sand_thickness_m >= 0.0))
     return bad("min_upper_sand_thickness_m", spec.min_upper_sand_thickness_m, "must be >= 0");
 
-  const std::vector<double> phic = spec.phi_clay_deg.empty() ? default_phi_clay_deg()
-                                                             : spec.phi_clay_deg;
+  // Each list with its repeated values dropped (first kept): the sets they would have made
+  // were merged anyway, and now a grid's size is known before it is built (a 1.35-million
+  // case grid used to be merged pair by pair, minutes, before the limit refused it; helper qa).
+  constexpr std::size_t kMaxValues = 10000, kMaxCases = 100000;
+  for (const auto* v : {&spec.phi_clay_deg, &spec.clay_thickness_m, &spec.phi_sand_deg, &spec.throw_m})
+    if (v->size() > kMaxValues)
+      return bad("a sweep list", static_cast<double>(v->size()), "values: at most 10000 per list");
+  auto distinct = [](const std::vector<double>& v) {
+    std::vector<double> out;
+    for (double x : v) {
+      bool seen = false;
+      for (double y : out) seen = seen || same(x, y);
+      if (!seen) out.push_back(x);
+    }
+    return out;
+  };
+  const std::vector<double> phic = distinct(spec.phi_clay_deg.empty() ? default_phi_clay_deg()
+                                                                      : spec.phi_clay_deg);
   std::vector<double> tc = spec.clay_thickness_m;
   if (tc.empty())
     for (double f : default_clay_thickness_factors()) tc.push_back(tidy(f * base.clay_thickness_m));
-  const std::vector<double> phis =
-      spec.phi_sand_deg.empty() ? std::vector<double>{base.phi_sand_deg} : spec.phi_sand_deg;
+  tc = distinct(tc);
+  const std::vector<double> phis = distinct(
+      spec.phi_sand_deg.empty() ? std::vector<double>{base.phi_sand_deg} : spec.phi_sand_deg);
   const std::vector<double> thr =
-      spec.throw_m.empty() ? std::vector<double>{base.throw_m} : spec.throw_m;
-
+      distinct(spec.throw_m.empty() ? std::vector<double>{base.throw_m} : spec.throw_m);
   auto check_list = [&](const std::vector<double>& v, const char* name, double lo, double hi,
                         bool lo_open, const char* rule) {
     for (std::size_t i = 0; i < v.size(); ++i) {
@@ -84,6 +100,15 @@ SweepPlan plan_sweep(const BaseCase& base, const SweepSpec& spec) {
   if (!check_list(phis, "phi_sand_deg", 0, 90, false, "is outside [0, 90)")) return plan;
   if (!check_list(tc, "clay_thickness_m", 0, 1e308, true, "must be > 0")) return plan;
   if (!check_list(thr, "throw_m", 0, 1e308, true, "must be > 0")) return plan;
+
+  if (spec.design != SweepDesign::one_at_a_time) {
+    // distinct values make distinct grid points: the grid's size is the product
+    const double grid = static_cast<double>(phic.size()) * static_cast<double>(tc.size()) *
+                        static_cast<double>(phis.size()) * static_cast<double>(thr.size()) *
+                        static_cast<double>(spec.replicates);
+    if (grid > static_cast<double>(kMaxCases))
+      return bad("number of cases", grid, "must be <= 100000");
+  }
 
   // Parameter sets with their series, in order, merged when identical.
   std::vector<Params> sets;
@@ -117,7 +142,7 @@ SweepPlan plan_sweep(const BaseCase& base, const SweepSpec& spec) {
           for (double w : thr) add({a, s, t, w}, "grid");
   }
   const std::size_t total = sets.size() * static_cast<std::size_t>(spec.replicates);
-  if (total > 100000) return bad("number of cases", static_cast<double>(total), "must be <= 100000");
+  if (total > kMaxCases) return bad("number of cases", static_cast<double>(total), "must be <= 100000");
 
   const double column = base.upper_sand_thickness_m + base.clay_thickness_m;
   bool tc_varies = false, phis_varies = false, throw_varies = false;

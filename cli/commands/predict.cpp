@@ -97,9 +97,11 @@ void add_predict_command(CLI::App& root) {
       "stratigraphy and a fault");
   cmd->add_option("--strat", opts->strat, "Stratigraphy JSON (docs/predict.md)")
       ->required()
+      ->check(kNonEmptyPath)
       ->type_name("S.json");
   cmd->add_option("--fault", opts->fault, "Fault JSON (docs/predict.md)")
       ->required()
+      ->check(kNonEmptyPath)
       ->type_name("F.json");
   auto* cal = cmd->add_option("--calibration", opts->calibration,
                               "Calibration JSON (schema smear-calibration/1) giving k of Eq. 5; "
@@ -109,7 +111,8 @@ void add_predict_command(CLI::App& root) {
                               "the source tree's data/calibration/default.json (build tree), "
                               "else k = 1; the "
                               "result's calibration.source names the file used")
-                  ->type_name("C.json");
+                  ->check(kNonEmptyPath)
+      ->type_name("C.json");
   cmd->add_flag("--uncalibrated", opts->uncalibrated,
                 "Use k = 1 (\"calibrated\": false) even if a default calibration exists")
       ->excludes(cal);

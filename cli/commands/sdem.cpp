@@ -418,8 +418,7 @@ void run_biaxial_cmd(const BiaxialArgs& a) {
     if (!figures::Canvas::supported(a.band_figure))
       throw InputError("--band-figure " + a.band_figure + ": use a .png, .svg or .pdf name");
     require_writable_output("--band-figure", a.band_figure);
-    std::error_code eq;
-    if (a.band_figure == a.out || std::filesystem::equivalent(a.band_figure, a.out, eq))
+    if (same_file(a.band_figure, a.out))  // "./f.png" and "f.png" too (helper qa)
       throw InputError("--band-figure " + a.band_figure + " is the same file as --out " + a.out);
   }
   // Settings the validation did not cover read φ far off (helper qa: --smoothing-passes 0
@@ -555,8 +554,7 @@ void run_plot(const PlotArgs& a) {
   require_writable_output("--out", a.out);
   std::vector<BiaxialCurves> all;
   for (const auto& f : a.inputs) {
-    std::error_code eq;
-    if (f == a.out || std::filesystem::equivalent(f, a.out, eq))
+    if (same_file(f, a.out))
       throw InputError("--out " + a.out + " is also an input of this run");
     all.push_back(load_biaxial_curves(f));
   }

@@ -88,6 +88,7 @@ void add_triangle_command(CLI::App& root) {
       "SGR and smear-thickness contours");
   cmd->add_option("--strat", opts->strat, "Stratigraphy JSON (docs/predict.md)")
       ->required()
+      ->check(kNonEmptyPath)
       ->type_name("S.json");
   cmd->add_option("--max-throw", opts->max_throw_m, "Largest throw of the diagram [m], in (0, 1e5]")
       ->required()
@@ -95,13 +96,15 @@ void add_triangle_command(CLI::App& root) {
   cmd->add_option("--out", opts->out, "Figure file: .png, .svg or .pdf")->required()->type_name("tri.png");
   cmd->add_option("--fault", opts->fault,
                   "Fault JSON: depth of the column top, dip, SSFc, and its throw as a marker")
+      ->check(kNonEmptyPath)
       ->type_name("F.json");
   cmd->add_option("--throws", opts->throws, "Throw samples of the contour grid (default 241)")
       ->check(CLI::Range(std::size_t{2}, std::size_t{2000}))
       ->type_name("N");
   auto* cal = cmd->add_option("--calibration", opts->calibration,
                               "Calibration JSON giving k of Eq. 5 (default as smear predict: the installed, else the source tree's data/calibration/default.json, else k = 1)")
-                  ->type_name("C.json");
+                  ->check(kNonEmptyPath)
+      ->type_name("C.json");
   cmd->add_flag("--uncalibrated", opts->uncalibrated, "Use k = 1")->excludes(cal);
   cmd->footer(
       "Example:\n"

@@ -366,8 +366,12 @@ Canvas::Canvas(std::string path, double width_pt, double height_pt)
     : path_(std::move(path)), width_(width_pt), height_(height_pt) {
   format_ = extension_of(path_);
   std::filesystem::path p(path_);
-  tmp_ = (p.parent_path() / ("." + p.filename().string() + ".tmp-" + std::to_string(::getpid())))
-             .string();
+  // built by appending: GCC 12 warns (-Wrestrict, a false positive) on "." + std::string
+  std::string tmp_name = ".";
+  tmp_name += p.filename().string();
+  tmp_name += ".tmp-";
+  tmp_name += std::to_string(::getpid());
+  tmp_ = (p.parent_path() / tmp_name).string();
   if (format_ == ".png") {
     // 2x device scale for a crisp raster.
     surface_ = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, static_cast<int>(width_ * 2),

@@ -61,12 +61,9 @@ std::vector<double> number_list(const JsonNode& root, const std::string& key, co
 }
 
 ojson read_ordered(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot read");
-  std::stringstream ss;
-  ss << in.rdbuf();
+  const std::string text = read_input_text(path, "JSON");
   try {
-    return ojson::parse(ss.str());
+    return ojson::parse(text);
   } catch (const std::exception& e) {
     throw InputError(path + ": not valid JSON: " + e.what());
   }
@@ -442,8 +439,7 @@ class CsvTable {
     std::error_code ec;
     if (fs::is_directory(path, ec))
       throw InputError(path + ": is a directory, not a CSV file (give the table's file)");
-    in_.open(path, std::ios::binary);
-    if (!in_) throw InputError(path + ": cannot read the file");
+    in_.str(read_input_text(path, "CSV"));  // bounded, NUL refused (helper qa)
     std::string line;
     while (std::getline(in_, line)) {
       ++line_no_;
@@ -528,7 +524,7 @@ class CsvTable {
     return first == std::string::npos || line[first] == '#';
   }
   std::string path_;
-  std::ifstream in_;
+  std::istringstream in_;
   std::vector<std::string> header_, cells_;
   std::map<std::string, std::size_t> column_;
   std::size_t line_no_ = 0, header_line_ = 0, row_ = 0;

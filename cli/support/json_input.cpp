@@ -148,12 +148,7 @@ std::string Range::describe() const {
 JsonNode JsonNode::load_file(const std::string& file) {
   std::error_code ec;
   if (std::filesystem::is_directory(file, ec)) throw InputError(file + ": is a directory, not a JSON file");
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file + ": cannot open file for reading");
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  if (in.bad()) throw InputError(file + ": cannot read file");
-  return parse(buf.str(), file);
+  return parse(read_input_text(file, "JSON"), file);
 }
 
 JsonNode JsonNode::parse(std::string_view text, const std::string& file) {
@@ -407,9 +402,47 @@ std::filesystem::path follow_links(const std::string& path) {
 
 std::string resolved_output_path(const std::string& path) {
   std::error_code ec;
-  const std::filesystem::path target = follow_links(path);
+  std::filesystem::path target = follow_links(path);
+  // absolute first: weakly_canonical keeps a relative name with no existing prefix as it is,
+  // so "a.json" and "./a.json" (nothing there yet) used to be two files (helper qa)
+  const std::filesystem::path absolute = std::filesystem::absolute(target, ec);
+  if (!ec) target = absolute;
   const std::filesystem::path canonical = std::filesystem::weakly_canonical(target, ec);
-  return ec ? target.string() : canonical.string();
+  return ec ? target.lexically_normal().string() : canonical.string();
+}
+
+bool same_file(const std::string& a, const std::string& b) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::exists(a, ec) && fs::exists(b, ec)) {
+    const bool same = fs::equivalent(a, b, ec);
+    if (!ec) return same;
+  }
+  // not both there yet: the files they would write, links followed (a dangling link and
+  // the name it points to are one file; review)
+  return resolved_output_path(a) == resolved_output_path(b);
+}
+
+std::string read_input_text(const std::string& file, const std::string& format) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file + ": cannot open file for reading");
+  std::string text;
+  std::vector<char> chunk(std::size_t{1} << 20);
+  while (in) {
+    in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+    const auto got = static_cast<std::size_t>(in.gcount());
+    if (got == 0) break;
+    if (const void* nul = std::memchr(chunk.data(), '\0', got)) {
+      const auto at = text.size() + static_cast<std::size_t>(static_cast<const char*>(nul) - chunk.data());
+      throw InputError(file + ": not valid " + format + ": a NUL byte at offset " + std::to_string(at));
+    }
+    if (text.size() + got > kMaxInputFileBytes)
+      throw InputError(file + ": is larger than " + std::to_string(kMaxInputFileBytes >> 20) +
+                       " MiB, too large for a " + format + " input (is it the right file?)");
+    text.append(chunk.data(), got);
+  }
+  if (in.bad()) throw InputError(file + ": cannot read file");
+  return text;
 }
 
 AtomicOutput::AtomicOutput(std::string final_path) : final_(std::move(final_path)) {

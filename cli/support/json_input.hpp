@@ -146,6 +146,17 @@ bool names_a_descriptor(const std::string& path);
 /// The file an output `path` writes: symbolic links followed (a dangling one too), made
 /// absolute. Two outputs of one run with the same resolved path are the same file.
 std::string resolved_output_path(const std::string& path);
+/// True when `a` and `b` name the same file: equivalent when both exist, else the same
+/// resolved_output_path (absolute, normalised, links followed).
+bool same_file(const std::string& a, const std::string& b);
+
+/// The largest input file read (256 MiB): inputs are text; /dev/zero or a wrong multi-GB
+/// file used to be read until memory ran out (helper qa).
+inline constexpr std::size_t kMaxInputFileBytes = std::size_t{256} << 20;
+/// The whole of a text input file, read in chunks. InputError naming `file` when it cannot be
+/// opened or read, is larger than kMaxInputFileBytes, or holds a NUL byte (`format` names the
+/// expected format in that message, e.g. "JSON": a NUL file is refused at its first chunk).
+std::string read_input_text(const std::string& file, const std::string& format);
 
 /// RAII temporary path beside `final_path` for writers that need a file name (Cairo, VTK):
 /// write to tmp(), then commit() renames it into place; otherwise it is removed.

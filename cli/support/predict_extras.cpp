@@ -30,18 +30,6 @@ int sampling_threads(const PredictExtras& extras) {
 
 }  // namespace
 
-bool same_file(const std::string& a, const std::string& b) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (fs::exists(a, ec) && fs::exists(b, ec)) {
-    const bool same = fs::equivalent(a, b, ec);
-    if (!ec) return same;
-  }
-  // not both there yet: the files they would write, links followed (a dangling link and
-  // the name it points to are one file; review)
-  return resolved_output_path(a) == resolved_output_path(b);
-}
-
 void add_predict_extras(CLI::App& cmd, PredictExtras& extras) {
   auto* samples = cmd.add_option("--samples", extras.samples,
                  "Probabilistic mode: N Monte-Carlo samples of the inputs given as distributions "

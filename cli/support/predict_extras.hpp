@@ -57,8 +57,4 @@ void write_predict_plot(const PredictExtras& extras, const LoadedModel& model,
                         const analytic::Prediction& prediction,
                         const std::optional<analytic::PredictionDistribution>& distribution);
 
-/// True when `a` and `b` name the same file (equivalent when both exist, else the same
-/// absolute, normalised path).
-bool same_file(const std::string& a, const std::string& b);
-
 }  // namespace smear::cli

@@ -186,7 +186,14 @@ nlohmann::json number_or_null(double v) {
 }
 double number_of(const nlohmann::json& v) {
   if (v.is_null()) return std::numeric_limits<double>::quiet_NaN();
-  if (v.is_string()) return v.get<std::string>() == "-inf" ? -HUGE_VAL : HUGE_VAL;
+  if (v.is_string()) {
+    // only the two words the writer uses; any other string was read as +inf (helper qa)
+    const auto& w = v.get_ref<const std::string&>();
+    if (w == "inf") return HUGE_VAL;
+    if (w == "-inf") return -HUGE_VAL;
+    throw std::invalid_argument("\"" + w + "\" is not a number");
+  }
+  if (!v.is_number()) throw std::invalid_argument(v.dump() + " is not a number");
   return v.get<double>();
 }
 double number_from(const nlohmann::json& j, const char* key) { return number_of(j.at(key)); }
