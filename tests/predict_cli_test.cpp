@@ -471,6 +471,31 @@ TEST_F(PredictCli, AnEndlessOrHugeInputIsRefusedNotReadUntilMemoryRunsOut) {
   EXPECT_NE(z.err.find("/dev/zero: not valid JSON: a NUL byte at offset 0"), std::string::npos) << z.err;
 }
 
+TEST_F(PredictCli, FiguresComeFromTheFigureLibraryLoadedOnlyWhenOneIsDrawn) {
+  // libsmear_figures.so (Cairo) is loaded on the first figure; an executable without it
+  // still predicts, and a figure then fails as an incomplete installation (exit 1), with
+  // nothing written.
+  const auto lone = dir_ / "lone";
+  fs::create_directories(lone);
+  fs::copy_file(SMEAR_EXE, lone / "smear");
+  const std::string args = " predict --strat '" + example("stratigraphy.json") + "' --fault '" +
+                           example("fault.json") + "' --uncalibrated --out '" + path("r.json") + "'";
+  const std::string exe = "'" + (lone / "smear").string() + "'";
+  EXPECT_EQ(std::system((exe + args + " 2>/dev/null").c_str()), 0);
+  EXPECT_TRUE(fs::exists(path("r.json")));
+  fs::remove(path("r.json"));
+  const int status = std::system((exe + args + " --plot '" + path("p.png") + "' 2>'" + path("err.txt") + "'").c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  EXPECT_NE(slurp(path("err.txt")).find("cannot load the figure library libsmear_figures.so"), std::string::npos)
+      << slurp(path("err.txt"));
+  EXPECT_FALSE(fs::exists(path("r.json")));
+  EXPECT_FALSE(fs::exists(path("p.png")));
+  // the shipped executable draws it
+  const auto drawn = run(args.substr(1) + " --plot '" + path("p.png") + "'");
+  EXPECT_EQ(drawn.code, 0) << drawn.err;
+  EXPECT_GT(fs::file_size(path("p.png")), 1000u);
+}
+
 TEST_F(PredictCli, UnknownCommandWordIsNamed) {
   auto r = run("figures");
   EXPECT_EQ(r.code, 2);

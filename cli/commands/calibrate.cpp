@@ -21,8 +21,7 @@
 #include <thread>
 
 #include "commands.hpp"
-#include "figures/calibration_plot.hpp"
-#include "figures/canvas.hpp"
+#include "figures/figure_library.hpp"
 #include "smear/calibrate/batch.hpp"
 #include "smear/calibrate/csp.hpp"
 #include "smear/calibrate/fit.hpp"
@@ -346,7 +345,7 @@ void run_fit(const FitCliOptions& o) {
   if (o.friction_given && o.measured_friction.empty())
     throw InputError("--measured-friction: the path is empty");
   if (o.out.empty()) throw InputError("--out: the output path is empty");
-  if (!o.plot.empty() && !figures::Canvas::supported(o.plot))
+  if (!o.plot.empty() && !figures::figure_format_supported(o.plot))
     throw InputError("--plot " + o.plot + ": unsupported format (use .png, .svg or .pdf)");
   if (o.bootstrap != 0 && o.bootstrap < kMinBootstrap)
     throw InputError("--bootstrap " + std::to_string(o.bootstrap) + ": give 0 (no interval) or at least " +
@@ -615,7 +614,7 @@ void run_fit(const FitCliOptions& o) {
       pin.profile = plot_profile;
       pin.csp_c = csp->k;
     }
-    figures::draw_calibration_plot(o.plot, pin);
+    figures::figure_library().calibration_plot(o.plot, pin);
   }
   // The report first: a print that fails (a full disk) fails the run before any file is in
   // place. Then every output together; a failure removes the figure and whatever was renamed.

@@ -13,9 +13,8 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "figures/figure_library.hpp"
 #include "commands/sdem_group.hpp"
-#include "figures/biaxial_band_plot.hpp"
-#include "figures/canvas.hpp"
 #include "smear/sdem/biaxial.hpp"
 #include "smear/sdem/checkpoint.hpp"
 #include "smear/sdem/packing.hpp"
@@ -415,7 +414,7 @@ void run_biaxial_cmd(const BiaxialArgs& a) {
   // check the output locations before the long run
   require_writable_output("--out", a.out);
   if (!a.band_figure.empty()) {
-    if (!figures::Canvas::supported(a.band_figure))
+    if (!figures::figure_format_supported(a.band_figure))
       throw InputError("--band-figure " + a.band_figure + ": use a .png, .svg or .pdf name");
     require_writable_output("--band-figure", a.band_figure);
     if (same_file(a.band_figure, a.out))  // "./f.png" and "f.png" too (helper qa)
@@ -541,7 +540,7 @@ void run_biaxial_cmd(const BiaxialArgs& a) {
   kept.note_unused();
   write_file_atomic(a.out, biaxial_result_json(o, runs, env.get(), wall, taken));
   kept.clear();  // R.json holds them now
-  if (!a.band_figure.empty()) figures::draw_biaxial_band_plot(a.band_figure, o, runs);
+  if (!a.band_figure.empty()) figures::figure_library().biaxial_band_plot(a.band_figure, o, runs);
 }
 
 struct PlotArgs {
@@ -550,7 +549,7 @@ struct PlotArgs {
 };
 
 void run_plot(const PlotArgs& a) {
-  if (!figures::Canvas::supported(a.out)) throw InputError(a.out + ": use a .png, .svg or .pdf name");
+  if (!figures::figure_format_supported(a.out)) throw InputError(a.out + ": use a .png, .svg or .pdf name");
   require_writable_output("--out", a.out);
   std::vector<BiaxialCurves> all;
   for (const auto& f : a.inputs) {
@@ -558,60 +557,7 @@ void run_plot(const PlotArgs& a) {
       throw InputError("--out " + a.out + " is also an input of this run");
     all.push_back(load_biaxial_curves(f));
   }
-  figures::Canvas canvas(a.out, 820, 380);
-  figures::Panel left(canvas, 60, 40, 330, 290), right(canvas, 470, 40, 330, 290);
-  double e_max = 0.01, v_lo = 0, v_hi = 0.01, r_lo = 0;
-  for (const auto& c : all)
-    for (std::size_t k = 0; k < c.strain.size(); ++k)
-      for (std::size_t i = 0; i < c.strain[k].size(); ++i) {
-        e_max = std::max(e_max, c.strain[k][i]);
-        v_lo = std::min(v_lo, c.volumetric[k][i]);
-        v_hi = std::max(v_hi, c.volumetric[k][i]);
-        r_lo = std::min(r_lo, c.ratio[k][i]);
-      }
-  // below 0 when a curve dips there (φ = 5° did early on, and was cut off at 0; helper qa)
-  left.set_limits(0, e_max * 100, r_lo < 0 ? std::max(-1.0, r_lo - 0.05) : 0.0, 1.0);
-  left.set_labels("axial strain [%]", "(\u03c31 \u2212 \u03c33)/(\u03c31 + \u03c33)");
-  left.set_title("stress ratio (dashed: Mohr\u2013Coulomb failure)");
-  left.draw_axes();
-  right.set_limits(0, e_max * 100, v_lo * 100, v_hi * 100);
-  right.set_labels("axial strain [%]", "volumetric strain [%] (compression +)");
-  right.set_title("volume change");
-  right.draw_axes();
-  const figures::Color colours[] = {figures::palette::blue, figures::palette::orange,
-                                    figures::palette::green, figures::palette::clay,
-                                    figures::palette::purple, figures::palette::grey};
-  std::vector<std::pair<std::string, figures::Color>> legend;
-  int ci = 0;
-  for (const auto& c : all) {
-    for (std::size_t k = 0; k < c.strain.size(); ++k) {
-      const figures::Color col = colours[ci % 6];
-      std::vector<double> e(c.strain[k].size()), v(c.strain[k].size());
-      for (std::size_t i = 0; i < e.size(); ++i) {
-        e[i] = 100 * c.strain[k][i];
-        v[i] = 100 * c.volumetric[k][i];
-      }
-      left.line(e, c.ratio[k], col);
-      right.line(e, v, col);
-      char buf[128];
-      if (c.cohesion_assigned_pa > 0)
-        std::snprintf(buf, sizeof buf, "\u03c6 %.0f\u00b0, c %.3g kPa, \u03c33 %.3g kPa",
-                      c.friction_angle_assigned_deg, c.cohesion_assigned_pa / 1000, c.confining_pa[k] / 1000);
-      else
-        std::snprintf(buf, sizeof buf, "\u03c6 %.0f\u00b0, \u03c33 %.3g kPa", c.friction_angle_assigned_deg,
-                      c.confining_pa[k] / 1000);
-      legend.push_back({buf, col});
-      // The stress ratio at failure of this run, in its colour (with cohesion it differs
-      // per σ3, so one line per run).
-      const double s3 = c.confining_pa[k];
-      const double q = sdem::failure_deviator_pa(s3, c.friction_angle_assigned_deg, c.cohesion_assigned_pa);
-      const double r = q / (s3 + q);
-      left.line({0, e_max * 100}, {r, r}, col, 1.0, true);
-      ++ci;
-    }
-  }
-  left.legend(legend);
-  canvas.save();
+  figures::figure_library().biaxial_curves_plot(a.out, all);
 }
 
 void add_sdem_commands(CLI::App& root) {

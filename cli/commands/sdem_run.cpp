@@ -20,10 +20,9 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "figures/figure_library.hpp"
 #include "support/cli_checks.hpp"
 #include "commands/sdem_group.hpp"
-#include "figures/canvas.hpp"
-#include "figures/particle_snapshot.hpp"
 #include "smear/sdem/sandbox.hpp"
 #include "smear/sdem/vtk_writer.hpp"
 #include "support/json_input.hpp"
@@ -154,29 +153,6 @@ void check_output_dir(const RunOptions& o) {
   require_creatable_output("--out", (dir / "result.json").string());
 }
 
-void draw_profile(const sdem::SandboxResult& r, const std::string& path) {
-  using namespace figures;
-  Canvas canvas(path, 520, 340);
-  Panel panel(canvas, 60, 30, 430, 250);
-  double tmax = 0;
-  std::vector<double> x, y;
-  for (const auto& s : r.smear.profile) {
-    x.push_back(s.d_over_lf);
-    y.push_back(100 * s.thickness_m);
-    tmax = std::max(tmax, 100 * s.thickness_m);
-  }
-  panel.set_limits(0, 1, 0, tmax > 0 ? 1.15 * tmax : 1);
-  panel.set_labels("d / Lf", "smear thickness [cm]");
-  char title[160];
-  std::snprintf(title, sizeof title, "throw %.1f cm, Lf %.1f cm, mean %.2f cm, %s",
-                100 * r.throw_m, 100 * r.smear.fault_trace_length_m, 100 * r.smear.thickness_mean_m,
-                r.smear.continuous ? "continuous" : "breached");
-  panel.set_title(title);
-  panel.draw_axes(true);
-  panel.line(x, y, palette::clay, 1.2);
-  panel.markers(x, y, palette::clay, 3.5, true);
-  canvas.save();
-}
 
 void run_command(const RunOptions& o) {
   auto loaded = load_sdem_case_file(o.case_file);
@@ -275,13 +251,13 @@ void run_command(const RunOptions& o) {
       std::snprintf(throw_cm, sizeof throw_cm, ", throw %.1f cm", 100 * s.stats.throw_m);
       const std::string title = s.config->name + throw_cm;
       style.title = std::string(title) + ": material";
-      draw_particle_snapshot(*s.state, *s.walls, *s.source_mask, style, base.string() + "-material.png");
+      figure_library().particle_snapshot(*s.state, *s.walls, *s.source_mask, style, base.string() + "-material.png");
       style.field = SnapshotField::speed;
       style.title = std::string(title) + ": particle speed";
-      draw_particle_snapshot(*s.state, *s.walls, *s.source_mask, style, base.string() + "-speed.png");
+      figure_library().particle_snapshot(*s.state, *s.walls, *s.source_mask, style, base.string() + "-speed.png");
       style.field = SnapshotField::mean_stress;
       style.title = std::string(title) + ": mean stress p";
-      draw_particle_snapshot(*s.state, *s.walls, *s.source_mask, style, base.string() + "-stress.png");
+      figure_library().particle_snapshot(*s.state, *s.walls, *s.source_mask, style, base.string() + "-stress.png");
       // fault-zone close-up (the paper's Fig. 2C/3 window) around the basement fault's trace
       const auto& c = *s.config;
       const double dip = c.fault_dip_deg * 3.14159265358979323846 / 180.0;
@@ -311,16 +287,16 @@ void run_command(const RunOptions& o) {
       style.field = SnapshotField::speed;
       style.title = std::string(title) + ": fault zone, particle speed";
       overlay(s.stats.active_trace, s.stats.active_fault_dips);  // the plane slipping now
-      draw_particle_snapshot(*s.state, *s.walls, *s.source_mask, style, base.string() + "-zone-speed.png");
+      figure_library().particle_snapshot(*s.state, *s.walls, *s.source_mask, style, base.string() + "-zone-speed.png");
       style.field = SnapshotField::material;
       style.title = std::string(title) + ": fault zone";
       overlay(s.stats.smear.trace, s.stats.fault_dips);  // where the offset is
-      draw_particle_snapshot(*s.state, *s.walls, *s.source_mask, style, base.string() + "-zone-material.png");
+      figure_library().particle_snapshot(*s.state, *s.walls, *s.source_mask, style, base.string() + "-zone-material.png");
       style.trace.clear();
       style.guides.clear();
       style.field = SnapshotField::mean_stress;
       style.title = std::string(title) + ": fault zone, mean stress p";
-      draw_particle_snapshot(*s.state, *s.walls, *s.source_mask, style, base.string() + "-zone-stress.png");
+      figure_library().particle_snapshot(*s.state, *s.walls, *s.source_mask, style, base.string() + "-zone-stress.png");
     } catch (const std::exception& e) {
       std::cerr << "smear sdem run: warning: snapshot " << s.index << " pictures: " << e.what()
                 << " (the run goes on; the snapshot's .vtp is written)\n";
@@ -362,7 +338,7 @@ void run_command(const RunOptions& o) {
                  "the quasi-static one; lower fault.speed_m_s\n";
   }
   const auto doc = sdem_result_json(result, config, loaded.input);
-  if (!o.no_pictures && !result.smear.profile.empty()) draw_profile(result, (dir / "profile.png").string());
+  if (!o.no_pictures && !result.smear.profile.empty()) figures::figure_library().sandbox_profile_plot(result, (dir / "profile.png").string());
   write_file_atomic((dir / "result.json").string(), doc.dump(2) + "\n");
   if (!o.quiet) {
     std::cerr << "smear sdem run: done: throw " << result.throw_m << " m, Lf "

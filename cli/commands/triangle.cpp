@@ -7,8 +7,7 @@
 #include <sstream>
 
 #include "commands.hpp"
-#include "figures/canvas.hpp"
-#include "figures/triangle_plot.hpp"
+#include "figures/figure_library.hpp"
 #include "support/cli_checks.hpp"
 #include "support/json_input.hpp"
 #include "support/model_input.hpp"
@@ -27,7 +26,7 @@ struct TriangleOptions {
 
 void run_triangle(const TriangleOptions& o) {
   namespace fs = std::filesystem;
-  if (!figures::Canvas::supported(o.out)) {
+  if (!figures::figure_format_supported(o.out)) {
     throw InputError("--out " + o.out + ": unsupported figure format (use .png, .svg or .pdf)");
   }
   // Before any work: its directory exists and is writable, and it is not a directory (these
@@ -77,7 +76,7 @@ void run_triangle(const TriangleOptions& o) {
   in.depths = 481;
   // the stratigraphy's own "name" when it has one, else the file's name
   in.title = strat_root.find("name") ? strat_root.string("name") : fs::path(o.strat).filename().string();
-  figures::draw_triangle_plot(o.out, in);
+  figures::figure_library().triangle_plot(o.out, in);
 }
 
 void add_triangle_command(CLI::App& root) {

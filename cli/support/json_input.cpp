@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cctype>
+#include <array>
 #include <atomic>
 #include <cerrno>
 #include <cstdio>
@@ -427,7 +428,9 @@ std::string read_input_text(const std::string& file, const std::string& format) 
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file + ": cannot open file for reading");
   std::string text;
-  std::vector<char> chunk(std::size_t{1} << 20);
+  // an uninitialised buffer: a zeroed 1 MiB vector cost two page-faulting memsets per run,
+  // 2 ms of a 20 ms `smear predict`
+  std::array<char, 65536> chunk;
   while (in) {
     in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
     const auto got = static_cast<std::size_t>(in.gcount());

@@ -1,4 +1,5 @@
 #include "support/predict_extras.hpp"
+#include "figures/figure_library.hpp"
 #include "support/json_input.hpp"
 
 #include <algorithm>
@@ -9,8 +10,6 @@
 #include <iostream>
 #include <thread>
 
-#include "figures/canvas.hpp"
-#include "figures/profile_plot.hpp"
 #include "support/cli_checks.hpp"
 #include "support/prediction_output.hpp"
 
@@ -56,7 +55,7 @@ void add_predict_extras(CLI::App& cmd, PredictExtras& extras) {
 LoadedModel load_predict_model(const PredictExtras& extras, const std::string& strat_path,
                                const std::string& fault_path) {
   if (!extras.plot.empty()) {
-    if (!figures::Canvas::supported(extras.plot)) {
+    if (!figures::figure_format_supported(extras.plot)) {
       throw InputError("--plot " + extras.plot + ": unsupported figure format (use .png, .svg or .pdf)");
     }
     require_writable_output("--plot", extras.plot);
@@ -186,7 +185,7 @@ void write_predict_plot(const PredictExtras& extras, const LoadedModel& model,
     std::cerr << "smear predict: note: --plot with " << prediction.stations.size()
               << " stations joins them with straight lines; give the fault \"stations\": 50 or "
                  "more for a profile that follows the beds\n";
-  figures::draw_profile_plot(extras.plot, model.strat, model.fault, prediction,
+  figures::figure_library().profile_plot(extras.plot, model.strat, model.fault, prediction,
                              distribution ? &*distribution : nullptr);
 }
 

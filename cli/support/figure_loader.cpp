@@ -1,0 +1,77 @@
+// figure_library(): loads libsmear_figures.so on the first figure (figures/figure_library.hpp).
+#include <dlfcn.h>
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+
+#include "figures/figure_library.hpp"
+
+#ifndef SMEAR_FIGURES_LIBRARY_NAME
+#define SMEAR_FIGURES_LIBRARY_NAME "libsmear_figures.so"
+#endif
+#ifndef SMEAR_FIGURES_RELATIVE_DIR
+#define SMEAR_FIGURES_RELATIVE_DIR "../lib/smear"
+#endif
+#ifndef SMEAR_FIGURES_INSTALL_DIR
+#define SMEAR_FIGURES_INSTALL_DIR ""
+#endif
+
+namespace smear::cli::figures {
+
+bool figure_format_supported(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext == ".png" || ext == ".svg" || ext == ".pdf";
+}
+
+namespace {
+
+const FigureLibrary* load_figure_library() {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path exe_dir = fs::read_symlink("/proc/self/exe", ec).parent_path();
+  std::vector<fs::path> tried;
+  if (!ec) {
+    tried.push_back(exe_dir / SMEAR_FIGURES_LIBRARY_NAME);
+    tried.push_back((exe_dir / SMEAR_FIGURES_RELATIVE_DIR / SMEAR_FIGURES_LIBRARY_NAME).lexically_normal());
+  }
+  if (*SMEAR_FIGURES_INSTALL_DIR)
+    tried.push_back(fs::path(SMEAR_FIGURES_INSTALL_DIR) / SMEAR_FIGURES_LIBRARY_NAME);
+  std::string why;
+  for (const auto& p : tried) {
+    if (!fs::exists(p, ec)) {
+      why += "\n  " + p.string() + ": not there";
+      continue;
+    }
+    void* handle = ::dlopen(p.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (handle == nullptr) {
+      const char* e = ::dlerror();
+      why += "\n  " + p.string() + ": " + (e ? e : "cannot be loaded");
+      continue;
+    }
+    using Entry = const FigureLibrary* (*)();
+    auto entry = reinterpret_cast<Entry>(::dlsym(handle, "smear_figure_library_v1"));
+    if (entry == nullptr) {
+      why += "\n  " + p.string() + ": has no smear_figure_library_v1 (another version of smear?)";
+      continue;
+    }
+    return entry();  // the library stays loaded for the rest of the process
+  }
+  throw std::runtime_error("cannot load the figure library " SMEAR_FIGURES_LIBRARY_NAME
+                           " that draws smear's figures (an incomplete installation?); tried:" + why);
+}
+
+}  // namespace
+
+const FigureLibrary& figure_library() {
+  static std::once_flag once;
+  static const FigureLibrary* library = nullptr;
+  std::call_once(once, [] { library = load_figure_library(); });
+  return *library;
+}
+
+}  // namespace smear::cli::figures
