@@ -8,7 +8,8 @@ cd "$(dirname "$0")/.."
 
 packages=(build-essential cmake ninja-build pkg-config git
   libgsl-dev libnlopt-dev libnlopt-cxx-dev libcli11-dev nlohmann-json3-dev
-  libgtest-dev libcairo2-dev libomp-dev)
+  libgtest-dev libcairo2-dev libomp-dev
+  python3 jq)  # python3, jq: the validation and benchmark scripts (scripts/, bench/)
 
 missing=()
 for p in "${packages[@]}"; do
