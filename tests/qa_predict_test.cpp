@@ -170,7 +170,7 @@ TEST_F(QaPredict, CsvHasPercentileColumnsWithSamples) {
 
 TEST_F(QaPredict, TriangleRefusesHugeStratigraphiesAndInputsAsOutput) {
   std::string layers = "{\"layers\":[";
-  for (int i = 0; i < 5001; ++i) {
+  for (int i = 0; i < 1001; ++i) {
     layers += std::string(i ? "," : "") + "{\"name\":\"l" + std::to_string(i) +
               "\",\"thickness_m\":1,\"lithology\":\"" + (i % 3 ? "sand" : "clay") + "\"}";
   }
@@ -180,6 +180,6 @@ TEST_F(QaPredict, TriangleRefusesHugeStratigraphiesAndInputsAsOutput) {
                     (dir_ / "t.png").string() + "'",
                 &err),
             2);
-  EXPECT_NE(err.find("at most 5000"), std::string::npos) << err;
+  EXPECT_NE(err.find("at most 1000"), std::string::npos) << err;
   EXPECT_FALSE(fs::exists(dir_ / "t.png"));
 }

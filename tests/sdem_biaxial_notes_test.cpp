@@ -58,6 +58,18 @@ TEST_F(SdemBiaxialNotes, AnEnvelopeOfNearlyEqualOrTwoConfiningStressesIsFlagged)
     EXPECT_EQ(warning.get<std::string>().find("envelope"), std::string::npos) << warning;
 }
 
+TEST_F(SdemBiaxialNotes, ASettleOfAbsurdlyManyStepsIsRefusedUpFront) {
+  // radii of 1e-8 m in a 2e-7 m box: every value in range, but a time step of ~1e-11 s makes
+  // 2 s of settling 1e11 steps (helper qa: it ran until killed, "4.4e+12 s left")
+  const std::string cfg = write("tiny.json", R"({"box": {"width_m": 2e-7, "height_m": 1e-7},
+      "particles": {"radius_min_m": 1e-8, "radius_max_m": 1e-8, "size_distribution": "uniform", "seed": 1},
+      "material": {"friction_angle_deg": 30, "normal_stiffness_pa": 1e7}, "settling": {"max_time_s": 2}})");
+  const CliResult r = run("sdem settle '" + cfg + "' --out '" + path("tiny") + "'");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("steps, more than 1e10"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(path("tiny/state.ckpt")));
+}
+
 TEST_F(SdemBiaxialNotes, SettleTakesThreadsAndGivesTheSameStateOnEach) {
   // helper qa: settle ran on every core by default (272 s against 6 s for 948 discs on a
   // shared machine) and had no --threads

@@ -96,6 +96,15 @@ void run_settle(const SettleArgs& a) {
                   sdem::box_walls(c.packing.box_width_m, 1.5 * top, 1, true), c.engine);
   }
   sdem::Simulation& sim = *state;
+  // A packing whose time step makes the settling run absurdly long (radii of 1e-12 m in a
+  // 1e-9 m box: 4e18 steps, "4.4e+12 s left", all in range; helper qa) is refused up front.
+  constexpr double kMaxSettleSteps = 1e10;
+  if (const double steps = c.settling.max_time_s / sim.dt(); !(steps <= kMaxSettleSteps))
+    throw InputError(a.config + ": settling.max_time_s " + format_value(c.settling.max_time_s) +
+                     " s at the time step " + format_value(sim.dt()) + " s (from the smallest disc's mass "
+                     "and the stiffness) is " + format_value(steps, 3) +
+                     " steps, more than 1e10: use larger particles.radius_min_m, a smaller "
+                     "max_time_s or a larger engine.time_step_s");
   // --threads, else the config's engine.threads when it names a count, else one thread for a
   // small packing and all cores for a large one (a --from state too: the thread count it
   // was made with does not change its results).

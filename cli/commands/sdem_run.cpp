@@ -185,9 +185,14 @@ void run_command(const RunOptions& o) {
     std::ifstream f(ckpt / "case.json");
     std::stringstream ss;
     ss << f.rdbuf();
-    if (f && ss.str() != case_text)
+    if (f && ss.str() != case_text) {
+      // not JSON at all: damaged, not another case's (helper qa)
+      const bool damaged = !nlohmann::json::accept(ss.str());
       throw InputError("--resume: " + (ckpt / "case.json").string() +
-                       " was written for a different case than " + o.case_file);
+                       (damaged ? " is damaged (not the JSON this command wrote)"
+                                : " was written for a different case than " + o.case_file) +
+                       "; run again without --resume to start from the beginning");
+    }
     if (!f && have_driver_state)
       throw InputError("--resume: " + (ckpt / "case.json").string() +
                        " is missing or unreadable, so the checkpoint cannot be checked against " +

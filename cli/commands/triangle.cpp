@@ -40,8 +40,9 @@ void run_triangle(const TriangleOptions& o) {
   const JsonNode strat_root = JsonNode::load_file(o.strat);
   const auto strat = load_stratigraphy(strat_root, deterministic_number_reader());
   // The diagram pairs every footwall layer with every hanging-wall layer: 10^5 layers ran for
-  // hours (found by helper qa); a readable diagram has far fewer.
-  constexpr std::size_t kMaxTriangleLayers = 5000;
+  // hours (found by helper qa), 5,000 for minutes and 20 GB; 1,000 take 9 s and 0.8 GB. A
+  // readable diagram has far fewer.
+  constexpr std::size_t kMaxTriangleLayers = 1000;
   for (const auto* wall : {&strat.footwall, &strat.hanging_wall}) {
     if (wall->size() > kMaxTriangleLayers) {
       throw InputError(o.strat + ": " + std::to_string(wall->size()) +
@@ -51,8 +52,7 @@ void run_triangle(const TriangleOptions& o) {
     }
   }
   for (const std::string* in : {&o.strat, &o.fault, &o.calibration}) {
-    std::error_code eq;
-    if (!in->empty() && (o.out == *in || fs::equivalent(o.out, *in, eq))) {
+    if (!in->empty() && same_file(o.out, *in)) {
       throw InputError("--out " + o.out + ": is also an input of this run (" + *in +
                        "): choose another path");
     }

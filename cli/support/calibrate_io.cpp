@@ -379,7 +379,8 @@ LoadedResult load_result_file(const std::string& path, const std::string& id) {
     }
   }
   r.continuous = root.boolean_or("continuous", false);
-  if (auto prof = root.find("profile"); prof && prof->is_array()) {
+  // a profile that is not an array is an error, not a profile to drop (helper qa)
+  if (auto prof = root.find("profile")) {
     calibrate::SmearProfile p;
     p.id = id;
     p.clay_thickness_m = c.clay_thickness_m;
