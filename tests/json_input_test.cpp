@@ -88,6 +88,20 @@ static std::string figure_temporary(const std::filesystem::path& dir, const std:
   return (dir / ("." + name + ".tmp-" + std::to_string(::getpid()))).string();
 }
 
+TEST(JsonInput, MessagesArePrintable) {
+  // an input's bytes quoted in a message were printed raw (a NUL cut it short; helper qa)
+  using smear::cli::printable;
+  EXPECT_EQ(printable("a\tb\nc \u00e9 \u2013 \U0001F600"), "a\tb\nc \u00e9 \u2013 \U0001F600");
+  EXPECT_EQ(printable(std::string("x\0y", 3)), "x\\x00y");
+  EXPECT_EQ(printable("\x1b[31m"), "\\x1B[31m");
+  EXPECT_EQ(printable("caf\xe9!"), "caf\\xE9!");            // Latin-1, not UTF-8
+  EXPECT_EQ(printable("\xc0\xaf"), "\\xC0\\xAF");          // overlong
+  EXPECT_EQ(printable("\xed\xa0\x80"), "\\xED\\xA0\\x80");  // a surrogate
+  EXPECT_EQ(printable("\xe2\x80"), "\\xE2\\x80");          // cut short
+  const InputError e(std::string("f.csv: cell \"a\0b\"", 17));
+  EXPECT_EQ(std::string(e.what()), "f.csv: cell \"a\\x00b\"");
+}
+
 TEST(SameFile, NamesOfOneFileNotYetWrittenAreOneFile) {
   // "a.json" and "./a.json" with nothing there yet were two files, so --out a.json --csv
   // ./a.json wrote the CSV over the JSON and exited 0 (helper qa)

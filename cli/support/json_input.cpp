@@ -424,6 +424,47 @@ bool same_file(const std::string& a, const std::string& b) {
   return resolved_output_path(a) == resolved_output_path(b);
 }
 
+std::string printable(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  auto escape = [&](unsigned char c) {
+    char buf[8];
+    std::snprintf(buf, sizeof buf, "\\x%02X", c);
+    out += buf;
+  };
+  for (std::size_t i = 0; i < s.size();) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c < 0x80) {
+      if ((c < 0x20 && c != '\n' && c != '\t') || c == 0x7F) escape(c);
+      else out += static_cast<char>(c);
+      ++i;
+      continue;
+    }
+    // the length of a valid UTF-8 sequence starting here (RFC 3629), 0 if none
+    std::size_t n = c >= 0xC2 && c <= 0xDF ? 2 : c >= 0xE0 && c <= 0xEF ? 3 : c >= 0xF0 && c <= 0xF4 ? 4 : 0;
+    if (n > 0 && i + n <= s.size()) {
+      for (std::size_t k = 1; k < n; ++k)
+        if ((static_cast<unsigned char>(s[i + k]) & 0xC0) != 0x80) n = 0;
+      if (n > 0) {
+        const auto c1 = static_cast<unsigned char>(s[i + 1]);
+        if ((c == 0xE0 && c1 < 0xA0) || (c == 0xED && c1 > 0x9F) || (c == 0xF0 && c1 < 0x90) ||
+            (c == 0xF4 && c1 > 0x8F))
+          n = 0;  // overlong, surrogate or beyond U+10FFFF
+      }
+    } else {
+      n = 0;
+    }
+    if (n == 0) {
+      escape(c);
+      ++i;
+    } else {
+      out.append(s.substr(i, n));
+      i += n;
+    }
+  }
+  return out;
+}
+
 std::string read_input_text(const std::string& file, const std::string& format) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file + ": cannot open file for reading");

@@ -17,10 +17,16 @@
 
 namespace smear::cli {
 
-/// Bad user input (file, JSON path, allowed range). Maps to exit code 2.
+/// `s` safe to print on a terminal: control characters other than newline and tab, and bytes
+/// that do not form valid UTF-8, written as \xNN. An input's bytes quoted in a message were
+/// printed raw, and a NUL byte cut the message short (helper qa).
+std::string printable(std::string_view s);
+
+/// Bad user input (file, JSON path, allowed range). Maps to exit code 2. The message is
+/// made printable().
 class InputError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit InputError(const std::string& message) : std::runtime_error(printable(message)) {}
 };
 
 /// An output could not be written (disk full, a device refusing data): exit 1 like an
