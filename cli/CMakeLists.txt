@@ -17,6 +17,15 @@ file(RELATIVE_PATH SMEAR_FIGURES_RELATIVE_DIR ${CMAKE_INSTALL_FULL_BINDIR}
 target_compile_definitions(smear_cli_support PRIVATE
   SMEAR_FIGURES_RELATIVE_DIR="${SMEAR_FIGURES_RELATIVE_DIR}"
   SMEAR_FIGURES_INSTALL_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/smear")
+# One id per configured build tree, compiled into the loader and the library (only those two
+# files): the executable refuses a figure library of another build.
+if(NOT DEFINED CACHE{SMEAR_FIGURES_BUILD_ID})
+  string(RANDOM LENGTH 16 ALPHABET 0123456789abcdef smear_figures_random)
+  set(SMEAR_FIGURES_BUILD_ID "${PROJECT_VERSION}-${smear_figures_random}" CACHE INTERNAL
+      "build id shared by smear and libsmear_figures.so")
+endif()
+set_source_files_properties(support/figure_loader.cpp figures/figure_library_export.cpp
+  PROPERTIES COMPILE_DEFINITIONS "SMEAR_FIGURES_BUILD_ID=\"${SMEAR_FIGURES_BUILD_ID}\"")
 
 # The Cairo figures, a shared library the executable loads on its first figure
 # (figures/figure_library.hpp): Cairo and its font and X11 libraries are not mapped by runs

@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
       const std::string names = command_names(*level);
       if (next == nullptr) {
         std::cerr << "smear: error: " << (path == "smear" ? std::string() : path + ": ")
-                  << "unknown command '" << word << "' (commands: " << names << "; see " << path
+                  << "unknown command '" << printable(word) << "' (commands: " << names << "; see " << path
                   << " --help)\n";
         return 2;
       }
@@ -72,19 +72,19 @@ int main(int argc, char** argv) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
     // the parser's own messages ("--samples: Value 0 not in range 1 to 100000000") get the
     // prefix every other error has
-    std::cerr << "smear: error: " << e.what() << "\n(see --help of the command)\n";
+    std::cerr << "smear: error: " << printable(e.what()) << "\n(see --help of the command)\n";
     return 2;
   } catch (const InputError& e) {
     std::cerr << "smear: error: " << e.what() << "\n";
     return 2;
   } catch (const OutputError& e) {
-    std::cerr << "smear: error: " << e.what() << "\n";
+    std::cerr << "smear: error: " << printable(e.what()) << "\n";
     return 1;
   } catch (const std::bad_alloc&) {
     std::cerr << "smear: internal error: out of memory\n";
     return 1;
   } catch (const std::exception& e) {
-    std::cerr << "smear: internal error: " << e.what() << "\n";
+    std::cerr << "smear: internal error: " << printable(e.what()) << "\n";
     return 1;
   }
   // A result printed to standard output that did not arrive (a full disk, a closed stdout)

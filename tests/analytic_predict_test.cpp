@@ -231,6 +231,8 @@ TEST(Predict, ReverseOffsetAllClayBedGivesTheReverseNoteAndNoNegativeLength) {
   EXPECT_EQ(b.ssf, 0.0);
   EXPECT_EQ(b.smear_thickness_mean_m, 0.0);
   EXPECT_NE(b.note.find("reverse offset"), std::string::npos);
+  EXPECT_EQ(b.phi_sand_deg, 0.0);
+  EXPECT_NE(b.note.find("phi_sand_deg are reported as 0"), std::string::npos) << b.note;
   // c1 is offset normally (throw 1) but no sand bounds it: θs is undefined and reported as
   // 0, as for an unmatched bed (it used to copy the clay's angle; helper qa)
   const auto& c1 = p.beds[0];

@@ -98,6 +98,9 @@ TEST(JsonInput, MessagesArePrintable) {
   EXPECT_EQ(printable("\xc0\xaf"), "\\xC0\\xAF");          // overlong
   EXPECT_EQ(printable("\xed\xa0\x80"), "\\xED\\xA0\\x80");  // a surrogate
   EXPECT_EQ(printable("\xe2\x80"), "\\xE2\\x80");          // cut short
+  EXPECT_EQ(printable("a\xc2\x9b" "b"), "a\\xC2\\x9Bb");        // C1 CSI
+  EXPECT_EQ(printable("x\u202ey"), "x\\xE2\\x80\\xAEy");       // right-to-left override
+  EXPECT_EQ(printable("\u00a0\u2014"), "\u00a0\u2014");        // ordinary characters stay
   const InputError e(std::string("f.csv: cell \"a\0b\"", 17));
   EXPECT_EQ(std::string(e.what()), "f.csv: cell \"a\\x00b\"");
 }

@@ -118,12 +118,14 @@ TEST(ModelInput, CalibrationFields) {
           JsonNode::parse(R"({"schema":"smear-calibration/1","k":1,"cases":[1]})", "c.json"),
           "c.json"),
       cli::InputError);  // cases are objects
-  // an interval must hold its estimate and stay in the estimate's range (helper qa: k_ci95
-  // [-5, 2] and [3, 4] for k = 1.5 loaded)
+  // an interval's ends lie in [0, 1e6] (helper qa: k_ci95 [-5, 2] loaded); 0 is allowed, as
+  // a grain-floor fit's bootstrap reaches k's bound 0 (review)
+  EXPECT_NO_THROW(cli::load_calibration(
+      JsonNode::parse(R"({"schema":"smear-calibration/1","k":0.03,"k_ci95":[0,0.38]})", "c.json"), "c.json"));
   const std::pair<const char*, const char*> bad[] = {
-      {R"("k":1.5,"k_ci95":[-5,2])", "k_ci95[0]: -5 is outside (0, 1000000]"},
-      {R"("k":1.5,"k_ci95":[3,4])", "k_ci95: [3, 4] does not hold the estimate 1.5"},
-      {R"("k":1.5,"csp_c":0.07,"csp_c_ci95":[0.08,0.09])", "csp_c_ci95: [0.08, 0.09] does not hold"},
+      {R"("k":1.5,"k_ci95":[-5,2])", "k_ci95[0]: -5 is outside [0, 1000000]"},
+      {R"("k":1.5,"k_ci95":[3,2])", "k_ci95: lo 3 is above hi 2"},
+      {R"("k":1.5,"csp_c":0.07,"csp_c_ci95":[0.08,1e7])", "csp_c_ci95[1]: 10000000.0 is outside"},
       {R"("k":1.5,"grain_floor_diameters":1.7,"grain_floor_diameters_ci95":[-1,2])",
        "grain_floor_diameters_ci95[0]: -1 is outside"}};
   for (const auto& [fields, message] : bad) {

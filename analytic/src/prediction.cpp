@@ -342,7 +342,9 @@ Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibrat
     if (std::isnan(phi_sand)) {
       // no sand anywhere: θs is undefined, reported as 0 like an unmatched bed's (helper qa;
       // it used to copy the clay's angle)
-      b.note = reverse ? reverse_note
+      b.note = reverse ? std::string(reverse_note) +
+                             "; no non-clay layer lies between the cutoffs, so theta_sand_deg and "
+                             "phi_sand_deg are reported as 0"
                        : "no non-clay layer bounds the bed: no friction contrast, no smear "
                          "(theta_sand_deg and phi_sand_deg are not defined and reported as 0)";
       out.beds.push_back(std::move(b));

@@ -127,6 +127,8 @@ bool is_previous_result(const std::string& name) {
 /// snapshot name is taken by a directory, and DIR/checkpoint is a directory if it exists.
 void check_output_dir(const RunOptions& o) {
   if (o.out.empty()) throw InputError("--out: empty path; give the output directory");
+  // the figure library before the run, not after hours of it (review)
+  if (!o.no_pictures) figures::figure_library();
   const fs::path dir(o.out);
   std::error_code ec;
   fs::create_directories(dir, ec);
@@ -343,8 +345,15 @@ void run_command(const RunOptions& o) {
                  "the quasi-static one; lower fault.speed_m_s\n";
   }
   const auto doc = sdem_result_json(result, config, loaded.input);
-  if (!o.no_pictures && !result.smear.profile.empty()) figures::figure_library().sandbox_profile_plot(result, (dir / "profile.png").string());
   write_file_atomic((dir / "result.json").string(), doc.dump(2) + "\n");
+  // the result first: a figure that cannot be drawn costs the figure, not the run (review)
+  if (!o.no_pictures && !result.smear.profile.empty()) {
+    try {
+      figures::figure_library().sandbox_profile_plot(result, (dir / "profile.png").string());
+    } catch (const std::exception& e) {
+      std::cerr << "smear sdem run: warning: profile.png: " << e.what() << " (result.json is written)\n";
+    }
+  }
   if (!o.quiet) {
     std::cerr << "smear sdem run: done: throw " << result.throw_m << " m, Lf "
               << result.smear.fault_trace_length_m << " m, mean smear thickness "

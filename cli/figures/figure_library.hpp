@@ -28,8 +28,11 @@ void draw_biaxial_curves_plot(const std::string& path, const std::vector<Biaxial
 void draw_sandbox_profile_plot(const sdem::SandboxResult& result, const std::string& path);
 
 /// The drawing functions of libsmear_figures.so (the declarations above and in the
-/// headers included here), version 1.
+/// headers included here), version 2 (version 1 had no build_id).
 struct FigureLibrary {
+  /// SMEAR_FIGURES_BUILD_ID of the build the library came from: figure_library() uses only
+  /// a library of its own build (the argument types may differ between builds).
+  const char* build_id;
   decltype(&draw_profile_plot) profile_plot;
   decltype(&draw_triangle_plot) triangle_plot;
   decltype(&draw_calibration_plot) calibration_plot;
@@ -48,4 +51,4 @@ const FigureLibrary& figure_library();
 }  // namespace smear::cli::figures
 
 /// The entry point libsmear_figures.so exports (figure_library() looks it up by this name).
-extern "C" const smear::cli::figures::FigureLibrary* smear_figure_library_v1();
+extern "C" const smear::cli::figures::FigureLibrary* smear_figure_library_v2();

@@ -2,6 +2,7 @@
 #include <dlfcn.h>
 
 #include <algorithm>
+#include <cstring>
 #include <cctype>
 #include <filesystem>
 #include <mutex>
@@ -54,12 +55,19 @@ const FigureLibrary* load_figure_library() {
       continue;
     }
     using Entry = const FigureLibrary* (*)();
-    auto entry = reinterpret_cast<Entry>(::dlsym(handle, "smear_figure_library_v1"));
+    auto entry = reinterpret_cast<Entry>(::dlsym(handle, "smear_figure_library_v2"));
     if (entry == nullptr) {
-      why += "\n  " + p.string() + ": has no smear_figure_library_v1 (another version of smear?)";
+      why += "\n  " + p.string() + ": has no smear_figure_library_v2 (another version of smear?)";
       continue;
     }
-    return entry();  // the library stays loaded for the rest of the process
+    const FigureLibrary* library = entry();
+    if (library == nullptr || std::strcmp(library->build_id, SMEAR_FIGURES_BUILD_ID) != 0) {
+      why += "\n  " + p.string() + ": from another build of smear (build " +
+             (library ? library->build_id : "?") + ", this executable's " SMEAR_FIGURES_BUILD_ID ")";
+      ::dlclose(handle);
+      continue;
+    }
+    return library;  // the library stays loaded for the rest of the process
   }
   throw std::runtime_error("cannot load the figure library " SMEAR_FIGURES_LIBRARY_NAME
                            " that draws smear's figures (an incomplete installation?); tried:" + why);

@@ -454,6 +454,23 @@ std::string printable(std::string_view s) {
     } else {
       n = 0;
     }
+    if (n == 2 && c == 0xC2 && static_cast<unsigned char>(s[i + 1]) <= 0x9F) {
+      escape(c);  // a C1 control (U+0080-U+009F): terminals may act on it (review)
+      escape(static_cast<unsigned char>(s[i + 1]));
+      i += 2;
+      continue;
+    }
+    if (n == 3 && c == 0xE2) {
+      const auto c1 = static_cast<unsigned char>(s[i + 1]), c2 = static_cast<unsigned char>(s[i + 2]);
+      // bidirectional controls (U+200E-U+200F, U+202A-U+202E, U+2066-U+2069) reorder
+      // what follows them on the line (review)
+      if ((c1 == 0x80 && (c2 == 0x8E || c2 == 0x8F || (c2 >= 0xAA && c2 <= 0xAE))) ||
+          (c1 == 0x81 && c2 >= 0xA6 && c2 <= 0xA9)) {
+        for (int k = 0; k < 3; ++k) escape(static_cast<unsigned char>(s[i + k]));
+        i += 3;
+        continue;
+      }
+    }
     if (n == 0) {
       escape(c);
       ++i;
@@ -469,6 +486,9 @@ std::string read_input_text(const std::string& file, const std::string& format) 
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file + ": cannot open file for reading");
   std::string text;
+  std::error_code size_ec;
+  if (const auto size = std::filesystem::file_size(file, size_ec); !size_ec && size <= kMaxInputFileBytes)
+    text.reserve(static_cast<std::size_t>(size));  // one allocation for a regular file (review)
   // an uninitialised buffer: a zeroed 1 MiB vector cost two page-faulting memsets per run,
   // 2 ms of a 20 ms `smear predict`
   std::array<char, 65536> chunk;

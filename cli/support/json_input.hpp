@@ -17,8 +17,9 @@
 
 namespace smear::cli {
 
-/// `s` safe to print on a terminal: control characters other than newline and tab, and bytes
-/// that do not form valid UTF-8, written as \xNN. An input's bytes quoted in a message were
+/// `s` safe to print on a terminal: control characters other than newline and tab (C0, DEL,
+/// C1), bidirectional controls, and bytes that do not form valid UTF-8, written as \xNN per
+/// byte. (A backslash is left as it is.) An input's bytes quoted in a message were
 /// printed raw, and a NUL byte cut the message short (helper qa).
 std::string printable(std::string_view s);
 

@@ -194,30 +194,27 @@ analytic::Calibration load_calibration(const JsonNode& root, const std::string& 
   c.k = root.number("k", Range::open_closed(0.0, 1.0e6));
   c.calibrated = true;
   c.source = source;
-  // An interval [lo, hi] of `value` (the file's estimate, NaN when the file has none): lo ≤
-  // hi, inside `range`, and holding the estimate (k_ci95 [-5, 2] or [3, 4] for k = 1.5 used
-  // to load; helper qa).
-  auto read_interval = [&](const std::string& key, double value,
-                           const Range& range) -> std::optional<std::array<double, 2>> {
+  // An interval [lo, hi]: lo ≤ hi, both in [0, 1e6] (k_ci95 [-5, 2] used to load; helper
+  // qa). Its ends may be 0 (a grain-floor fit's bootstrap reaches k's bound 0), and a
+  // percentile interval need not hold the estimate, so neither is refused.
+  auto read_interval = [&](const std::string& key) -> std::optional<std::array<double, 2>> {
     auto node = root.find(key);
     if (!node) return std::nullopt;
     const auto e = node->elements(2);
     if (e.size() != 2)
       node->fail("expected [lo, hi], got " + std::to_string(e.size()) + " entries");
-    const double lo = e[0].as_number(range), hi = e[1].as_number(range);
+    const double lo = e[0].as_number(Range::closed(0.0, 1.0e6));
+    const double hi = e[1].as_number(Range::closed(0.0, 1.0e6));
     if (!(lo <= hi)) node->fail("lo " + format_value(lo) + " is above hi " + format_value(hi));
-    if (!std::isnan(value) && !(lo <= value && value <= hi))
-      node->fail("[" + format_value(lo) + ", " + format_value(hi) + "] does not hold the estimate " +
-                 format_value(value));
     return std::array<double, 2>{lo, hi};
   };
-  c.k_ci95 = read_interval("k_ci95", c.k, Range::open_closed(0.0, 1.0e6));
+  c.k_ci95 = read_interval("k_ci95");
   c.csp_c = root.number_or("csp_c", 1.0, Range::open_closed(0.0, 1.0e6));
-  read_interval("csp_c_ci95", root.find("csp_c") ? c.csp_c : std::nan(""), Range::open_closed(0.0, 1.0e6));
+  read_interval("csp_c_ci95");
   // The grain floor of an SDEM calibration (f mean particle diameters) is a property of the
   // simulations, not of a field fault: checked, not used.
-  const double floor = root.number_or("grain_floor_diameters", std::nan(""), Range::non_negative());
-  read_interval("grain_floor_diameters_ci95", floor, Range::non_negative());
+  root.number_or("grain_floor_diameters", 0.0, Range::non_negative());
+  read_interval("grain_floor_diameters_ci95");
   if (root.find("r2")) c.r2 = root.number("r2", Range::closed(-1.0e308, 1.0));
   root.number_or("rmse", 0.0, Range::non_negative());
   if (root.find("n_cases")) c.n_cases = root.integer("n_cases", 0, 1000000000LL);

@@ -59,6 +59,7 @@ LoadedModel load_predict_model(const PredictExtras& extras, const std::string& s
       throw InputError("--plot " + extras.plot + ": unsupported figure format (use .png, .svg or .pdf)");
     }
     require_writable_output("--plot", extras.plot);
+    figures::figure_library();  // loaded before the work, so a broken install fails first
   }
   const JsonNode strat_root = JsonNode::load_file(strat_path);
   const JsonNode fault_root = JsonNode::load_file(fault_path);
