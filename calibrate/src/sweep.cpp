@@ -136,10 +136,16 @@ SweepPlan plan_sweep(const BaseCase& base, const SweepSpec& spec) {
     if (!spec.throw_m.empty())
       for (double v : thr) add({b.phi_clay, b.phi_sand, b.tc, v}, "throw");
   } else {
+    // the lists hold distinct values, so no two grid points are the same set: no merging
+    // (add() compares with every set so far, quadratic in a 100,000-point grid)
+    sets.reserve(phic.size() * tc.size() * phis.size() * thr.size());
     for (double a : phic)
       for (double t : tc)
         for (double s : phis)
-          for (double w : thr) add({a, s, t, w}, "grid");
+          for (double w : thr) {
+            sets.push_back({a, s, t, w});
+            series.push_back({"grid"});
+          }
   }
   const std::size_t total = sets.size() * static_cast<std::size_t>(spec.replicates);
   if (total > kMaxCases) return bad("number of cases", static_cast<double>(total), "must be <= 100000");

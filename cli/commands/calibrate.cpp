@@ -345,9 +345,7 @@ void run_fit(const FitCliOptions& o) {
   if (o.friction_given && o.measured_friction.empty())
     throw InputError("--measured-friction: the path is empty");
   if (o.out.empty()) throw InputError("--out: the output path is empty");
-  if (!o.plot.empty() && !figures::figure_format_supported(o.plot))
-    throw InputError("--plot " + o.plot + ": unsupported format (use .png, .svg or .pdf)");
-  if (!o.plot.empty()) figures::figure_library();  // before the fit, so a broken install fails first
+  if (!o.plot.empty()) figures::check_figure_output("--plot", o.plot);
   if (o.bootstrap != 0 && o.bootstrap < kMinBootstrap)
     throw InputError("--bootstrap " + std::to_string(o.bootstrap) + ": give 0 (no interval) or at least " +
                      std::to_string(kMinBootstrap) + " resamples (a 95% percentile interval from fewer "

@@ -423,10 +423,8 @@ void run_biaxial_cmd(const BiaxialArgs& a) {
   // check the output locations before the long run
   require_writable_output("--out", a.out);
   if (!a.band_figure.empty()) {
-    if (!figures::figure_format_supported(a.band_figure))
-      throw InputError("--band-figure " + a.band_figure + ": use a .png, .svg or .pdf name");
+    figures::check_figure_output("--band-figure", a.band_figure);
     require_writable_output("--band-figure", a.band_figure);
-    figures::figure_library();  // before the runs, so a broken install fails first
     if (same_file(a.band_figure, a.out))  // "./f.png" and "f.png" too (helper qa)
       throw InputError("--band-figure " + a.band_figure + " is the same file as --out " + a.out);
   }
@@ -559,9 +557,8 @@ struct PlotArgs {
 };
 
 void run_plot(const PlotArgs& a) {
-  if (!figures::figure_format_supported(a.out)) throw InputError(a.out + ": use a .png, .svg or .pdf name");
+  figures::check_figure_output("--out", a.out);
   require_writable_output("--out", a.out);
-  figures::figure_library();
   std::vector<BiaxialCurves> all;
   for (const auto& f : a.inputs) {
     if (same_file(f, a.out))

@@ -26,13 +26,10 @@ struct TriangleOptions {
 
 void run_triangle(const TriangleOptions& o) {
   namespace fs = std::filesystem;
-  if (!figures::figure_format_supported(o.out)) {
-    throw InputError("--out " + o.out + ": unsupported figure format (use .png, .svg or .pdf)");
-  }
+  figures::check_figure_output("--out", o.out);
   // Before any work: its directory exists and is writable, and it is not a directory (these
   // used to surface only when the finished figure was moved into place, as exit 1).
   require_writable_output("--out", o.out);
-  figures::figure_library();  // before the work, so a broken install fails first
   if (!(o.max_throw_m > 0) || !std::isfinite(o.max_throw_m) || o.max_throw_m > 1e5) {
     std::ostringstream v;
     v << o.max_throw_m;

@@ -327,10 +327,6 @@ void Panel::legend(const std::vector<std::pair<std::string, Color>>& entries, bo
   }
 }
 
-bool Canvas::supported(const std::string& path) {
-  std::string e = extension_of(path);
-  return e == ".png" || e == ".svg" || e == ".pdf";
-}
 
 std::string valid_utf8(std::string_view s) {
   std::string out;

@@ -134,8 +134,6 @@ class Canvas {
   /// Finishes the drawing and moves the file into place atomically.
   void save();
 
-  /// True if `path` has a supported extension.
-  static bool supported(const std::string& path);
 
  private:
   std::string path_;

@@ -20,6 +20,10 @@ namespace smear::cli::figures {
 
 /// True when `path` ends in .png, .svg or .pdf (any case): the formats the figures write.
 bool figure_format_supported(const std::string& path);
+/// The check of a figure output before any work: InputError naming `option` and `path`
+/// unless figure_format_supported(path); then figure_library(), so that a missing or foreign
+/// figure library fails the run before its work rather than after it.
+void check_figure_output(const std::string& option, const std::string& path);
 
 /// The stress-ratio and volume-change curves of `sdem plot-biaxial`, one line per run of
 /// every file, with each run's Mohr–Coulomb failure ratio dashed (SDEM.md §4.3).

@@ -33,9 +33,8 @@ void draw_biaxial_curves_plot(const std::string& path, const std::vector<Biaxial
   right.set_labels("axial strain [%]", "volumetric strain [%] (compression +)");
   right.set_title("volume change");
   right.draw_axes();
-  const Color colours[] = {palette::blue, palette::orange,
-                                    palette::green, palette::clay,
-                                    palette::purple, palette::grey};
+  const Color colours[] = {palette::blue,  palette::orange, palette::green,
+                           palette::clay,  palette::purple, palette::grey};
   std::vector<std::pair<std::string, Color>> legend;
   int ci = 0;
   for (const auto& c : all) {

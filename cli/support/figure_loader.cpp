@@ -8,8 +8,10 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "figures/figure_library.hpp"
+#include "support/json_input.hpp"
 
 #ifndef SMEAR_FIGURES_LIBRARY_NAME
 #define SMEAR_FIGURES_LIBRARY_NAME "libsmear_figures.so"
@@ -27,6 +29,12 @@ bool figure_format_supported(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   return ext == ".png" || ext == ".svg" || ext == ".pdf";
+}
+
+void check_figure_output(const std::string& option, const std::string& path) {
+  if (!figure_format_supported(path))
+    throw InputError(option + " " + path + ": unsupported figure format (use .png, .svg or .pdf)");
+  figure_library();
 }
 
 namespace {
@@ -58,6 +66,7 @@ const FigureLibrary* load_figure_library() {
     auto entry = reinterpret_cast<Entry>(::dlsym(handle, "smear_figure_library_v2"));
     if (entry == nullptr) {
       why += "\n  " + p.string() + ": has no smear_figure_library_v2 (another version of smear?)";
+      ::dlclose(handle);
       continue;
     }
     const FigureLibrary* library = entry();

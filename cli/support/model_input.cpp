@@ -203,8 +203,8 @@ analytic::Calibration load_calibration(const JsonNode& root, const std::string& 
     const auto e = node->elements(2);
     if (e.size() != 2)
       node->fail("expected [lo, hi], got " + std::to_string(e.size()) + " entries");
-    const double lo = e[0].as_number(Range::closed(0.0, 1.0e6));
-    const double hi = e[1].as_number(Range::closed(0.0, 1.0e6));
+    const Range ends = Range::closed(0.0, 1.0e6);
+    const double lo = e[0].as_number(ends), hi = e[1].as_number(ends);
     if (!(lo <= hi)) node->fail("lo " + format_value(lo) + " is above hi " + format_value(hi));
     return std::array<double, 2>{lo, hi};
   };

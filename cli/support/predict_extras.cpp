@@ -55,11 +55,8 @@ void add_predict_extras(CLI::App& cmd, PredictExtras& extras) {
 LoadedModel load_predict_model(const PredictExtras& extras, const std::string& strat_path,
                                const std::string& fault_path) {
   if (!extras.plot.empty()) {
-    if (!figures::figure_format_supported(extras.plot)) {
-      throw InputError("--plot " + extras.plot + ": unsupported figure format (use .png, .svg or .pdf)");
-    }
+    figures::check_figure_output("--plot", extras.plot);
     require_writable_output("--plot", extras.plot);
-    figures::figure_library();  // loaded before the work, so a broken install fails first
   }
   const JsonNode strat_root = JsonNode::load_file(strat_path);
   const JsonNode fault_root = JsonNode::load_file(fault_path);

@@ -716,13 +716,13 @@ void Simulation::Impl::regulate() {
         if (!corrected[i] && !corrected[j]) continue;
         PairStep& pk = pc[k];
         const double ux = pk.nx, uy = pk.ny;
-        const LambdaRecord& li_ = lam[i];
-        const LambdaRecord& lj = lam[j];  // Λ and radius of j: one cache line
-        const double rj = lj.radius;
+        const LambdaRecord& lam_i = lam[i];
+        const LambdaRecord& lam_j = lam[j];  // Λ and radius of j: one cache line
+        const double rj = lam_j.radius;
         const double ai = ri - 0.5 * pk.delta, aj = rj - 0.5 * pk.delta;
-        const double lxx = 0.5 * (ai * li_.xx + aj * lj.xx);
-        const double lyy = 0.5 * (ai * li_.yy + aj * lj.yy);
-        const double lxy = 0.5 * (ai * li_.xy + aj * lj.xy);
+        const double lxx = 0.5 * (ai * lam_i.xx + aj * lam_j.xx);
+        const double lyy = 0.5 * (ai * lam_i.yy + aj * lam_j.yy);
+        const double lxy = 0.5 * (ai * lam_i.xy + aj * lam_j.xy);
         const double dfx = lxx * ux + lxy * uy, dfy = lxy * ux + lyy * uy;
         const PairParams& pp = pair_params[s.material[i] * nm + s.material[j]];
         const double limit = bonded[k] ? contact::tension_limit(pp.cohesion, ri, rj) : 0.0;
