@@ -51,8 +51,8 @@ if(SMEAR_BUILD_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
 
-# Installable package: find_package(smear) gives smear::analytic, smear::sdem, smear::calibrate.
-install(EXPORT smearTargets NAMESPACE smear:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/smear)
+# Installable package: find_package(smear) gives smear::analytic, smear::sdem, smear::calibrate
+# (one export set each, installed by smear_add_library; cmake/smearConfig.cmake.in).
 # The shipped data, with the libraries or without the CLI: the default calibration, the
 # examples and the sandbox presets (the package config points smear_DATA_DIR at it).
 set(SMEAR_INSTALL_DATA_DIR ${CMAKE_INSTALL_DATADIR}/smear)
@@ -64,7 +64,7 @@ configure_package_config_file(cmake/smearConfig.cmake.in
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/smear
   PATH_VARS SMEAR_INSTALL_DATA_DIR)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/smearConfigVersion.cmake
-  COMPATIBILITY SameMajorVersion)
+  COMPATIBILITY SameMinorVersion)   # before 1.0 a minor release may change the API
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/smearConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/smearConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/smear)

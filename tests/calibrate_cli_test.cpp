@@ -180,6 +180,10 @@ TEST_F(CalibrateCli, PlanWritesCasesManifestAndSbatch) {
   r = run("calibrate plan '" + sweep + "' --out '" + batch + "'");  // never over a planned batch
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("already holds a planned batch"), std::string::npos) << r.err;
+  // --out with a trailing separator: no "//" in the script's paths (new-user review)
+  r = run("calibrate plan '" + sweep + "' --out '" + path("slash") + "/'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(slurp(path("slash") + "/submit.sbatch").find("//"), std::string::npos);
 
   const std::string bad = write("bad.json", R"({"preset": "paper", "clay_thickness_m": [0.1, 0.3]})");
   r = run("calibrate plan '" + bad + "' --out '" + path("b2") + "'");
@@ -413,6 +417,11 @@ TEST_F(CalibrateCli, ModelLfUsesThrowClayThicknessAndDip) {
   r = run("calibrate fit --table '" + write("t.csv", std::string(kHeader) + exact_rows(1)) +
           "' --lf model --out '" + path("cal3.json") + "'");
   EXPECT_EQ(r.code, 2);
+  // --lf measured on a table was accepted and changed nothing: refused too, naming the column
+  r = run("calibrate fit --table '" + path("t.csv") + "' --lf measured --out '" + path("cal3.json") + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("fault_trace_length_m"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(path("cal3.json")));
   r = run("calibrate fit '" + batch + "' --lf modelled --out '" + path("cal3.json") + "'");
   EXPECT_EQ(r.code, 2);
 }

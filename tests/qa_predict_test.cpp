@@ -194,18 +194,18 @@ TEST_F(QaPredict, CountOptionsSayTheyWantAWholeNumberInTheirRange) {
   };
   const std::string predict = "predict --uncalibrated --strat '" + s + "' --fault '" + f + "' ";
   const Case cases[] = {
-      {predict + "--samples abc", "--samples: value abc is not a whole number in [1, 100000000]"},
-      {predict + "--samples 2.5", "--samples: value 2.5 is not a whole number in [1, 100000000]"},
-      {predict + "--samples 0", "--samples: value 0 is not a whole number in [1, 100000000]"},
+      {predict + "--samples abc", "--samples: value abc is not a whole number: give one in [1, 100000000]"},
+      {predict + "--samples 2.5", "--samples: value 2.5 is not a whole number: give one in [1, 100000000]"},
+      {predict + "--samples 0", "--samples: value 0 is outside [1, 100000000]"},
       // CLI11 reads a leading zero as octal: 010 ran 8 samples, seed 010 was seed 8
       {predict + "--samples 010",
-       "--samples: value 010 is not a whole number in [1, 100000000] (without a leading zero)"},
+       "--samples: value 010 has a leading zero: give a whole number in [1, 100000000] without one"},
       {predict + "--samples 10 --seed 010", "--seed: seed 010 is not an integer in [0, 9007199254740991]"},
-      {predict + "--samples 10 --threads -1", "--threads: value -1 is not a whole number in [0, 1024]"},
+      {predict + "--samples 10 --threads -1", "--threads: value -1 is not a whole number: give one in [0, 1024]"},
       {"sdem biaxial --particles 1e4 --out '" + (dir_ / "r.json").string() + "'",
-       "--particles: value 1e4 is not a whole number in [100, 1000000]"},
+       "--particles: value 1e4 is not a whole number: give one in [100, 1000000]"},
       {"sdem biaxial --particles 99999999999999999999999 --out '" + (dir_ / "r.json").string() + "'",
-       "--particles: value 99999999999999999999999 is not a whole number in [100, 1000000]"},
+       "--particles: value 99999999999999999999999 is outside [100, 1000000]"},
   };
   for (const auto& c : cases) {
     std::string err;

@@ -33,6 +33,14 @@ TEST_F(SdemBiaxialNotes, NoRegulationSaysTheAssignedAnglesAreNotApplied) {
   const CliResult on = run("sdem biaxial" + args + path("on.json"));
   ASSERT_EQ(on.code, 0) << on.err;
   EXPECT_EQ(on.err.find("--no-regulation"), std::string::npos) << on.err;
+  // one sigma3: a field that did not localise gets the top-level "not a band angle" note too
+  // (new-user review: docs/sdem.md promised it, R.json had none with a single run)
+  const auto j = nlohmann::json::parse(smear::test::slurp(path("on.json")));
+  const bool localised = j["shear_band_localised"].get<bool>();
+  bool noted = false;
+  for (const auto& note : j["notes"])
+    noted = noted || note.get<std::string>().find("did not localise") != std::string::npos;
+  EXPECT_EQ(noted, !localised) << j["notes"];
 }
 
 TEST_F(SdemBiaxialNotes, AnEnvelopeOfNearlyEqualOrTwoConfiningStressesIsFlagged) {

@@ -266,6 +266,21 @@ TEST(SdemBiaxialCli, BadInputExitsWithCode2) {
   }
   EXPECT_EQ(std::system((exe + " sdem plot-biaxial " + rj + " --out " + dir + "-absurd.png 2>/dev/null").c_str()) >> 8, 2);
   EXPECT_FALSE(std::filesystem::exists(dir + "-absurd.png"));
+  // another smear file (here a prediction) is named as not a biaxial result (it read
+  // "friction_angle_assigned_deg: required key is missing"; new-user review)
+  const std::string other = dir + "-prediction.json";
+  {
+    std::FILE* f = std::fopen(other.c_str(), "w");
+    std::fputs(R"({"schema": "smear-prediction/1", "beds": []})", f);
+    std::fclose(f);
+  }
+  EXPECT_EQ(std::system((exe + " sdem plot-biaxial " + other + " --out " + dir + "-other.png 2>" + err).c_str()) >> 8, 2);
+  {
+    std::ifstream in(err);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("\"smear-prediction/1\" is not \"smear-biaxial/1\""), std::string::npos) << text;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir + "-other.png"));
 }
 
 TEST(SdemSettleCli, WritesStateVtpAndSummary) {

@@ -373,13 +373,13 @@ Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibrat
       b.continuous = smear_is_continuous(b.ssf, fault.ssf_critical);
       // Below one clay thickness of throw the cutoffs overlap: the clay still lies against
       // itself over part of the fault, yet Eq. 4's V does not shrink with the throw, so
-      // T̄cs = k V/Lf grows as the throw falls (helper qa). The paper tested Eq. 5 at SSF 4.2.
+      // T̄cs = k V/Lf grows as the throw falls (helper qa). The paper tested Eq. 5 at SSF ≈ 4.
       if (b.ssf < 1.0) {
         b.note = "bed_throw_m < clay_thickness_m (ssf < 1): the clay is still juxtaposed "
                  "against itself over part of the fault, and Eq. 5 (V of Eq. 4 does not "
                  "depend on the throw, Lf shrinks with it) gives a mean smear that grows as "
-                 "the throw falls; the paper tested Eq. 5 at ssf 4.2 (42 cm of slip on 10 cm "
-                 "of clay), so treat smear_thickness_mean_m here as outside its tested range";
+                 "the throw falls; the paper tested Eq. 5 after 42 cm of fault offset on 10 cm "
+                 "of clay (ssf about 4), so treat smear_thickness_mean_m here as outside its tested range";
       }
       profiles.push_back({z1, z4, SmearProfile::make(b.smear_thickness_mean_m, b.fault_trace_length_m,
                                                  b.clay_thickness_m)});

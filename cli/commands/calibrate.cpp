@@ -401,9 +401,13 @@ void run_fit(const FitCliOptions& o) {
     std::cerr << "calibrate fit: note: --lf measured: k is fitted over the sandbox's measured Lf, "
                  "but smear predict divides by (throw + Tc)/sin dip; use this k only with that "
                  "measured Lf\n";
-  if (o.lf == "model" && !o.tables.empty())
-    throw InputError("--lf model needs the throw and the fault dip of each case: it works on a "
-                     "batch, not on --table (put the Lf you want in fault_trace_length_m)");
+  // --lf picks one of a batch result's two Lf; a table has one, fault_trace_length_m (a
+  // --write-cases table's extra fault_trace_length_measured_m column is not read): --lf
+  // measured on a table was accepted and changed nothing (new-user review)
+  if (!o.lf.empty() && !o.tables.empty())
+    throw InputError("--lf " + o.lf + " chooses which Lf of a batch's results is fitted; a --table "
+                     "carries its own, fault_trace_length_m, and is fitted with it (put the Lf you "
+                     "want in that column)");
   std::vector<cal::SmearCase> cases;
   std::vector<double> measured_lf;
   std::vector<cal::SmearProfile> profiles;

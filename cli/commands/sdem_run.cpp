@@ -282,7 +282,15 @@ void run_command(const RunOptions& o) {
         style.guides.clear();
         for (const auto& p : trace) style.trace.emplace_back(p.x_m, p.y_m);
         for (const auto& fd : dips) {
-          if (fd.rows < 3 || fd.layer < 0 || static_cast<std::size_t>(fd.layer) >= c.layers.size()) continue;
+          if (fd.layer < 0 || static_cast<std::size_t>(fd.layer) >= c.layers.size()) continue;
+          if (fd.rows < 3) {  // say so rather than draw nothing (new-user review)
+            style.guides.push_back({0, 0, 0, 0,
+                                    c.layers[static_cast<std::size_t>(fd.layer)].name +
+                                        ": dip not measured (the trace crosses it at " +
+                                        std::to_string(fd.rows) + " of the 3 points a dip needs)",
+                                    false});
+            continue;
+          }
           const double eq3 = analytic::failure_plane_angle_deg(c.layers[static_cast<std::size_t>(fd.layer)].friction_angle_deg);
           const double theta = eq3 * 3.14159265358979323846 / 180.0;
           const double ym = 0.5 * (fd.y_top_m + fd.y_base_m);

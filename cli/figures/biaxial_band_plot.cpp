@@ -1,6 +1,8 @@
 // The biaxial shear-strain field figure (biaxial_band_plot.hpp).
 #include "figures/biaxial_band_plot.hpp"
 
+#include <cairo.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -24,7 +26,7 @@ void draw_biaxial_band_plot(const std::string& path, const sdem::BiaxialOptions&
                             const std::vector<sdem::BiaxialResult>& runs) {
   const double panel_w = 190, panel_h = 360, margin = 55;
   const double n = static_cast<double>(std::max<std::size_t>(1, runs.size()));
-  Canvas canvas(path, margin + n * (panel_w + margin), panel_h + 150);
+  Canvas canvas(path, margin + n * (panel_w + margin), panel_h + 175);
   const double radius = 0.5 * (o.radius_min_m + o.radius_max_m);
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const auto& r = runs[k];
@@ -40,7 +42,7 @@ void draw_biaxial_band_plot(const std::string& path, const sdem::BiaxialOptions&
     p.set_labels("x [mm]", k == 0 ? "y [mm]" : "");
     // short: panels sit side by side (several --confining); the numbers go in the legend
     char title[96];
-    std::snprintf(title, sizeof title, "s3 %.0f kPa: %s", r.confining_pa / 1e3,
+    std::snprintf(title, sizeof title, "\u03c33 %.0f kPa: %s", r.confining_pa / 1e3,
                   r.shear_band_localised ? "localised" : "not localised");
     p.set_title(title);
     p.draw_axes(false);
@@ -65,18 +67,38 @@ void draw_biaxial_band_plot(const std::string& path, const sdem::BiaxialOptions&
     direction_line(p, sx + along * std::cos(th), sy + along * std::sin(th), r.shear_band_theta_deg, half,
                    palette::black, false);
     p.unclip();
+    // the key goes under the panel, one line per direction: inside, it covered the discs of
+    // a corner, and every corner of this field has data (new-user review)
     char scan[64], expected[64];
-    std::snprintf(scan, sizeof scan, "scan %.1f deg", r.shear_band_angle_deg);
-    std::snprintf(expected, sizeof expected, "45+phi/2 = %.1f", coulomb);
-    p.legend({{expected, palette::orange}, {scan, palette::black}}, true);
+    std::snprintf(scan, sizeof scan, "scan %.1f\u00b0", r.shear_band_angle_deg);
+    std::snprintf(expected, sizeof expected, "45\u00b0 + \u03c6/2 = %.1f\u00b0 (Eq. 3)", coulomb);
+    const double kx = margin + static_cast<double>(k) * (panel_w + margin);
+    const double ky = 50 + panel_h + 50;
+    const std::pair<const char*, Color> keys[] = {{expected, palette::orange}, {scan, palette::black}};
+    for (int e = 0; e < 2; ++e) {
+      const double y = ky + 13 * e;
+      cairo_t* cr = canvas.cr();
+      cairo_save(cr);
+      cairo_set_source_rgba(cr, keys[e].second.r, keys[e].second.g, keys[e].second.b, keys[e].second.a);
+      cairo_set_line_width(cr, 1.5);
+      if (e == 0) {
+        const double dash[] = {4.0, 3.0};
+        cairo_set_dash(cr, dash, 2, 0);
+      }
+      cairo_move_to(cr, kx, y - 3.5);
+      cairo_line_to(cr, kx + 22, y - 3.5);
+      cairo_stroke(cr);
+      cairo_restore(cr);
+      canvas.text(kx + 28, y, keys[e].first, 9);
+    }
   }
   if (!runs.empty() && !runs[0].band_shear_strain.empty()) {
     std::vector<double> sorted = runs[0].band_shear_strain;
     std::sort(sorted.begin(), sorted.end());
     char label[160];
-    std::snprintf(label, sizeof label, "phi %g deg, axial strain %.1f-%.1f %%", o.friction_angle_deg,
+    std::snprintf(label, sizeof label, "\u03c6 %g\u00b0, axial strain %.1f\u2013%.1f %%", o.friction_angle_deg,
                   100 * runs[0].band_from_strain, 100 * runs[0].band_to_strain);
-    canvas.text(margin, panel_h + 102, label, 9);
+    canvas.text(margin, panel_h + 127, label, 9);
     // The scale spans the median to the 99th percentile: say how far apart they are, or a
     // nearly homogeneous field (P99/P50 = 1.3) looks as contrasted as a banded one (helper qa).
     const double p50 = sorted[sorted.size() / 2], p99 = sorted[sorted.size() * 99 / 100];
@@ -85,7 +107,7 @@ void draw_biaxial_band_plot(const std::string& path, const sdem::BiaxialOptions&
       std::snprintf(bar, sizeof bar, "shear strain, P50 to P99 (P99/P50 = %.2g)", p99 / p50);
     else
       std::snprintf(bar, sizeof bar, "shear strain, P50 to P99");
-    canvas.colorbar(margin, panel_h + 110, 190, 10, p50, p99, bar);
+    canvas.colorbar(margin, panel_h + 135, 190, 10, p50, p99, bar);
   }
   canvas.save();
 }

@@ -10,6 +10,15 @@
 
 namespace smear::cli::figures {
 
+namespace {
+/// A typographic minus (U+2212) for a leading '-', as the axis titles use (new-user review:
+/// the volume-change ticks of plot-biaxial read "-0.5" beside "σ1 − σ3").
+std::string with_minus_sign(std::string s) {
+  if (!s.empty() && s[0] == '-') s.replace(0, 1, "\u2212");
+  return s;
+}
+}  // namespace
+
 std::string format_tick(double v, double step) {
   if (std::abs(v) < step * 1e-9) v = 0.0;
   // Steps below 10^-4 (or from 10^7 up) in significant digits: fixed decimals stop at 6, so
@@ -22,7 +31,7 @@ std::string format_tick(double v, double step) {
         std::clamp(static_cast<int>(std::ceil(std::log10(std::abs(v) / step))) + 2, 3, 15);
     char buf[40];
     std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-    return buf;
+    return with_minus_sign(buf);
   }
   std::ostringstream os;
   // Enough decimals to show the step exactly (a step of 0.25 needs 2, not 1).
@@ -34,7 +43,7 @@ std::string format_tick(double v, double step) {
   os.setf(std::ios::fixed);
   os.precision(decimals);
   os << v;
-  return os.str();
+  return with_minus_sign(os.str());
 }
 
 std::string format_value(double v) {

@@ -164,7 +164,7 @@ void draw_particle_snapshot(const sdem::ParticleState& s, const std::vector<sdem
   }
   double caption_y = mt + ph + mb_base + 8;
   for (const auto& g : style.guides) {
-    panel.line({100 * g.x0, 100 * g.x1}, {100 * g.y0, 100 * g.y1}, guide_color, 2.0, true);
+    if (g.segment) panel.line({100 * g.x0, 100 * g.x1}, {100 * g.y0, 100 * g.y1}, guide_color, 2.0, true);
     if (g.label.empty()) continue;
     canvas.text(0.5 * style.width_pt, caption_y, g.label, 9, on_field ? palette::black : guide_color, 0.5);
     caption_y += 12;

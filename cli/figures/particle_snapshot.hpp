@@ -40,6 +40,7 @@ struct SnapshotStyle {
   struct Guide {
     double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
     std::string label;
+    bool segment = true;  ///< false: the label alone (e.g. a layer whose dip was not measured)
   };
   std::vector<Guide> guides;
   /// Material pictures carry a key under the axis: the source bed (this label; empty =

@@ -461,12 +461,17 @@ void draw_triangle_plot(const std::string& path, const TrianglePlotInput& in) {
   // Footer: the conventions.
   const std::string dip = fault.dip_deg ? "dip " + format_value(*fault.dip_deg) + "\u00b0"
                                          : "dip \u03b8s (Eq. 3) of the sand beside each bed, which varies with the throw";
-  canvas.text(ba.x, kTriangleHeightPt - 14,
-              "y: depth of the fault point (footwall frame); the hanging-wall beds move down with "
-              "throw (dashed: its column's top and base). " + dip + ", k = " +
-                  format_value(in.calibration->k) +
-                  (in.calibration->calibrated ? "" : " (uncalibrated)") + ".",
-              8.5, palette::grey);
+  const std::string footer =
+      "y: depth of the fault point (footwall frame); the hanging-wall beds move down with "
+      "throw (dashed: its column's top and base). " + dip + ", k = " +
+      format_value(in.calibration->k) + (in.calibration->calibrated ? "" : " (uncalibrated)") + ".";
+  // a smaller font where the long dip text would run to the page edge (it ended 2.5 pt from
+  // it; new-user review): about 20 pt of margin on the right (the glyphs drawn on the 2x PNG
+  // raster run ~1.5 % wider than their measured advance)
+  const double footer_room = kTriangleWidthPt - 36 - ba.x;
+  const double footer_width = text_width(canvas, footer, 8.5);
+  const double footer_size = footer_width > footer_room ? 8.5 * footer_room / footer_width : 8.5;
+  canvas.text(ba.x, kTriangleHeightPt - 14, footer, footer_size, palette::grey);
   canvas.save();
 }
 

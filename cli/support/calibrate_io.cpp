@@ -329,7 +329,10 @@ BatchManifest load_manifest(const calibrate::BatchLayout& layout) {
 
 std::string make_sbatch(const BatchManifest& m, const calibrate::BatchLayout& layout,
                         const std::string& smear_exe, const SlurmSettings& slurm) {
-  const std::string root = fs::absolute(layout.root).lexically_normal().string();
+  fs::path root_path = fs::absolute(layout.root).lexically_normal();
+  // "--out BATCH/" keeps its trailing separator through lexically_normal: BATCH//submit.sbatch
+  if (!root_path.has_filename() && root_path != root_path.root_path()) root_path = root_path.parent_path();
+  const std::string root = root_path.string();
   auto quote = [](const std::string& s) {
     std::string out = "'";
     for (char ch : s) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);

@@ -53,14 +53,20 @@ inline CLI::Validator whole_number_in(std::uint64_t lo, std::uint64_t hi) {
   const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
   return CLI::Validator(
       [lo, hi, range](std::string& s) {
-        const std::string rule = "value " + s + " is not a whole number in " + range;
+        // "value 20 is not a whole number in [21, 2000]" read as if 20 were no whole number
+        // (new-user review): a number out of range says so, a malformed one says that
         if (!plain_decimal(s, 19)) {
-          const bool leading_zero = s.size() > 1 && s[0] == '0' &&
-                                    s.find_first_not_of("0123456789") == std::string::npos;
-          return rule + (leading_zero ? " (without a leading zero)" : "");
+          const bool digits = !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
+          if (digits && s.size() > 1 && s[0] == '0')
+            return "value " + s + " has a leading zero: give a whole number in " + range +
+                   " without one";
+          if (!digits || s.size() <= 19)
+            return "value " + s + " is not a whole number: give one in " + range;
+        } else {
+          const std::uint64_t v = std::stoull(s);
+          if (v >= lo && v <= hi) return std::string();
         }
-        const std::uint64_t v = std::stoull(s);
-        return v >= lo && v <= hi ? std::string() : rule;
+        return "value " + s + " is outside " + range;
       },
       "in " + range);
 }

@@ -296,7 +296,16 @@ std::vector<std::string> envelope_warnings(const std::vector<sdem::BiaxialResult
 
 std::vector<std::string> biaxial_summary_notes(const std::vector<sdem::BiaxialResult>& runs) {
   std::vector<std::string> out;
-  if (runs.size() < 2) return out;
+  if (runs.empty()) return out;
+  if (runs.size() == 1) {
+    // one σ3: the top-level angle is this run's; say so when its field did not localise
+    // (new-user review: a bare 82.5 read as a band angle)
+    if (!runs.front().shear_band_localised)
+      out.push_back("shear_band_angle_deg is the scan of a field that did not localise (" +
+                    format_value(runs.front().shear_band_angle_deg, 3) +
+                    " deg): not a band angle");
+    return out;
+  }
   std::string angles;
   std::size_t localised = 0;
   for (const auto& r : runs) {
@@ -421,6 +430,15 @@ std::string biaxial_result_json(const sdem::BiaxialOptions& o,
 BiaxialCurves load_biaxial_curves(const std::string& path) {
   const JsonNode root = JsonNode::load_file(path);
   root.require_object();
+  // another of smear's files (a prediction, a result.json) read "friction_angle_assigned_deg:
+  // required key is missing" (new-user review): say what the file is not
+  if (root.has("schema") && root.string("schema") != "smear-biaxial/1")
+    root.at("schema").fail("\"" + root.string("schema") +
+                           "\" is not \"smear-biaxial/1\": plot-biaxial draws the R.json files "
+                           "that `smear sdem biaxial --out` writes");
+  if (!root.has("schema") && !root.has("friction_angle_assigned_deg") && !root.has("runs"))
+    root.fail("is not a biaxial result (no schema, friction_angle_assigned_deg or runs): "
+              "plot-biaxial draws the R.json files that `smear sdem biaxial --out` writes");
   BiaxialCurves c;
   c.friction_angle_assigned_deg = root.number("friction_angle_assigned_deg", Range::closed(0, 90));
   c.cohesion_assigned_pa = root.number_or("cohesion_assigned_pa", 0.0, Range::closed(0, 1e9));

@@ -55,7 +55,8 @@ void read_contact_laws(const JsonNode& node, sdem::SimulationOptions& engine);
 /// leave c and φ of the envelope ill-determined (σ3 10,000 and 10,001 Pa fitted c = 2106 Pa
 /// for an assigned c = 0; helper qa).
 std::vector<std::string> envelope_warnings(const std::vector<sdem::BiaxialResult>& runs);
-/// Notes on R.json's top-level numbers that summarise several runs.
+/// Notes on R.json's top-level numbers: what they summarise over several runs, and for one
+/// run whose field did not localise, that its shear_band_angle_deg is no band angle.
 std::vector<std::string> biaxial_summary_notes(const std::vector<sdem::BiaxialResult>& runs);
 
 /// R.json's "settings" of a biaxial test (what, with φ, c and σ3, decides its result).

@@ -2,7 +2,11 @@
 # Built and run by the CTest test `installed_package_consumer` (tests/CMakeLists.txt).
 cmake_minimum_required(VERSION 3.20)
 project(smear_consumer LANGUAGES CXX)
-find_package(smear REQUIRED COMPONENTS analytic sdem calibrate)
+find_package(smear REQUIRED COMPONENTS calibrate)   # brings smear::analytic, which it needs
+if(NOT TARGET smear::analytic OR TARGET smear::sdem)
+  message(FATAL_ERROR "COMPONENTS calibrate: expected smear::analytic and no smear::sdem")
+endif()
+find_package(smear REQUIRED COMPONENTS analytic sdem calibrate)   # a second call adds sdem
 add_executable(smear_consumer main.cpp)
 target_link_libraries(smear_consumer PRIVATE smear::analytic smear::sdem smear::calibrate)
 # the shipped data, found through the package (smear_DATA_DIR)
