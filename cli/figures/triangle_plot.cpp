@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -130,7 +131,8 @@ bool inside_any(const std::vector<Polygon>& polys, double t, double z) {
 void draw_contour(Canvas& canvas, const Panel& panel, const Box& box,
                   const analytic::TriangleGrid& g, const std::vector<double>& values, double level,
                   Color c, double width, const std::string& label, double label_fraction,
-                  const std::vector<Polygon>* clip = nullptr) {
+                  const std::vector<Polygon>* clip = nullptr,
+                  double avoid_throw_m = std::numeric_limits<double>::quiet_NaN()) {
   // Nudge the level off plateaus that sit exactly on it (e.g. SGR = 10 % in a Vsh 0.1 sand),
   // where rounding would otherwise draw speckles.
   double lo = values.front(), hi = values.front();
@@ -155,23 +157,30 @@ void draw_contour(Canvas& canvas, const Panel& panel, const Box& box,
   cairo_stroke(cr);
   cairo_restore(cr);
   // Label: the segment whose midpoint is nearest the anchor line t = label_fraction·max.
+  // A label is kept off the fault-throw marker at `avoid_throw_m` where the contour has a
+  // segment elsewhere (a short contour's label sat on the marker; new-user review).
+  if (label.empty()) return;
+  const double w = text_width(canvas, label, 7.5);
   const double t_anchor = label_fraction * g.throws_m.back();
   const double z_lo = g.depths_m.front(), z_hi = g.depths_m.back();
   const ContourSegment* best = nullptr;
-  double best_d = 1e300;
-  for (const auto& s : segs) {
-    const double tm = 0.5 * (s.x0 + s.x1), zm = 0.5 * (s.y0 + s.y1);
-    if (zm < z_lo + 0.04 * (z_hi - z_lo) || zm > z_hi - 0.04 * (z_hi - z_lo)) continue;
-    if (clip && !inside_any(*clip, tm, zm)) continue;
-    const double d = std::abs(tm - t_anchor);
-    if (d < best_d) {
-      best_d = d;
-      best = &s;
+  for (const bool avoid : {std::isfinite(avoid_throw_m), false}) {
+    double best_d = 1e300;
+    for (const auto& s : segs) {
+      const double tm = 0.5 * (s.x0 + s.x1), zm = 0.5 * (s.y0 + s.y1);
+      if (zm < z_lo + 0.04 * (z_hi - z_lo) || zm > z_hi - 0.04 * (z_hi - z_lo)) continue;
+      if (clip && !inside_any(*clip, tm, zm)) continue;
+      if (avoid && std::abs(panel.px(tm) - panel.px(avoid_throw_m)) < 0.5 * w + 4) continue;
+      const double d = std::abs(tm - t_anchor);
+      if (d < best_d) {
+        best_d = d;
+        best = &s;
+      }
     }
+    if (best || !avoid) break;
   }
-  if (!best || label.empty()) return;
+  if (!best) return;
   const double X = panel.px(0.5 * (best->x0 + best->x1)), Y = panel.py(0.5 * (best->y0 + best->y1));
-  const double w = text_width(canvas, label, 7.5);
   cairo_save(cr);
   cairo_set_source_rgba(cr, 1, 1, 1, 0.8);
   cairo_rectangle(cr, X - w / 2 - 1.5, Y - 6, w + 3, 8.5);
@@ -300,7 +309,8 @@ void draw_triangle_plot(const std::string& path, const TrianglePlotInput& in) {
   for (int level = 10; level <= 90; level += 10) {
     draw_contour(canvas, pa, ba, grid, grid.sgr_pct, level, Color{0.05, 0.15, 0.45, 1}, 0.9,
                  std::to_string(level),
-                 label_anchor(in.mark_fault_throw ? fault.throw_m / M : -1.0, level / 10));
+                 label_anchor(in.mark_fault_throw ? fault.throw_m / M : -1.0, level / 10), nullptr,
+                 in.mark_fault_throw ? fault.throw_m : std::numeric_limits<double>::quiet_NaN());
   }
   if (in.mark_fault_throw) throw_marker(canvas, pa, fault.throw_m, top, base);
   legend_row(canvas, ba.x, ba.y + ba.h + 50,
@@ -422,7 +432,8 @@ void draw_triangle_plot(const std::string& path, const TrianglePlotInput& in) {
     for (double lv : band_edges) {
       if (lv <= 0 || lv >= t_max) continue;
       draw_contour(canvas, pb, bb, grid, extended, lv, palette::black, 0.7, format_value(lv),
-                   label_anchor(fault.throw_m / M, label_index++), &smear_regions);
+                   label_anchor(fault.throw_m / M, label_index++), &smear_regions,
+                   in.mark_fault_throw ? fault.throw_m : std::numeric_limits<double>::quiet_NaN());
     }
     const double cx = bb.x + 30, cw = bb.w - 60, cy = bb.y + bb.h + 44;
     const std::size_t nb = band_edges.size();

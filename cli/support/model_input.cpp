@@ -171,17 +171,23 @@ analytic::Fault load_fault(const JsonNode& root, const NumberReader& read) {
   f.stations = static_cast<int>(root.integer_or("stations", defaults.stations,
                                                 input_range::stations_min, input_range::stations_max));
   f.water_density_kg_m3 =
-      read_optional(root, "water_density_kg_m3", input_range::density_kg_m3(), read)
+      read_optional(root, "water_density_kg_m3", input_range::water_density_kg_m3(), read)
           .value_or(defaults.water_density_kg_m3);
   f.hydrocarbon_density_kg_m3 =
-      read_optional(root, "hydrocarbon_density_kg_m3", input_range::density_kg_m3(), read)
+      read_optional(root, "hydrocarbon_density_kg_m3", input_range::hydrocarbon_density_kg_m3(), read)
           .value_or(defaults.hydrocarbon_density_kg_m3);
   if (!(f.hydrocarbon_density_kg_m3 < f.water_density_kg_m3)) {
-    auto node = root.find("hydrocarbon_density_kg_m3");
-    (node ? *node : root)
-        .fail("hydrocarbon density " + format_value(f.hydrocarbon_density_kg_m3) +
-              " must be below the water density " + format_value(f.water_density_kg_m3) +
-              " kg/m3 (a column needs buoyancy)");
+    // the message names a key of the file: the hydrocarbon density's when given, else the
+    // water density's against the default (it said "(root)"; contract audit)
+    if (const auto node = root.find("hydrocarbon_density_kg_m3"))
+      node->fail("hydrocarbon density " + format_value(f.hydrocarbon_density_kg_m3) +
+                 " must be below the water density " + format_value(f.water_density_kg_m3) +
+                 " kg/m3 (a column needs buoyancy)");
+    root.at("water_density_kg_m3")
+        .fail("water density " + format_value(f.water_density_kg_m3) +
+              " kg/m3 must be above the hydrocarbon density, " +
+              format_value(f.hydrocarbon_density_kg_m3) +
+              " kg/m3 by default (give hydrocarbon_density_kg_m3; a column needs buoyancy)");
   }
   return f;
 }

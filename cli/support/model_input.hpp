@@ -36,7 +36,12 @@ inline Range throw_m() { return Range::closed(0.0, 1.0e5); }
 inline Range dip_deg() { return Range::open_closed(0.0, 90.0); }
 inline Range depth_m() { return Range::closed(0.0, 1.0e5); }
 inline Range ssf_critical() { return Range::open_closed(0.0, 1.0e3); }
-inline Range density_kg_m3() { return Range::open_closed(0.0, 1.0e4); }
+/// Pore water: fresh water to dense brine, widely; the floor also refuses g/cm3 given for
+/// kg/m3 (1.03), and it keeps h = AFPD/((ρw − ρhc) g) finite (a water density of 1e-305
+/// made it infinite: "inf" in the CSV, null in the JSON; contract audit).
+inline Range water_density_kg_m3() { return Range::closed(500.0, 2000.0); }
+/// Hydrocarbon: gas to heavy oil, and below the water density (load_fault checks that).
+inline Range hydrocarbon_density_kg_m3() { return Range::open_closed(0.0, 2000.0); }
 inline constexpr long long stations_min = 2, stations_max = 100000;
 }  // namespace input_range
 
