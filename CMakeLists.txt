@@ -59,6 +59,12 @@ set(SMEAR_INSTALL_DATA_DIR ${CMAKE_INSTALL_DATADIR}/smear)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/examples ${PROJECT_SOURCE_DIR}/data/calibration
                   ${PROJECT_SOURCE_DIR}/data/cases
         DESTINATION ${SMEAR_INSTALL_DATA_DIR})
+# the package config asks for NLopt and OpenMP (private dependencies) only of static libraries
+if(BUILD_SHARED_LIBS)
+  set(SMEAR_STATIC_LIBRARIES FALSE)
+else()
+  set(SMEAR_STATIC_LIBRARIES TRUE)
+endif()
 configure_package_config_file(cmake/smearConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/smearConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/smear

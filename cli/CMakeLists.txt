@@ -33,9 +33,11 @@ set_source_files_properties(support/figure_loader.cpp figures/figure_library_exp
 file(GLOB SMEAR_FIGURE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/figures/*.cpp)
 add_library(smear_figures SHARED ${SMEAR_FIGURE_SOURCES})
 target_link_libraries(smear_figures PUBLIC smear_cli_support PkgConfig::CAIRO PRIVATE smear_warnings)
-# Installed in <libdir>/smear: with -DBUILD_SHARED_LIBS=ON it finds libsmear_*.so one up.
 set_target_properties(smear_figures PROPERTIES OUTPUT_NAME smear_figures
-  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} INSTALL_RPATH "$ORIGIN/..")
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+if(BUILD_SHARED_LIBS)  # installed in <libdir>/smear, it finds libsmear_*.so one up
+  set_target_properties(smear_figures PROPERTIES INSTALL_RPATH "$ORIGIN/..")
+endif()
 install(TARGETS smear_figures LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/smear)
 
 # The executable: one file per sub-command under commands/, registered statically.
@@ -52,7 +54,10 @@ target_link_libraries(smear PRIVATE smear_cli_support smear_warnings)
 set_target_properties(smear PROPERTIES ENABLE_EXPORTS ON)
 # With -DBUILD_SHARED_LIBS=ON the installed executable finds libsmear_*.so in <libdir>: it had
 # no RUNPATH and would not start (library-consumer review).
-file(RELATIVE_PATH SMEAR_LIB_RELATIVE_DIR ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR})
-set_target_properties(smear PROPERTIES INSTALL_RPATH "$ORIGIN/${SMEAR_LIB_RELATIVE_DIR}")
+# Static builds get no RUNPATH (nothing to find; Debian's lintian flags a custom one).
+if(BUILD_SHARED_LIBS)
+  file(RELATIVE_PATH SMEAR_LIB_RELATIVE_DIR ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR})
+  set_target_properties(smear PROPERTIES INSTALL_RPATH "$ORIGIN/${SMEAR_LIB_RELATIVE_DIR}")
+endif()
 add_dependencies(smear smear_figures)
 install(TARGETS smear RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

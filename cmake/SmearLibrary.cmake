@@ -10,7 +10,10 @@ function(smear_add_library name)
   add_library(smear::${name} ALIAS smear_${name})
   set_target_properties(smear_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME smear_${name}
     POSITION_INDEPENDENT_CODE ON VERSION ${PROJECT_VERSION}
-    SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR} INSTALL_RPATH "$ORIGIN")
+    SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+  if(BUILD_SHARED_LIBS)  # calibrate finds analytic beside it
+    set_target_properties(smear_${name} PROPERTIES INSTALL_RPATH "$ORIGIN")
+  endif()
   target_include_directories(smear_${name} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -165,7 +165,7 @@ TEST(CalibrateSweep, RejectsBadValuesWithTheirName) {
   spec.clay_thickness_m = {0.1, 0.25};  // upper sand would be -0.05
   auto plan = cal::plan_sweep(base, spec);
   EXPECT_FALSE(plan.ok());
-  EXPECT_NE(plan.error.find("clay_thickness_m: 0.25"), std::string::npos) << plan.error;
+  EXPECT_NE(plan.error.find("clay_thickness_m[1]: 0.25 leaves an upper sand"), std::string::npos) << plan.error;
   EXPECT_TRUE(plan.cases.empty());
   spec = {};
   spec.phi_clay_deg = {5, 95};
@@ -304,6 +304,13 @@ TEST(CalibrateProcess, RunsAChildAndReportsItsExit) {
   EXPECT_NE(log.find("out hello"), std::string::npos) << log;
   EXPECT_NE(log.find("err"), std::string::npos);
   EXPECT_EQ(cal::file_tail(o.log_file, 4), "err\n");
+  // a second run appends after its own header line: the first attempt's output stays
+  r = cal::run_process({"/bin/sh", "-c", "echo again"}, o);
+  EXPECT_EQ(r.exit_code, 0);
+  const std::string both = cal::file_tail(o.log_file);
+  EXPECT_EQ(both.find("=== "), 0u) << both;
+  EXPECT_NE(both.find("out hello"), std::string::npos) << both;
+  EXPECT_NE(both.find(": /bin/sh -c echo again\nagain\n"), std::string::npos) << both;
 
   r = cal::run_process({"/nonexistent/program"}, o);
   EXPECT_FALSE(r.started);

@@ -188,7 +188,7 @@ TEST_F(CalibrateCli, PlanWritesCasesManifestAndSbatch) {
   const std::string bad = write("bad.json", R"({"preset": "paper", "clay_thickness_m": [0.1, 0.3]})");
   r = run("calibrate plan '" + bad + "' --out '" + path("b2") + "'");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("clay_thickness_m: 0.3"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("clay_thickness_m[1]: 0.3"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(path("b2/manifest.json")));
   const std::string typo = write("typo.json", R"({"preset": "paper", "phi_clay": [5]})");
   r = run("calibrate plan '" + typo + "' --out '" + path("b3") + "'");
@@ -424,6 +424,9 @@ TEST_F(CalibrateCli, ModelLfUsesThrowClayThicknessAndDip) {
   EXPECT_FALSE(std::filesystem::exists(path("cal3.json")));
   r = run("calibrate fit '" + batch + "' --lf modelled --out '" + path("cal3.json") + "'");
   EXPECT_EQ(r.code, 2);
+  r = run("calibrate fit --table '" + path("t.csv") + "' --lf '' --out '" + path("cal3.json") + "'");
+  EXPECT_EQ(r.code, 2);  // an empty --lf was taken as "not given"
+  EXPECT_NE(r.err.find("must be \"measured\" or \"model\""), std::string::npos) << r.err;
 }
 
 TEST_F(CalibrateCli, RealRunnerRunsSmearSdemRunForACase) {
@@ -662,7 +665,8 @@ TEST_F(CalibrateCli, RunChecksTimeoutAndRunnerUpFront) {
   ASSERT_EQ(run("calibrate plan '" + sweep + "' --out '" + batch + "'").code, 0);
   auto r = run("calibrate run '" + batch + "' --timeout nan");
   EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_NE(r.err.find("--timeout nan"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--timeout: value nan is not a finite number: give one in [0, 1e+07]"), std::string::npos)
+      << r.err;
   EXPECT_EQ(run("calibrate run '" + batch + "' --timeout -1").code, 2);
   r = run("calibrate run '" + batch + "' --runner /nonexistent/runner");
   EXPECT_EQ(r.code, 2) << r.err;

@@ -272,14 +272,14 @@ TEST(FigureText, TickLabelsShowTheStepAtEveryScale) {
   EXPECT_EQ(format_tick(0.5, 0.25), "0.50");
   EXPECT_EQ(format_tick(20, 10), "20");
   EXPECT_EQ(format_tick(1e-17, 0.25), "0.00");
-  EXPECT_EQ(format_tick(2e-9, 1e-9), "2e-09");
-  EXPECT_EQ(format_tick(2.5e-10, 5e-11), "2.5e-10");
+  EXPECT_EQ(format_tick(2e-9, 1e-9), "2e\u221209");
+  EXPECT_EQ(format_tick(2.5e-10, 5e-11), "2.5e\u221210");
   EXPECT_EQ(format_tick(0, 1e-9), "0");
   EXPECT_EQ(format_tick(3e7, 1e7), "3e+07");
   EXPECT_EQ(format_tick(1000.00002, 1e-5), "1000.00002");  // a thin column 1000 m deep
   EXPECT_EQ(format_tick(1000.00003, 1e-5), "1000.00003");
   EXPECT_EQ(format_tick(-0.5, 0.25), "\u22120.50");  // a typographic minus, as in the titles
-  EXPECT_EQ(format_tick(-2e-9, 1e-9), "\u22122e-09");
+  EXPECT_EQ(format_tick(-2e-9, 1e-9), "\u22122e\u221209");
   EXPECT_EQ(format_tick(-1e-17, 0.25), "0.00");  // no minus on a rounded zero
 }
 

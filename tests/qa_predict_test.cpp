@@ -201,11 +201,17 @@ TEST_F(QaPredict, CountOptionsSayTheyWantAWholeNumberInTheirRange) {
       {predict + "--samples 010",
        "--samples: value 010 has a leading zero: give a whole number in [1, 100000000] without one"},
       {predict + "--samples 10 --seed 010", "--seed: seed 010 is not an integer in [0, 9007199254740991]"},
-      {predict + "--samples 10 --threads -1", "--threads: value -1 is not a whole number: give one in [0, 1024]"},
+      {predict + "--samples 10 --threads -1", "--threads: value -1 is outside [0, 1024]"},
       {"sdem biaxial --particles 1e4 --out '" + (dir_ / "r.json").string() + "'",
        "--particles: value 1e4 is not a whole number: give one in [100, 1000000]"},
       {"sdem biaxial --particles 99999999999999999999999 --out '" + (dir_ / "r.json").string() + "'",
        "--particles: value 99999999999999999999999 is outside [100, 1000000]"},
+      // real-valued options say it the same way (CLI11's Range: "Value 100 not in range
+      // 200.000000 to 4000.000000"; modeller review)
+      {"sdem biaxial --strain 0.5 --out '" + (dir_ / "r.json").string() + "'",
+       "--strain: value 0.5 is outside [0.01, 0.4]"},
+      {"sdem run no-such-case.json --picture-width 100 --out '" + (dir_ / "r").string() + "'",
+       "--picture-width: value 100 is outside [200, 4000]"},
   };
   for (const auto& c : cases) {
     std::string err;

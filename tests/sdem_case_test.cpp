@@ -172,6 +172,15 @@ TEST(SdemCase, BadInputNamesPathAndRange) {
             "c.json: layers[1].lithology: \"shale\" is not one of: sand, clay");
   EXPECT_EQ(error_of(replaced(kMinimal, "\"target_count\": 1000", "\"target_count\": 1000.5")),
             "c.json: particles.target_count: 1000.5 is not an integer");
+  // a count whose settled column is far above the box (0.255 m for 1,000 of these discs in
+  // 0.6 m: 2,349 fit in twice the 0.3 m height; modeller review)
+  EXPECT_NE(error_of(replaced(kMinimal, "\"target_count\": 1000", "\"target_count\": 2400"))
+                .find("particles.target_count: 2400 discs of these radii settle to a column about 0.613 m high"),
+            std::string::npos);
+  EXPECT_NE(error_of(replaced(kMinimal, "\"target_count\": 1000", "\"target_count\": 2400")).find("at most 2349 discs"),
+            std::string::npos)
+      << error_of(replaced(kMinimal, "\"target_count\": 1000", "\"target_count\": 2400"));
+  EXPECT_EQ(error_of(replaced(kMinimal, "\"target_count\": 1000", "\"target_count\": 2300")), "");
   EXPECT_EQ(error_of(replaced(kMinimal, "\"throw_m\": 0.2}", "\"throw_m\": 0.2}, \"snapshot_throws_m\": [0.1, 0.05]")),
             "c.json: snapshot_throws_m[1]: snapshot throws must be increasing");
   EXPECT_EQ(error_of(replaced(kMinimal, "\"radius_max_m\": 0.02", "\"radius_max_m\": 0.001")),

@@ -330,6 +330,14 @@ TEST(SdemRun, CorruptOrMismatchedCheckpointOnResumeExitsTwoNamingTheFile) {
                  },
                  "checksum mismatch");
   expect_refused("another seed's checkpoint", driver_edit("case_seed", "2"), "case_seed");
+  // another case's case.json: the message names where they differ (modeller review)
+  expect_refused("another case's case.json",
+                 [](const fs::path& ckpt) {
+                   auto j = nlohmann::json::parse(slurp(ckpt / "case.json"));
+                   j["particles"]["seed"] = 99;
+                   std::ofstream(ckpt / "case.json") << j.dump(2);
+                 },
+                 "was written for a different case than " + tiny.string() + " (they differ at /particles/seed)");
   for (const char* phase : {"7", "2", "-1", "x"})
     expect_refused(std::string("phase ") + phase, driver_edit("phase", phase), "driver.txt");
   expect_refused("settled height nan", driver_edit("settled_height_m", "nan"), "settled_height_m");
@@ -485,7 +493,9 @@ TEST(SdemRun, ProgressComesInEveryPhaseFromTheWallClockWithAnHonestTimeLeft) {
   for (const auto& p : reports) {
     EXPECT_TRUE(std::isfinite(p.time_left_s) && p.time_left_s >= 0) << p.phase << " " << p.time_left_s;
     if (p.phase == "depositing") {
-      EXPECT_EQ(p.time_left_kind, TimeLeftKind::unknown);
+      // nothing placed: not known; else at least the deposition's rest (settling to come)
+      EXPECT_LE(p.deposited, p.particles);
+      EXPECT_EQ(p.time_left_kind, p.deposited == 0 ? TimeLeftKind::unknown : TimeLeftKind::at_least);
     }
     if (p.phase == "settling") {
       EXPECT_NE(p.time_left_kind, TimeLeftKind::estimate) << "settling's end is not known";

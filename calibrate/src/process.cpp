@@ -11,6 +11,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstring>
+#include <ctime>
 #include <fstream>
 #include <map>
 #include <thread>
@@ -97,7 +98,19 @@ ProcessResult run_process(const std::vector<std::string>& argv, const ProcessOpt
   posix_spawn_file_actions_init(&actions);
   const std::string log = options.log_file.string();
   if (!log.empty()) {
-    posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    // Appended to, after a header line per attempt: a re-run used to truncate the log of the
+    // attempt before it (modeller review). The header is best effort (a log that cannot be
+    // written is the child's error to report).
+    {
+      std::ofstream header(log, std::ios::app);
+      const std::time_t now = std::time(nullptr);
+      char when[32];
+      std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+      header << "=== " << when << ":";
+      for (const auto& a : argv) header << " " << a;
+      header << "\n";
+    }
+    posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
     posix_spawn_file_actions_adddup2(&actions, 1, 2);
   }
   posix_spawnattr_t attr;

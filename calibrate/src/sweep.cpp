@@ -1,5 +1,6 @@
 #include "smear/calibrate/sweep.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -162,7 +163,12 @@ SweepPlan plan_sweep(const BaseCase& base, const SweepSpec& spec) {
     const double upper = tidy(column - p.tc);
     if (!(upper > spec.min_upper_sand_thickness_m)) {
       std::ostringstream os;
-      os << "clay_thickness_m: " << p.tc << " leaves an upper sand of " << upper
+      // the list entry it came from (modeller review: the index was not named)
+      const auto at = std::find_if(spec.clay_thickness_m.begin(), spec.clay_thickness_m.end(),
+                                   [&](double v) { return same(v, p.tc); });
+      os << "clay_thickness_m";
+      if (at != spec.clay_thickness_m.end()) os << "[" << (at - spec.clay_thickness_m.begin()) << "]";
+      os << ": " << p.tc << " leaves an upper sand of " << upper
          << " m (the box height is kept: upper sand + clay = " << column
          << " m); it must be > " << spec.min_upper_sand_thickness_m << " m";
       plan.error = os.str();

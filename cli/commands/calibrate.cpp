@@ -685,7 +685,7 @@ void add_calibrate_command(CLI::App& root) {
                 "and sdem run's own rule, 1 thread below 20,000 discs)")
       ->check(whole_number_in(1, 256));
   r->add_option("--timeout", run->timeout_s, "wall-clock limit per case [s] (default: none)")
-      ->check(CLI::Range(0.0, 1e7));
+      ->check(number_in(0.0, 1e7));
   r->add_option("--runner", run->runner,
                 "program run instead of `smear sdem run --resume`, as PROGRAM CASE.json --out DIR");
   r->add_flag("--dry-run", run->dry_run, "list the cases that would run");
@@ -726,7 +726,13 @@ void add_calibrate_command(CLI::App& root) {
   f->add_option("--note", fit->notes, "a line for the provenance (repeatable)");
   f->add_option("--lf", fit->lf,
                 "Lf of a batch's SDEM results: \"model\" ((throw + Tc)/sin dip, the Lf smear "
-                "predict divides by; the default) or \"measured\" (result.json's traced Lf)");
+                "predict divides by; the default) or \"measured\" (result.json's traced Lf)")
+      ->check(CLI::Validator(
+          [](std::string& v) {  // an empty --lf passed as "not given" (commit review)
+            return v == "model" || v == "measured" ? std::string()
+                                                   : "\"" + v + "\": must be \"measured\" or \"model\"";
+          },
+          "model|measured"));
   auto* friction_opt = f->add_option("--measured-friction", fit->measured_friction,
                 "JSON of biaxially measured friction angles per assigned angle (docs/design/SDEM.md §5); "
                 "Eq. 5 then uses the measured angles");

@@ -69,8 +69,8 @@ std::string time_left_text(const sdem::SandboxProgress& p) {
 std::string progress_text(const sdem::SandboxProgress& p) {
   char line[320];
   if (p.phase == "depositing") {
-    std::snprintf(line, sizeof line, "depositing: %zu discs, %s so far", p.particles,
-                  hms(p.wall_time_s).c_str());
+    std::snprintf(line, sizeof line, "depositing: %zu of %zu discs placed, %s so far, %s", p.deposited,
+                  p.particles, hms(p.wall_time_s).c_str(), time_left_text(p).c_str());
   } else if (p.phase == "settling") {
     std::snprintf(line, sizeof line,
                   "settling: %.3f s simulated (at least %.3f, at most %.3f s), %zu particles, %.0f steps/s",
@@ -158,7 +158,6 @@ void check_output_dir(const RunOptions& o) {
 void run_command(const RunOptions& o) {
   auto loaded = load_sdem_case_file(o.case_file);
   const sdem::SandboxCase& config = loaded.config;
-  for (const auto& n : loaded.notes) std::cerr << "smear sdem run: note: " << n << "\n";
   check_output_dir(o);
   std::error_code ec;
   const fs::path dir(o.out);
@@ -189,9 +188,17 @@ void run_command(const RunOptions& o) {
     if (f && ss.str() != case_text) {
       // not JSON at all: damaged, not another case's (helper qa)
       const bool damaged = !nlohmann::json::accept(ss.str());
+      std::string where;
+      if (!damaged && nlohmann::json::accept(case_text)) {
+        // name the first place the two cases differ (modeller review: it said only "a
+        // different case")
+        const auto patch = nlohmann::json::diff(nlohmann::json::parse(ss.str()), nlohmann::json::parse(case_text));
+        if (!patch.empty() && patch.front().contains("path"))
+          where = " (they differ at " + patch.front()["path"].get<std::string>() + ")";
+      }
       throw InputError("--resume: " + (ckpt / "case.json").string() +
                        (damaged ? " is damaged (not the JSON this command wrote)"
-                                : " was written for a different case than " + o.case_file) +
+                                : " was written for a different case than " + o.case_file + where) +
                        "; run again without --resume to start from the beginning");
     }
     if (!f && have_driver_state)
@@ -210,7 +217,13 @@ void run_command(const RunOptions& o) {
                    "start again)\n";
       return;
     }
+    if (f && have_driver_state && !o.quiet)  // the log said nothing of it (modeller review)
+      std::cerr << "smear sdem run: resuming from the checkpoint in " << ckpt.string()
+                << " (the progress lines give the phase and throw it reached)\n";
   }
+  // the case's notes once nothing refuses the run (they came before --out refusals; modeller
+  // review)
+  for (const auto& n : loaded.notes) std::cerr << "smear sdem run: note: " << n << "\n";
   // leftovers of a killed run: the writers' temporaries (never a finished file)
   remove_files_matching(dir, is_writer_temporary);
   remove_files_matching(ckpt, is_writer_temporary);
@@ -283,7 +296,8 @@ void run_command(const RunOptions& o) {
         for (const auto& p : trace) style.trace.emplace_back(p.x_m, p.y_m);
         for (const auto& fd : dips) {
           if (fd.layer < 0 || static_cast<std::size_t>(fd.layer) >= c.layers.size()) continue;
-          if (fd.rows < 3) {  // say so rather than draw nothing (new-user review)
+          if (fd.rows < 3) {  // say so rather than draw nothing (new-user review); no trace: no dips
+            if (trace.empty()) continue;
             style.guides.push_back({0, 0, 0, 0,
                                     c.layers[static_cast<std::size_t>(fd.layer)].name +
                                         ": dip not measured (the trace crosses it at " +
@@ -390,7 +404,7 @@ void add_sdem_run(CLI::App& root) {
   cmd->add_flag("--no-pictures", o->no_pictures, "Write result.json and .vtp only (no PNG)");
   cmd->add_option("--picture-width", o->picture_width_pt, "Width of the snapshot pictures [pt]")
       ->check(kFinite)  // Range lets NaN through (helper qa: no pictures, exit 0)
-      ->check(CLI::Range(200.0, 4000.0));
+      ->check(number_in(200.0, 4000.0));
   cmd->callback([o] { run_command(*o); });
 }
 

@@ -11,11 +11,12 @@
 namespace smear::cli::figures {
 
 namespace {
-/// A typographic minus (U+2212) for a leading '-', as the axis titles use (new-user review:
+/// A typographic minus (U+2212) for every '-' (sign and exponent), as the axis titles use (new-user review:
 /// the volume-change ticks of plot-biaxial read "-0.5" beside "σ1 − σ3").
-std::string with_minus_sign(std::string s) {
-  if (!s.empty() && s[0] == '-') s.replace(0, 1, "\u2212");
-  return s;
+std::string with_minus_sign(const std::string& s) {
+  std::string out;
+  for (const char ch : s) out += ch == '-' ? std::string("\u2212") : std::string(1, ch);  // "−2e−09"
+  return out;
 }
 }  // namespace
 

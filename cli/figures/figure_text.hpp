@@ -11,7 +11,7 @@
 namespace smear::cli::figures {
 
 /// A tick label for value v on an axis with tick spacing `step` (as Panel::draw_axes does);
-/// negative values carry a typographic minus (U+2212).
+/// its minus signs (of the value and of an exponent) are typographic (U+2212).
 std::string format_tick(double v, double step);
 /// A number for a label: 3–4 significant digits, no exponent for ordinary magnitudes.
 std::string format_value(double v);

@@ -166,7 +166,9 @@ void draw_particle_snapshot(const sdem::ParticleState& s, const std::vector<sdem
   for (const auto& g : style.guides) {
     if (g.segment) panel.line({100 * g.x0, 100 * g.x1}, {100 * g.y0, 100 * g.y1}, guide_color, 2.0, true);
     if (g.label.empty()) continue;
-    canvas.text(0.5 * style.width_pt, caption_y, g.label, 9, on_field ? palette::black : guide_color, 0.5);
+    // a label without a segment is plain black: its colour would stand for a dashed line
+    canvas.text(0.5 * style.width_pt, caption_y, g.label, 9,
+                on_field || !g.segment ? palette::black : guide_color, 0.5);
     caption_y += 12;
   }
   panel.draw_axes(false);

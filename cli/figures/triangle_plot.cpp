@@ -477,8 +477,8 @@ void draw_triangle_plot(const std::string& path, const TrianglePlotInput& in) {
       "throw (dashed: its column's top and base). " + dip + ", k = " +
       format_value(in.calibration->k) + (in.calibration->calibrated ? "" : " (uncalibrated)") + ".";
   // a smaller font where the long dip text would run to the page edge (it ended 2.5 pt from
-  // it; new-user review): about 20 pt of margin on the right (the glyphs drawn on the 2x PNG
-  // raster run ~1.5 % wider than their measured advance)
+  // it; new-user review): 36 pt of measured room on the right leaves about 14 pt of margin
+  // on the PNG (the glyphs drawn on its 2x raster run wider than their measured advance)
   const double footer_room = kTriangleWidthPt - 36 - ba.x;
   const double footer_width = text_width(canvas, footer, 8.5);
   const double footer_size = footer_width > footer_room ? 8.5 * footer_room / footer_width : 8.5;

@@ -356,7 +356,9 @@ std::string make_sbatch(const BatchManifest& m, const calibrate::BatchLayout& la
   if (!slurm.partition.empty()) os << "#SBATCH --partition=" << slurm.partition << "\n";
   if (!slurm.mem.empty()) os << "#SBATCH --mem=" << slurm.mem << "\n";
   os << "set -euo pipefail\n"
-     << "SMEAR=\"${SMEAR:-" << smear_exe << "}\"\n"
+     // the default through a quoted variable: a path with a space, quote or $ broke the line
+     << "SMEAR_DEFAULT=" << quote(smear_exe) << "\n"
+     << "SMEAR=\"${SMEAR:-$SMEAR_DEFAULT}\"\n"
      << "BATCH=" << quote(root) << "\n"
      << "ids=(";
   for (std::size_t i = 0; i < m.cases.size(); ++i) os << (i ? " " : "") << quote(m.cases[i].id);

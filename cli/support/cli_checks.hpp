@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <string>
 
 namespace smear::cli {
@@ -55,18 +56,49 @@ inline CLI::Validator whole_number_in(std::uint64_t lo, std::uint64_t hi) {
       [lo, hi, range](std::string& s) {
         // "value 20 is not a whole number in [21, 2000]" read as if 20 were no whole number
         // (new-user review): a number out of range says so, a malformed one says that
+        if (s.empty()) return "the value is empty: give a whole number in " + range;
         if (!plain_decimal(s, 19)) {
-          const bool digits = !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
+          const auto all_digits = [](const std::string& t) {
+            return !t.empty() && t.find_first_not_of("0123456789") == std::string::npos;
+          };
+          const bool digits = all_digits(s);
           if (digits && s.size() > 1 && s[0] == '0')
             return "value " + s + " has a leading zero: give a whole number in " + range +
                    " without one";
-          if (!digits || s.size() <= 19)
+          // a negative integer is a whole number out of range, not a malformed one
+          const bool negative = s[0] == '-' && all_digits(s.substr(1));
+          if (!negative && (!digits || s.size() <= 19))
             return "value " + s + " is not a whole number: give one in " + range;
         } else {
           const std::uint64_t v = std::stoull(s);
           if (v >= lo && v <= hi) return std::string();
         }
         return "value " + s + " is outside " + range;
+      },
+      "in " + range);
+}
+
+/// A real-valued option in [lo, hi] (after kFinite), saying so as the count options do:
+/// CLI11's Range read "Value 100 not in range 200.000000 to 4000.000000" (modeller review).
+inline CLI::Validator number_in(double lo, double hi) {
+  auto text = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return std::string(buf);
+  };
+  const std::string range = "[" + text(lo) + ", " + text(hi) + "]";
+  return CLI::Validator(
+      [lo, hi, range](std::string& s) {
+        try {
+          std::size_t used = 0;
+          const double v = std::stod(s, &used);
+          if (used == s.size() && !std::isfinite(v))
+            return "value " + s + " is not a finite number: give one in " + range;
+          if (used == s.size() && v >= lo && v <= hi) return std::string();
+          if (used == s.size()) return "value " + s + " is outside " + range;
+        } catch (const std::exception&) {
+        }
+        return "value " + s + " is not a number: give one in " + range;
       },
       "in " + range);
 }

@@ -92,7 +92,28 @@ LoadedSdemCase load_sdem_case(const JsonNode& root) {
   c.density_kg_m3 = p.number("density_kg_m3", Range::open_closed(0, 1e5));
   c.seed = std::uint64_t(p.integer_or("seed", 1, 0, kMaxSeed));
   if (c.radius_max_m > 0.25 * std::min(c.box_width_m, c.box_height_m))
-    p.at("radius_max_m").fail("must be at most a quarter of the box size");
+    p.at("radius_max_m").fail(format_value(c.radius_max_m) + " m must be at most a quarter of the box size, " +
+                              format_value(0.25 * std::min(c.box_width_m, c.box_height_m)) +
+                              " m (allowed [radius_min_m, min(box.width_m, box.height_m)/4])");
+  {
+    // The count decides the settled column, and the layers are rescaled to it: 20,000 discs
+    // of the tiny preset's radii made a 4 m column in a 0.3 m box (layers x13, no source bed
+    // found) and 10^7 sat in deposition for minutes (modeller review). Up to twice the box
+    // height is allowed (the presets fill 1.02-1.03 of it).
+    const double disc_area = sdem::mean_disc_area_m2(c.size_distribution, c.radius_min_m, c.radius_max_m);
+    const double column_m = static_cast<double>(c.target_count) * disc_area /
+                            (sdem::kSettledSolidFraction * c.box_width_m);
+    if (column_m > 2.0 * c.box_height_m) {
+      const double fits = 2.0 * c.box_height_m * sdem::kSettledSolidFraction * c.box_width_m / disc_area;
+      p.at("target_count")
+          .fail(std::to_string(c.target_count) + " discs of these radii settle to a column about " +
+                format_value(column_m, 3) + " m high (solid fraction " +
+                format_value(sdem::kSettledSolidFraction) + "), " + format_value(column_m / c.box_height_m, 3) +
+                " times box.height_m = " + format_value(c.box_height_m) +
+                " m: allowed up to twice the box height, i.e. at most " +
+                std::to_string(static_cast<long long>(fits)) + " discs (the layers are rescaled to the settled column)");
+    }
+  }
 
   if (auto s = root.find("settling")) {
     s->require_object();

@@ -91,7 +91,8 @@ SettleConfig load_settle_config(const JsonNode& root) {
   c.packing.radius_min_m = p.number("radius_min_m", Range::open_closed(0, 1));
   c.packing.radius_max_m = p.number("radius_max_m", Range::closed(c.packing.radius_min_m, 1));
   if (c.packing.radius_max_m * 4 > c.packing.box_width_m)
-    p.at("radius_max_m").fail("must be at most box.width_m / 4");
+    p.at("radius_max_m").fail(format_value(c.packing.radius_max_m) + " m must be at most box.width_m / 4 = " +
+                              format_value(0.25 * c.packing.box_width_m) + " m");
   c.packing.distribution = sdem::size_distribution_from_string(
       p.choice_or("size_distribution", "inverse_square", {"uniform", "inverse_square"}));
   c.packing.target_count = static_cast<std::size_t>(p.integer_or("target_count", 0, 0, 5'000'000));

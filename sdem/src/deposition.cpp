@@ -137,7 +137,7 @@ class Deposit {
 
 }  // namespace
 
-ParticleState deposit_packing(const PackingOptions& o) {
+ParticleState deposit_packing(const PackingOptions& o, std::atomic<std::size_t>* placed) {
   const double a = o.radius_min_m, b = o.radius_max_m;
   if (!(a > 0 && b >= a && o.box_width_m > 2 * b))
     throw std::invalid_argument("deposit_packing: need 0 < radius_min <= radius_max < width/2");
@@ -157,6 +157,7 @@ ParticleState deposit_packing(const PackingOptions& o) {
                          : 1.0 / (1.0 / a - u * (1.0 / a - 1.0 / b));
     const double x = r + rng.uniform() * (o.box_width_m - 2 * r);
     dep.place(x, r, rng);
+    if (placed) placed->store(i + 1, std::memory_order_relaxed);
   }
   return dep.take(o.material);
 }

@@ -950,7 +950,21 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
     report(true);
     ParticleState packing;
     if (cb.progress) {
-      auto job = std::async(std::launch::async, [&c] { return deposit_packing(packing_options_of(c)); });
+      // the reports count the discs placed and, from the rate so far, the deposition's
+      // time left (a 10^7-disc case said only "time left not known yet" for minutes)
+      std::atomic<std::size_t> placed{0};
+      const auto deposit_start = Clock::now();
+      const std::size_t to_place = c.target_count;
+      start_phase([&](SandboxProgress& p) {
+        p.phase = "depositing";
+        p.deposited = placed.load(std::memory_order_relaxed);
+        if (p.deposited == 0 || to_place == 0) return;
+        const double elapsed = seconds_since(deposit_start);
+        p.time_left_s = elapsed * double(to_place - std::min(p.deposited, to_place)) / double(p.deposited);
+        p.time_left_kind = TimeLeftKind::at_least;  // settling and faulting still to come
+      });
+      auto job = std::async(std::launch::async,
+                            [&c, &placed] { return deposit_packing(packing_options_of(c), &placed); });
       const auto poll = std::chrono::duration<double>(std::max(0.05, run.progress_interval_s));
       while (job.wait_for(poll) != std::future_status::ready) report(false);
       packing = job.get();

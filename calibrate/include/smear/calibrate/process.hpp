@@ -12,7 +12,8 @@
 namespace smear::calibrate {
 
 struct ProcessOptions {
-  /// File that receives the child's stdout and stderr (truncated first); empty: inherit.
+  /// File that receives the child's stdout and stderr, appended after a header line
+  /// "=== <UTC time>: <command>" (so a re-run keeps the earlier attempts); empty: inherit.
   std::filesystem::path log_file;
   /// Environment variables set (or replaced) in the child; the rest is inherited.
   std::vector<std::pair<std::string, std::string>> environment;

@@ -10,6 +10,9 @@
 // falls off the side and drops again. No overlaps beyond round-off.
 #pragma once
 
+#include <atomic>
+#include <cstddef>
+
 #include "smear/sdem/packing.hpp"
 #include "smear/sdem/state.hpp"
 
@@ -18,6 +21,9 @@ namespace smear::sdem {
 /// Deposits `options.target_count` discs (radii from options.distribution, seeded by
 /// options.seed) into [0, options.box_width_m] above y = 0. Particles at rest, material
 /// options.material, tag 0. Throws std::invalid_argument for a zero count or bad radii.
-ParticleState deposit_packing(const PackingOptions& options);
+/// `placed`, when given, counts the discs placed so far (relaxed stores; another thread may
+/// read it for progress reports). The packing does not depend on it.
+ParticleState deposit_packing(const PackingOptions& options,
+                              std::atomic<std::size_t>* placed = nullptr);
 
 }  // namespace smear::sdem

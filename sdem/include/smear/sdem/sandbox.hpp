@@ -132,6 +132,7 @@ struct SandboxProgress {
   TimeLeftKind time_left_kind = TimeLeftKind::unknown;
   double wall_time_s = 0;  ///< wall-clock seconds of this process so far
   std::size_t particles = 0;  ///< while depositing: the number of discs being deposited
+  std::size_t deposited = 0;  ///< while depositing: how many of them are placed so far
 };
 
 /// Statistics at one snapshot (Fig. 2 stages; Fig. 3B clay pressure vs sand dilation).
