@@ -311,6 +311,9 @@ TEST(CalibrateProcess, RunsAChildAndReportsItsExit) {
   EXPECT_EQ(both.find("=== "), 0u) << both;
   EXPECT_NE(both.find("out hello"), std::string::npos) << both;
   EXPECT_NE(both.find(": /bin/sh -c echo again\nagain\n"), std::string::npos) << both;
+  // from the attempt's log_offset on, only its own output (the failure record's tail)
+  EXPECT_EQ(cal::file_tail(o.log_file, 2000, r.log_offset), "again\n");
+  EXPECT_EQ(cal::file_tail(o.log_file, 3, r.log_offset), "in\n");
 
   r = cal::run_process({"/nonexistent/program"}, o);
   EXPECT_FALSE(r.started);

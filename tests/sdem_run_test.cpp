@@ -296,6 +296,20 @@ TEST(SdemRun, CorruptOrMismatchedCheckpointOnResumeExitsTwoNamingTheFile) {
     EXPECT_NE(slurp(log).find("this run is finished, nothing to resume"), std::string::npos) << slurp(log);
     EXPECT_EQ(slurp(log).find("steps/s"), std::string::npos) << "ran: " << slurp(log);
     EXPECT_EQ(slurp(done / "result.json"), before);
+    // the same case written differently (spacing, 2650.0 for 2650) is the same case: it was
+    // refused as "written for a different case" (commit review)
+    auto j = nlohmann::json::parse(slurp(tiny));
+    const fs::path reformatted = root / "tiny-reformatted.json";
+    std::string text = j.dump(4);
+    const std::string density = "\"density_kg_m3\": " + j["particles"]["density_kg_m3"].dump();
+    ASSERT_NE(text.find(density), std::string::npos) << text;
+    text.replace(text.find(density), density.size(), density + ".0");
+    std::ofstream(reformatted) << text;
+    ASSERT_EQ(run("sdem run " + reformatted.string() + " --out " + done.string() +
+                      " --threads 1 --no-pictures --resume", log),
+              0)
+        << slurp(log);
+    EXPECT_NE(slurp(log).find("this run is finished, nothing to resume"), std::string::npos) << slurp(log);
   }
 
   int tried = 0;

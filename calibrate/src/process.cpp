@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
@@ -104,12 +105,17 @@ ProcessResult run_process(const std::vector<std::string>& argv, const ProcessOpt
     {
       std::ofstream header(log, std::ios::app);
       const std::time_t now = std::time(nullptr);
+      std::tm utc{};
+      gmtime_r(&now, &utc);  // the pool's threads call this at once: not std::gmtime's buffer
       char when[32];
-      std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+      std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &utc);
       header << "=== " << when << ":";
       for (const auto& a : argv) header << " " << a;
       header << "\n";
     }
+    std::error_code size_ec;
+    const auto size = std::filesystem::file_size(log, size_ec);
+    result.log_offset = size_ec ? 0 : size;
     posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
     posix_spawn_file_actions_adddup2(&actions, 1, 2);
   }
@@ -194,14 +200,15 @@ std::string describe(const ProcessResult& r) {
   return "exit code " + std::to_string(r.exit_code);
 }
 
-std::string file_tail(const std::filesystem::path& path, std::size_t max_bytes) {
+std::string file_tail(const std::filesystem::path& path, std::size_t max_bytes, std::uintmax_t from) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return {};
   in.seekg(0, std::ios::end);
   const std::streamoff size = in.tellg();
-  const std::streamoff start = size > static_cast<std::streamoff>(max_bytes)
+  const std::streamoff first = std::min<std::streamoff>(size, static_cast<std::streamoff>(from));
+  const std::streamoff start = size - first > static_cast<std::streamoff>(max_bytes)
                                    ? size - static_cast<std::streamoff>(max_bytes)
-                                   : 0;
+                                   : first;
   in.seekg(start);
   std::string out(static_cast<std::size_t>(size - start), '\0');
   in.read(out.data(), static_cast<std::streamsize>(out.size()));

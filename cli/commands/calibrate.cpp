@@ -258,7 +258,8 @@ void run_batch(const RunOptions& o) {
       out.error = r.started ? cal::describe(r) : r.error;
     } else {
       out.error = r.ok() ? "exited 0 but wrote no " + layout.result_file(id).string() : cal::describe(r);
-      write_failure(layout, id, out, cal::file_tail(layout.log_file(id), 1500));
+      // this attempt's output only: the log keeps the earlier attempts before it
+      write_failure(layout, id, out, cal::file_tail(layout.log_file(id), 1500, r.log_offset));
     }
     return out;
   };

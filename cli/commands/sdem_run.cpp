@@ -69,8 +69,8 @@ std::string time_left_text(const sdem::SandboxProgress& p) {
 std::string progress_text(const sdem::SandboxProgress& p) {
   char line[320];
   if (p.phase == "depositing") {
-    std::snprintf(line, sizeof line, "depositing: %zu of %zu discs placed, %s so far, %s", p.deposited,
-                  p.particles, hms(p.wall_time_s).c_str(), time_left_text(p).c_str());
+    std::snprintf(line, sizeof line, "depositing: %zu of %zu discs placed, %s so far", p.deposited,
+                  p.particles, hms(p.wall_time_s).c_str());
   } else if (p.phase == "settling") {
     std::snprintf(line, sizeof line,
                   "settling: %.3f s simulated (at least %.3f, at most %.3f s), %zu particles, %.0f steps/s",
@@ -185,7 +185,10 @@ void run_command(const RunOptions& o) {
     std::ifstream f(ckpt / "case.json");
     std::stringstream ss;
     ss << f.rdbuf();
-    if (f && ss.str() != case_text) {
+    // the same case written differently (3000.0 for 3000, other spacing) is the same case:
+    // compared as JSON values, not as text (commit review)
+    const bool same_case = nlohmann::json::accept(ss.str()) && nlohmann::json::parse(ss.str()) == loaded.input;
+    if (f && !same_case) {
       // not JSON at all: damaged, not another case's (helper qa)
       const bool damaged = !nlohmann::json::accept(ss.str());
       std::string where;

@@ -4,7 +4,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <cstdint>
 #include <cstdio>
 #include <string>
@@ -66,7 +68,8 @@ inline CLI::Validator whole_number_in(std::uint64_t lo, std::uint64_t hi) {
             return "value " + s + " has a leading zero: give a whole number in " + range +
                    " without one";
           // a negative integer is a whole number out of range, not a malformed one
-          const bool negative = s[0] == '-' && all_digits(s.substr(1));
+          const bool negative = s[0] == '-' && all_digits(s.substr(1)) &&
+                                s.find_first_not_of('0', 1) != std::string::npos;  // not "-0"
           if (!negative && (!digits || s.size() <= 19))
             return "value " + s + " is not a whole number: give one in " + range;
         } else {
@@ -89,16 +92,16 @@ inline CLI::Validator number_in(double lo, double hi) {
   const std::string range = "[" + text(lo) + ", " + text(hi) + "]";
   return CLI::Validator(
       [lo, hi, range](std::string& s) {
-        try {
-          std::size_t used = 0;
-          const double v = std::stod(s, &used);
-          if (used == s.size() && !std::isfinite(v))
-            return "value " + s + " is not a finite number: give one in " + range;
-          if (used == s.size() && v >= lo && v <= hi) return std::string();
-          if (used == s.size()) return "value " + s + " is outside " + range;
-        } catch (const std::exception&) {
-        }
-        return "value " + s + " is not a number: give one in " + range;
+        // strtod, not stod: 1e-400 reads as 0 and 1e400 as infinity instead of throwing
+        // (both were "not a number"; commit review)
+        char* end = nullptr;
+        const double v = s.empty() || std::isspace(static_cast<unsigned char>(s[0]))
+                             ? 0.0
+                             : std::strtod(s.c_str(), &end);
+        if (end == nullptr || end != s.c_str() + s.size())
+          return "value " + s + " is not a number: give one in " + range;
+        if (!std::isfinite(v)) return "value " + s + " is not a finite number: give one in " + range;
+        return v >= lo && v <= hi ? std::string() : "value " + s + " is outside " + range;
       },
       "in " + range);
 }

@@ -105,13 +105,16 @@ LoadedSdemCase load_sdem_case(const JsonNode& root) {
                             (sdem::kSettledSolidFraction * c.box_width_m);
     if (column_m > 2.0 * c.box_height_m) {
       const double fits = 2.0 * c.box_height_m * sdem::kSettledSolidFraction * c.box_width_m / disc_area;
+      const std::string allowed =
+          fits >= 10.0 ? "i.e. at most " + std::to_string(static_cast<long long>(fits)) +
+                             " discs (the layers are rescaled to the settled column)"
+                       : "which not even the minimum of 10 discs meets: give smaller radii or a taller box";
       p.at("target_count")
           .fail(std::to_string(c.target_count) + " discs of these radii settle to a column about " +
                 format_value(column_m, 3) + " m high (solid fraction " +
                 format_value(sdem::kSettledSolidFraction) + "), " + format_value(column_m / c.box_height_m, 3) +
                 " times box.height_m = " + format_value(c.box_height_m) +
-                " m: allowed up to twice the box height, i.e. at most " +
-                std::to_string(static_cast<long long>(fits)) + " discs (the layers are rescaled to the settled column)");
+                " m: allowed up to twice the box height, " + allowed);
     }
   }
 

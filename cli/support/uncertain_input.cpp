@@ -316,7 +316,10 @@ void check_density_supports(const Registry& registry, const JsonNode& fault_root
   if (!(hc_hi < water_lo)) {
     throw InputError(labels + ": the hydrocarbon density may reach " + format_value(hc_hi) +
                      " kg/m3 and the water density fall to " + format_value(water_lo) +
-                     " kg/m3: their distributions must not overlap (a column needs buoyancy)");
+                     " kg/m3: their distributions must not overlap (a column needs buoyancy; a "
+                     "normal or lognormal reaches the ends of the field's range, [500, 2000] "
+                     "kg/m3 for water, (0, 2000] for hydrocarbon: bound it with a "
+                     "truncated_normal's min and max)");
   }
 }
 

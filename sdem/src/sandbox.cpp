@@ -968,6 +968,8 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
       const auto poll = std::chrono::duration<double>(std::max(0.05, run.progress_interval_s));
       while (job.wait_for(poll) != std::future_status::ready) report(false);
       packing = job.get();
+      // the description reads `placed`, which ends with this block: back to the plain one
+      describe_phase = [](SandboxProgress& p) { p.phase = "depositing"; };
     } else {
       packing = deposit_packing(packing_options_of(c));
     }

@@ -4,6 +4,7 @@
 // and SIGTERM are then forwarded to the running children, which are waited for.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <utility>
@@ -37,6 +38,9 @@ struct ProcessResult {
   int stop_signal = 0;
   double wall_s = 0.0;
   std::string error;  ///< why it could not start
+  /// Size of ProcessOptions::log_file after this attempt's header line: where its own
+  /// output begins (earlier attempts come before it).
+  std::uintmax_t log_offset = 0;
   bool ok() const { return started && exit_code == 0 && !timed_out; }
 };
 
@@ -61,8 +65,10 @@ std::string signal_name(int signal);
 /// "exit code 3", "killed by signal 9 (Killed)", "timed out after 60 s", "could not start ...".
 std::string describe(const ProcessResult& r);
 
-/// The last `max_bytes` of a text file (for failure messages); "" if it cannot be read.
-std::string file_tail(const std::filesystem::path& path, std::size_t max_bytes = 2000);
+/// The last `max_bytes` of a text file from byte `from` on (for failure messages: from a
+/// ProcessResult's log_offset, the attempt's own output); "" if it cannot be read.
+std::string file_tail(const std::filesystem::path& path, std::size_t max_bytes = 2000,
+                      std::uintmax_t from = 0);
 
 /// The absolute path of the running executable (/proc/self/exe).
 std::filesystem::path self_executable();
