@@ -248,7 +248,7 @@ TEST_F(CalibrateCli, RunAfterCrashDoesOnlyTheMissingCasesThenFits) {
       "#!/bin/sh\n# fake `smear sdem run CASE --out DIR`\n"
       "id=$(basename \"$1\" .json)\n"
       "echo \"$id\" >> '" + path("ran.txt") + "'\n"
-      "if grep -qx \"$id\" '" + path("crash.txt") + "' 2>/dev/null; then echo dying >&2; kill -9 $$; fi\n"
+      "if grep -qx \"$id\" '" + path("crash.txt") + "' 2>/dev/null; then printf 'dying \\377\\n' >&2; kill -9 $$; fi\n"
       "mkdir -p \"$3\" && cp '" + path("fake") + "'/\"$id\".json \"$3/result.json\"\n");
   fs::permissions(runner, fs::perms::owner_all);
   const std::string id1 = m["cases"][1]["id"], id3 = m["cases"][3]["id"];
@@ -261,6 +261,9 @@ TEST_F(CalibrateCli, RunAfterCrashDoesOnlyTheMissingCasesThenFits) {
   const auto failure = nlohmann::json::parse(slurp(batch + "/failed/" + id1 + ".json"));
   EXPECT_NE(failure["error"].get<std::string>().find("signal 9"), std::string::npos);
   EXPECT_NE(failure["log_tail"].get<std::string>().find("dying"), std::string::npos);
+  // the runner's invalid UTF-8 (byte 0xFF) is replaced, not a lost record (option fuzz)
+  EXPECT_NE(failure["log_tail"].get<std::string>().find("dying \xEF\xBF\xBD"), std::string::npos)
+      << failure["log_tail"];
 
   r = run("calibrate run '" + batch + "' --dry-run");
   EXPECT_EQ(r.code, 0);
@@ -665,7 +668,7 @@ TEST_F(CalibrateCli, RunChecksTimeoutAndRunnerUpFront) {
   ASSERT_EQ(run("calibrate plan '" + sweep + "' --out '" + batch + "'").code, 0);
   auto r = run("calibrate run '" + batch + "' --timeout nan");
   EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_NE(r.err.find("--timeout: value nan is not a finite number: give one in [0, 1e+07]"), std::string::npos)
+  EXPECT_NE(r.err.find("--timeout: value nan is not a finite number: give a number in [0, 10000000]"), std::string::npos)
       << r.err;
   EXPECT_EQ(run("calibrate run '" + batch + "' --timeout -1").code, 2);
   r = run("calibrate run '" + batch + "' --runner /nonexistent/runner");

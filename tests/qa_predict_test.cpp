@@ -212,6 +212,20 @@ TEST_F(QaPredict, CountOptionsSayTheyWantAWholeNumberInTheirRange) {
        "--strain: value 0.5 is outside [0.01, 0.4]"},
       {"sdem run no-such-case.json --picture-width 100 --out '" + (dir_ / "r").string() + "'",
        "--picture-width: value 100 is outside [200, 4000]"},
+      // one parser for every real-valued option (option fuzz): blanks, underflow, overflow,
+      // an empty value, and triangle's --max-throw at parse time
+      {"sdem run no-such-case.json --picture-width ' 300' --out '" + (dir_ / "r").string() + "'",
+       "--picture-width: value  300 is not a number: give a number in [200, 4000]"},
+      {"sdem run no-such-case.json --picture-width '' --out '" + (dir_ / "r").string() + "'",
+       "--picture-width: the value is empty: give a number in [200, 4000]"},
+      {"calibrate run no-such-batch --timeout 1e-400",
+       "--timeout: value 1e-400 is too small to represent (it would read as 0)"},
+      {"sdem biaxial --cohesion 1e400 --out '" + (dir_ / "r.json").string() + "'",
+       "--cohesion: value 1e400 is too large: give a number in [0, 1000000000]"},
+      {"triangle --strat no-such.json --max-throw 1,5 --out '" + (dir_ / "t.png").string() + "'",
+       "--max-throw: value 1,5 is not a number: give a number in (0, 100000]"},
+      {"triangle --strat no-such.json --max-throw 0 --out '" + (dir_ / "t.png").string() + "'",
+       "--max-throw: value 0 is outside (0, 100000]"},
   };
   for (const auto& c : cases) {
     std::string err;

@@ -179,7 +179,10 @@ void write_failure(const cal::BatchLayout& layout, const std::string& id, const 
              {"date", utc_now_iso8601()},
              {"log", layout.log_file(id).string()},
              {"log_tail", log_tail}};
-  write_file_atomic(layout.failure_file(id).string(), j.dump(2) + "\n");
+  // the log's tail is the child's bytes, cut at a byte count: invalid UTF-8 (a character cut
+  // in two, a runner's binary output) threw in dump() and left no record (option fuzz)
+  write_file_atomic(layout.failure_file(id).string(),
+                    j.dump(2, ' ', false, ojson::error_handler_t::replace) + "\n");
 }
 
 void run_batch(const RunOptions& o) {

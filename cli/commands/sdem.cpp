@@ -610,7 +610,7 @@ void add_sdem_commands(CLI::App& root) {
   settle->add_option("--checkpoint-every", settle_args->checkpoint_every_s,
                      "save the state to OUT/state.ckpt every this many seconds of wall time, so "
                      "that a stopped settle can go on with --from")
-      ->check(kFinite)
+      
       ->check(number_in(0.01, 1e6))
       ->capture_default_str();
   settle->add_option("--threads", settle_args->threads,
@@ -627,19 +627,19 @@ void add_sdem_commands(CLI::App& root) {
 
   auto b = std::make_shared<BiaxialArgs>();
   auto* bx = g->add_subcommand("biaxial", "Biaxial compression test: the measured friction angle and cohesion");
-  bx->add_option("--phi", b->phi, "assigned friction angle [deg] (default 25)")->check(kFinite)
+  bx->add_option("--phi", b->phi, "assigned friction angle [deg] (default 25)")
       ->check(number_in(0.0, 60.0));
-  bx->add_option("--cohesion", b->cohesion, "assigned cohesion [Pa] (default 0)")->check(kFinite)
+  bx->add_option("--cohesion", b->cohesion, "assigned cohesion [Pa] (default 0)")
       ->check(number_in(0.0, 1e9));
   bx->add_option("--confining", b->confining, "confining stress sigma3 [Pa]; repeat for an envelope fit (default 10000)")
-      ->check(kFinite)
+      
       ->check(number_in(1.0, 1e9));
   bx->add_option("--particles", b->particles, "number of discs (default 1200)")->check(whole_number_in(100, 1000000));
   bx->add_option("--threads", b->threads, "OpenMP threads (default 0: 1 thread below 20,000 discs, where a second thread gains nothing, else all; results do not depend on it)")->check(whole_number_in(0, 256));
   bx->add_option("--seed", b->seed, "specimen seed (default 1)")->check(kSeed)->type_name("S");
-  bx->add_option("--inertial-number", b->inertial_number, "sets the strain rate (default 1e-3)")->check(kFinite)
+  bx->add_option("--inertial-number", b->inertial_number, "sets the strain rate (default 1e-3)")
       ->check(number_in(1e-6, 0.1));
-  bx->add_option("--strain", b->strain, "final axial strain (default 0.12)")->check(kFinite)
+  bx->add_option("--strain", b->strain, "final axial strain (default 0.12)")
       ->check(number_in(0.01, 0.4));
   bx->add_flag("--no-regulation", b->no_regulation, "switch the Mohr-Coulomb regulation off (for comparison)");
   bx->add_option("--smoothing-passes", b->smoothing, "stress smoothing passes of the regulation (default 4)")->check(whole_number_in(0, sdem::SimulationOptions::kMaxSmoothingPasses));
@@ -656,27 +656,27 @@ void add_sdem_commands(CLI::App& root) {
   bx->add_option("--rolling-resistance", b->rolling,
                  "rolling resistance eta of the grain contacts, moment <= eta r* fn (needs --rotations; "
                  "default 0 = none)")
-      ->check(kFinite)
+      
       ->check(number_in(0.0, sdem::SimulationOptions::kMaxRollingResistance))
       ->needs(rot);
   bx->add_option("--contact-friction", b->contact_friction,
                  "Coulomb friction mu of the grain contacts, |ft| <= mu fn (default 0 = no limit; "
                  "with --no-regulation and --rotations a plain DEM for comparison)")
-      ->check(kFinite)
+      
       ->check(number_in(0.0, sdem::SimulationOptions::kMaxContactFriction));
   bx->add_option("--damping", b->damping,
                  "local damping coefficient alpha of the velocity relative to the affine field "
                  "(default 0.7)")
-      ->check(kFinite)
+      
       ->check(number_in(0.0, 0.99));
   bx->add_option("--band-start", b->band_start,
                  "axial strain where the band window starts, below --strain (default 0.02, or "
                  "--strain / 6 when --strain is 0.02 or less)")
-      ->check(kFinite)
+      
       ->check(number_in(0.0, 0.39));
   bx->add_option("--band-window", b->band_window,
                  "axial strain the band window spans, at most --strain (default 0 = to the end)")
-      ->check(kFinite)
+      
       ->check(number_in(0.0, 0.4));
   bx->add_option("--band-figure", b->band_figure,
                  "figure (.png/.svg/.pdf) of the incremental shear-strain field the band angle is measured on")

@@ -406,8 +406,7 @@ void add_sdem_run(CLI::App& root) {
   cmd->add_flag("--quiet", o->quiet, "No progress lines on stderr");
   cmd->add_flag("--no-pictures", o->no_pictures, "Write result.json and .vtp only (no PNG)");
   cmd->add_option("--picture-width", o->picture_width_pt, "Width of the snapshot pictures [pt]")
-      ->check(kFinite)  // Range lets NaN through (helper qa: no pictures, exit 0)
-      ->check(number_in(200.0, 4000.0));
+      ->check(number_in(200.0, 4000.0));  // finite too (NaN once meant no pictures, exit 0)
   cmd->callback([o] { run_command(*o); });
 }
 

@@ -90,6 +90,7 @@ void add_triangle_command(CLI::App& root) {
       ->type_name("S.json");
   cmd->add_option("--max-throw", opts->max_throw_m, "Largest throw of the diagram [m], in (0, 1e5]")
       ->required()
+      ->check(number_in(0.0, 1e5, true))  // at parse time, naming the value (option fuzz)
       ->type_name("M");
   cmd->add_option("--out", opts->out, "Figure file: .png, .svg or .pdf")->required()->type_name("tri.png");
   cmd->add_option("--fault", opts->fault,

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <cstdint>
@@ -25,17 +26,32 @@ inline bool plain_decimal(const std::string& s, std::size_t max_digits) {
          !(s.size() > 1 && s[0] == '0');
 }
 
+/// Why `s` is not a usable real number, or "" when it is (then `v` holds it): the whole text
+/// must convert (strtod: no blanks, no trailing characters), the value must be finite, and
+/// a nonzero number so small that it reads as 0 is refused (as 0, `--timeout 1e-400` meant
+/// "no limit" while 1e-300 timed out at once; commit review). A denormal is kept.
+inline std::string real_number_problem(const std::string& s, double& v) {
+  if (s.empty()) return "is empty";
+  if (std::isspace(static_cast<unsigned char>(s[0]))) return "is not a number";
+  char* end = nullptr;
+  errno = 0;
+  v = std::strtod(s.c_str(), &end);
+  const bool range_error = errno == ERANGE;
+  if (end != s.c_str() + s.size()) return "is not a number";
+  if (std::isnan(v)) return "is not a finite number";
+  if (std::isinf(v)) return range_error ? "is too large" : "is not a finite number";
+  if (range_error && v == 0.0) return "is too small to represent (it would read as 0)";
+  return "";
+}
+
 /// CLI11's Range lets NaN through (every comparison with it is false): options that are
 /// numbers must also be finite (found by helper qa: `--strain nan` silently meant the default).
+/// For an option with a range use number_in, which checks this too.
 inline const CLI::Validator kFinite(
     [](std::string& s) {
-      try {
-        std::size_t used = 0;
-        const double v = std::stod(s, &used);
-        if (used == s.size() && std::isfinite(v)) return std::string();
-      } catch (const std::exception&) {
-      }
-      return "value " + s + " is not a finite number";
+      double v = 0;
+      const std::string why = real_number_problem(s, v);
+      return why.empty() ? std::string() : (s.empty() ? "the value " : "value " + s + " ") + why;
     },
     "FINITE");
 
@@ -81,27 +97,24 @@ inline CLI::Validator whole_number_in(std::uint64_t lo, std::uint64_t hi) {
       "in " + range);
 }
 
-/// A real-valued option in [lo, hi] (after kFinite), saying so as the count options do:
-/// CLI11's Range read "Value 100 not in range 200.000000 to 4000.000000" (modeller review).
-inline CLI::Validator number_in(double lo, double hi) {
+/// A real-valued option in [lo, hi] ((lo, hi] with `lo_open`), finite, saying so as the count
+/// options do: CLI11's Range read "Value 100 not in range 200.000000 to 4000.000000"
+/// (modeller review).
+inline CLI::Validator number_in(double lo, double hi, bool lo_open = false) {
   auto text = [](double v) {
     char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", v);
+    std::snprintf(buf, sizeof buf, "%.10g", v);
     return std::string(buf);
   };
-  const std::string range = "[" + text(lo) + ", " + text(hi) + "]";
+  const std::string range = (lo_open ? "(" : "[") + text(lo) + ", " + text(hi) + "]";
   return CLI::Validator(
-      [lo, hi, range](std::string& s) {
-        // strtod, not stod: 1e-400 reads as 0 and 1e400 as infinity instead of throwing
-        // (both were "not a number"; commit review)
-        char* end = nullptr;
-        const double v = s.empty() || std::isspace(static_cast<unsigned char>(s[0]))
-                             ? 0.0
-                             : std::strtod(s.c_str(), &end);
-        if (end == nullptr || end != s.c_str() + s.size())
-          return "value " + s + " is not a number: give one in " + range;
-        if (!std::isfinite(v)) return "value " + s + " is not a finite number: give one in " + range;
-        return v >= lo && v <= hi ? std::string() : "value " + s + " is outside " + range;
+      [lo, hi, lo_open, range](std::string& s) {
+        double v = 0;
+        const std::string why = real_number_problem(s, v);
+        if (!why.empty())
+          return (s.empty() ? "the value " : "value " + s + " ") + why + ": give a number in " + range;
+        const bool inside = (lo_open ? v > lo : v >= lo) && v <= hi;
+        return inside ? std::string() : "value " + s + " is outside " + range;
       },
       "in " + range);
 }
