@@ -221,7 +221,7 @@ TEST_F(QaPredict, CountOptionsSayTheyWantAWholeNumberInTheirRange) {
       {"calibrate run no-such-batch --timeout 1e-400",
        "--timeout: value 1e-400 is too small to represent (it would read as 0)"},
       {"sdem biaxial --cohesion 1e400 --out '" + (dir_ / "r.json").string() + "'",
-       "--cohesion: value 1e400 is too large: give a number in [0, 1000000000]"},
+       "--cohesion: value 1e400 is too large in magnitude: give a number in [0, 1000000000]"},
       {"triangle --strat no-such.json --max-throw 1,5 --out '" + (dir_ / "t.png").string() + "'",
        "--max-throw: value 1,5 is not a number: give a number in (0, 100000]"},
       {"triangle --strat no-such.json --max-throw 0 --out '" + (dir_ / "t.png").string() + "'",

@@ -610,7 +610,6 @@ void add_sdem_commands(CLI::App& root) {
   settle->add_option("--checkpoint-every", settle_args->checkpoint_every_s,
                      "save the state to OUT/state.ckpt every this many seconds of wall time, so "
                      "that a stopped settle can go on with --from")
-      
       ->check(number_in(0.01, 1e6))
       ->capture_default_str();
   settle->add_option("--threads", settle_args->threads,
@@ -632,7 +631,6 @@ void add_sdem_commands(CLI::App& root) {
   bx->add_option("--cohesion", b->cohesion, "assigned cohesion [Pa] (default 0)")
       ->check(number_in(0.0, 1e9));
   bx->add_option("--confining", b->confining, "confining stress sigma3 [Pa]; repeat for an envelope fit (default 10000)")
-      
       ->check(number_in(1.0, 1e9));
   bx->add_option("--particles", b->particles, "number of discs (default 1200)")->check(whole_number_in(100, 1000000));
   bx->add_option("--threads", b->threads, "OpenMP threads (default 0: 1 thread below 20,000 discs, where a second thread gains nothing, else all; results do not depend on it)")->check(whole_number_in(0, 256));
@@ -656,27 +654,22 @@ void add_sdem_commands(CLI::App& root) {
   bx->add_option("--rolling-resistance", b->rolling,
                  "rolling resistance eta of the grain contacts, moment <= eta r* fn (needs --rotations; "
                  "default 0 = none)")
-      
       ->check(number_in(0.0, sdem::SimulationOptions::kMaxRollingResistance))
       ->needs(rot);
   bx->add_option("--contact-friction", b->contact_friction,
                  "Coulomb friction mu of the grain contacts, |ft| <= mu fn (default 0 = no limit; "
                  "with --no-regulation and --rotations a plain DEM for comparison)")
-      
       ->check(number_in(0.0, sdem::SimulationOptions::kMaxContactFriction));
   bx->add_option("--damping", b->damping,
                  "local damping coefficient alpha of the velocity relative to the affine field "
                  "(default 0.7)")
-      
       ->check(number_in(0.0, 0.99));
   bx->add_option("--band-start", b->band_start,
                  "axial strain where the band window starts, below --strain (default 0.02, or "
                  "--strain / 6 when --strain is 0.02 or less)")
-      
       ->check(number_in(0.0, 0.39));
   bx->add_option("--band-window", b->band_window,
                  "axial strain the band window spans, at most --strain (default 0 = to the end)")
-      
       ->check(number_in(0.0, 0.4));
   bx->add_option("--band-figure", b->band_figure,
                  "figure (.png/.svg/.pdf) of the incremental shear-strain field the band angle is measured on")

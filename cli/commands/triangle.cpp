@@ -88,7 +88,7 @@ void add_triangle_command(CLI::App& root) {
       ->required()
       ->check(kNonEmptyPath)
       ->type_name("S.json");
-  cmd->add_option("--max-throw", opts->max_throw_m, "Largest throw of the diagram [m], in (0, 1e5]")
+  cmd->add_option("--max-throw", opts->max_throw_m, "Largest throw of the diagram [m]")
       ->required()
       ->check(number_in(0.0, 1e5, true))  // at parse time, naming the value (option fuzz)
       ->type_name("M");

@@ -39,7 +39,7 @@ inline std::string real_number_problem(const std::string& s, double& v) {
   const bool range_error = errno == ERANGE;
   if (end != s.c_str() + s.size()) return "is not a number";
   if (std::isnan(v)) return "is not a finite number";
-  if (std::isinf(v)) return range_error ? "is too large" : "is not a finite number";
+  if (std::isinf(v)) return range_error ? "is too large in magnitude" : "is not a finite number";
   if (range_error && v == 0.0) return "is too small to represent (it would read as 0)";
   return "";
 }
