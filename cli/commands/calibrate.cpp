@@ -395,8 +395,6 @@ void run_fit(const FitCliOptions& o) {
   std::string err;
   if (!options.validate(&err)) throw InputError("fit options: " + err);
 
-  if (!o.lf.empty() && o.lf != "measured" && o.lf != "model")
-    throw InputError("--lf " + o.lf + ": must be \"measured\" or \"model\"");
   // A batch is fitted with the Lf smear predict divides by, (throw + Tc)/sin dip, unless told
   // otherwise: a k fitted on the sandbox's measured Lf and applied by predict over the model
   // Lf was off by 3.3x on the tiny preset (found by helper qa). Tables carry their own Lf.

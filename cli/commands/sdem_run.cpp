@@ -186,16 +186,16 @@ void run_command(const RunOptions& o) {
     std::stringstream ss;
     ss << f.rdbuf();
     // the same case written differently (3000.0 for 3000, other spacing) is the same case:
-    // compared as JSON values, not as text (commit review)
-    const bool same_case = nlohmann::json::accept(ss.str()) && nlohmann::json::parse(ss.str()) == loaded.input;
-    if (f && !same_case) {
-      // not JSON at all: damaged, not another case's (helper qa)
-      const bool damaged = !nlohmann::json::accept(ss.str());
+    // compared as JSON values, not as text (commit review); not JSON at all: damaged, not
+    // another case's (helper qa)
+    const auto saved = nlohmann::json::parse(ss.str(), nullptr, false);
+    const bool damaged = saved.is_discarded();
+    if (f && (damaged || saved != loaded.input)) {
       std::string where;
-      if (!damaged && nlohmann::json::accept(case_text)) {
+      if (!damaged) {
         // name the first place the two cases differ (modeller review: it said only "a
         // different case")
-        const auto patch = nlohmann::json::diff(nlohmann::json::parse(ss.str()), nlohmann::json::parse(case_text));
+        const auto patch = nlohmann::json::diff(saved, loaded.input);
         if (!patch.empty() && patch.front().contains("path"))
           where = " (they differ at " + patch.front()["path"].get<std::string>() + ")";
       }

@@ -1,8 +1,6 @@
 // The biaxial shear-strain field figure (biaxial_band_plot.hpp).
 #include "figures/biaxial_band_plot.hpp"
 
-#include <cairo.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -77,18 +75,7 @@ void draw_biaxial_band_plot(const std::string& path, const sdem::BiaxialOptions&
     const std::pair<const char*, Color> keys[] = {{expected, palette::orange}, {scan, palette::black}};
     for (int e = 0; e < 2; ++e) {
       const double y = ky + 13 * e;
-      cairo_t* cr = canvas.cr();
-      cairo_save(cr);
-      cairo_set_source_rgba(cr, keys[e].second.r, keys[e].second.g, keys[e].second.b, keys[e].second.a);
-      cairo_set_line_width(cr, 1.5);
-      if (e == 0) {
-        const double dash[] = {4.0, 3.0};
-        cairo_set_dash(cr, dash, 2, 0);
-      }
-      cairo_move_to(cr, kx, y - 3.5);
-      cairo_line_to(cr, kx + 22, y - 3.5);
-      cairo_stroke(cr);
-      cairo_restore(cr);
+      canvas.key_line(kx, y - 3.5, 22, keys[e].second, 1.5, e == 0);  // as direction_line draws them
       canvas.text(kx + 28, y, keys[e].first, 9);
     }
   }

@@ -176,6 +176,21 @@ void Panel::clip() {
 }
 void Panel::unclip() { cairo_restore(canvas_.cr()); }
 
+namespace {
+const double kDashPattern[] = {5.0, 3.0};  // Panel::line's dashes, and the legends' samples
+}  // namespace
+
+void Canvas::key_line(double x, double y, double length, Color c, double width, bool dashed) {
+  cairo_save(cr_);
+  set_color(cr_, c);
+  cairo_set_line_width(cr_, width);
+  if (dashed) cairo_set_dash(cr_, kDashPattern, 2, 0);
+  cairo_move_to(cr_, x, y);
+  cairo_line_to(cr_, x + length, y);
+  cairo_stroke(cr_);
+  cairo_restore(cr_);
+}
+
 void Panel::line(const std::vector<double>& x, const std::vector<double>& y, Color c,
                  double width, bool dashed) {
   cairo_t* cr = canvas_.cr();
@@ -184,10 +199,7 @@ void Panel::line(const std::vector<double>& x, const std::vector<double>& y, Col
   cairo_clip(cr);
   set_color(cr, c);
   cairo_set_line_width(cr, width);
-  if (dashed) {
-    double d[] = {5.0, 3.0};
-    cairo_set_dash(cr, d, 2, 0);
-  }
+  if (dashed) cairo_set_dash(cr, kDashPattern, 2, 0);
   bool pen = false;
   for (std::size_t i = 0; i < std::min(x.size(), y.size()); ++i) {
     if (!std::isfinite(x[i]) || !std::isfinite(y[i])) {
@@ -306,16 +318,7 @@ void Panel::legend(const std::vector<std::pair<std::string, Color>>& entries, bo
       cairo_arc(cr, bx + pad + 9, yy, 3.5, 0, 2 * M_PI);
       cairo_stroke(cr);
     } else {
-      cairo_set_line_width(cr, 2);
-      const bool dash = i < dashed.size() && dashed[i];
-      if (dash) {
-        const double pattern[] = {5.0, 3.0};  // as Panel::line
-        cairo_set_dash(cr, pattern, 2, 0);
-      }
-      cairo_move_to(cr, bx + pad, yy);
-      cairo_line_to(cr, bx + pad + 18, yy);
-      cairo_stroke(cr);
-      if (dash) cairo_set_dash(cr, nullptr, 0, 0);
+      canvas_.key_line(bx + pad, yy, 18, entries[i].second, 2, i < dashed.size() && dashed[i]);
     }
     canvas_.text(bx + pad + 24, yy + 3, entries[i].first, 9);
   }

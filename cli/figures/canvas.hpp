@@ -143,6 +143,9 @@ class Canvas {
 
   void text(double x, double y, const std::string& s, double size = 11, Color c = palette::black,
             double align_x = 0.0, double rotate_deg = 0.0, bool bold = false);
+  /// A legend's line sample: from (x, y) `length` pt to the right, solid or dashed in the
+  /// dash pattern of Panel::line.
+  void key_line(double x, double y, double length, Color c, double width, bool dashed);
   /// A horizontal colour bar with min/max labels (for particle-field snapshots).
   void colorbar(double x, double y, double w, double h, double lo, double hi,
                 const std::string& label);

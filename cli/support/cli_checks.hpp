@@ -44,6 +44,10 @@ inline std::string real_number_problem(const std::string& s, double& v) {
   return "";
 }
 
+/// How a validator's message names the value it refuses ("value 1,5", or "the value" when
+/// it is empty).
+inline std::string refused_value(const std::string& s) { return s.empty() ? "the value" : "value " + s; }
+
 /// CLI11's Range lets NaN through (every comparison with it is false): options that are
 /// numbers must also be finite (found by helper qa: `--strain nan` silently meant the default).
 /// For an option with a range use number_in, which checks this too.
@@ -51,7 +55,7 @@ inline const CLI::Validator kFinite(
     [](std::string& s) {
       double v = 0;
       const std::string why = real_number_problem(s, v);
-      return why.empty() ? std::string() : (s.empty() ? "the value " : "value " + s + " ") + why;
+      return why.empty() ? std::string() : refused_value(s) + " " + why;
     },
     "FINITE");
 
@@ -74,7 +78,7 @@ inline CLI::Validator whole_number_in(std::uint64_t lo, std::uint64_t hi) {
       [lo, hi, range](std::string& s) {
         // "value 20 is not a whole number in [21, 2000]" read as if 20 were no whole number
         // (new-user review): a number out of range says so, a malformed one says that
-        if (s.empty()) return "the value is empty: give a whole number in " + range;
+        if (s.empty()) return refused_value(s) + " is empty: give a whole number in " + range;
         if (!plain_decimal(s, 19)) {
           const auto all_digits = [](const std::string& t) {
             return !t.empty() && t.find_first_not_of("0123456789") == std::string::npos;
@@ -111,8 +115,7 @@ inline CLI::Validator number_in(double lo, double hi, bool lo_open = false) {
       [lo, hi, lo_open, range](std::string& s) {
         double v = 0;
         const std::string why = real_number_problem(s, v);
-        if (!why.empty())
-          return (s.empty() ? "the value " : "value " + s + " ") + why + ": give a number in " + range;
+        if (!why.empty()) return refused_value(s) + " " + why + ": give a number in " + range;
         const bool inside = (lo_open ? v > lo : v >= lo) && v <= hi;
         return inside ? std::string() : "value " + s + " is outside " + range;
       },

@@ -100,11 +100,10 @@ LoadedSdemCase load_sdem_case(const JsonNode& root) {
     // of the tiny preset's radii made a 4 m column in a 0.3 m box (layers x13, no source bed
     // found) and 10^7 sat in deposition for minutes (modeller review). Up to twice the box
     // height is allowed (the presets fill 1.02-1.03 of it).
-    const double disc_area = sdem::mean_disc_area_m2(c.size_distribution, c.radius_min_m, c.radius_max_m);
-    const double column_m = static_cast<double>(c.target_count) * disc_area /
-                            (sdem::kSettledSolidFraction * c.box_width_m);
+    const double disc_area = c.mean_disc_area_m2();
+    const double column_m = sdem::settled_column_height_m(static_cast<double>(c.target_count), disc_area, c.box_width_m);
     if (column_m > 2.0 * c.box_height_m) {
-      const double fits = 2.0 * c.box_height_m * sdem::kSettledSolidFraction * c.box_width_m / disc_area;
+      const double fits = sdem::settled_disc_count(2.0 * c.box_height_m, disc_area, c.box_width_m);
       const std::string allowed =
           fits >= 10.0 ? "i.e. at most " + std::to_string(static_cast<long long>(fits)) +
                              " discs (the layers are rescaled to the settled column)"

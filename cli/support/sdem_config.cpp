@@ -102,14 +102,13 @@ SettleConfig load_settle_config(const JsonNode& root) {
   // settled solid fraction (the count then decides it; the stiffness check below needs it).
   const double column_height_m =
       c.packing.target_count > 0
-          ? static_cast<double>(c.packing.target_count) * disc_area /
-                (sdem::kSettledSolidFraction * c.packing.box_width_m)
+          ? sdem::settled_column_height_m(static_cast<double>(c.packing.target_count), disc_area,
+                                          c.packing.box_width_m)
           : c.packing.fill_height_m;
   if (c.packing.target_count == 0) {
     // The count the fill height implies (PackingOptions: ~0.82 solid fraction), held to the
     // same 5,000,000 as target_count: a 100 m box of 1 mm discs would be 2.6e9 discs.
-    const double implied =
-        sdem::kSettledSolidFraction * c.packing.box_width_m * c.packing.fill_height_m / disc_area;
+    const double implied = sdem::settled_disc_count(c.packing.fill_height_m, disc_area, c.packing.box_width_m);
     if (implied > 5e6) {
       box.fail("width_m × height_m filled with these radii at 0.82 solid fraction is about " +
                format_value(implied, 3) +

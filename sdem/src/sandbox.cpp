@@ -953,14 +953,12 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
       // the reports count the discs placed and, from the rate so far, the deposition's
       // time left (a 10^7-disc case said only "time left not known yet" for minutes)
       std::atomic<std::size_t> placed{0};
-      const auto deposit_start = Clock::now();
-      const std::size_t to_place = c.target_count;
-      start_phase([&](SandboxProgress& p) {
+      start_phase([&](SandboxProgress& p) {  // p.particles: the count being deposited
         p.phase = "depositing";
         p.deposited = placed.load(std::memory_order_relaxed);
-        if (p.deposited == 0 || to_place == 0) return;
-        const double elapsed = seconds_since(deposit_start);
-        p.time_left_s = elapsed * double(to_place - std::min(p.deposited, to_place)) / double(p.deposited);
+        if (p.deposited == 0 || p.particles == 0) return;
+        p.time_left_s = seconds_since(phase_start) *
+                        double(p.particles - std::min(p.deposited, p.particles)) / double(p.deposited);
         p.time_left_kind = TimeLeftKind::at_least;  // settling and faulting still to come
       });
       auto job = std::async(std::launch::async,

@@ -37,6 +37,16 @@ double mean_disc_area_m2(SizeDistribution d, double r_min, double r_max);
 /// no settled porosity is known (biaxial.cpp, sandbox.cpp).
 inline constexpr double kSettledSolidFraction = 0.82;
 
+/// Height [m] of the column that `count` discs of mean area `mean_disc_area_m2` [m²] settle to
+/// across a box `width_m` [m] wide, at kSettledSolidFraction (sizing estimate, as above).
+inline double settled_column_height_m(double count, double mean_disc_area_m2, double width_m) {
+  return count * mean_disc_area_m2 / (kSettledSolidFraction * width_m);
+}
+/// The inverse: how many such discs settle to a column `height_m` [m] high (not rounded).
+inline double settled_disc_count(double height_m, double mean_disc_area_m2, double width_m) {
+  return kSettledSolidFraction * width_m * height_m / mean_disc_area_m2;
+}
+
 struct PackingOptions {
   double box_width_m = 0.1;
   /// Height the settled packing should roughly fill [m]; the particle count is derived
