@@ -285,6 +285,31 @@ TEST(SdemCase, EngineRangesAreTheEnginesAndTheContactLawsLoad) {
   EXPECT_EQ(d.engine.rolling_resistance, 0.0);
 }
 
+TEST(SdemCase, TheBasementFaceTracingIsOnByDefaultAndABooleanSwitchesItOff) {
+  const std::string fault = "\"throw_m\": 0.2}";
+  auto with_measurement = [&](const std::string& keys) {
+    return replaced(kMinimal, fault, fault + ", \"measurement\": {" + keys + "}");
+  };
+  EXPECT_TRUE(load_sdem_case(JsonNode::parse(kMinimal, "c.json")).config.measurement.trace_footwall_face);
+  EXPECT_FALSE(load_sdem_case(JsonNode::parse(with_measurement("\"trace_basement_face\": false"), "c.json"))
+                   .config.measurement.trace_footwall_face);
+  const std::string msg = error_of(with_measurement("\"trace_basement_face\": 1"));
+  EXPECT_EQ(msg.rfind("c.json: measurement.trace_basement_face: ", 0), 0u) << msg;
+  EXPECT_NE(msg.find("true or false"), std::string::npos) << msg;
+  // the sandbox tells the measurement where its footwall face is: from (fault.x_m, 0) at
+  // fault.dip_deg, as far as the slip has uncovered it
+  const auto c = load_sdem_case(JsonNode::parse(replaced(kMinimal, "\"dip_deg\": 65", "\"dip_deg\": 70"), "c.json")).config;
+  const auto h = smear::sdem::basement_fault_hint(c, 0.1, -0.2, 0.05, 0.3);
+  EXPECT_EQ(h.hanging_wall_ux_m, 0.1);
+  EXPECT_EQ(h.hanging_wall_uy_m, -0.2);
+  EXPECT_EQ(h.source_thickness_m, 0.05);
+  EXPECT_EQ(h.face_top_x_m, 0.3);
+  EXPECT_EQ(h.face_top_y_m, 0.0);
+  EXPECT_EQ(h.face_dip_deg, 70.0);
+  EXPECT_EQ(h.face_length_m, 0.3);
+  EXPECT_EQ(smear::sdem::basement_fault_hint(c, 0, 0, 0.05, 0).face_length_m, 0.0);
+}
+
 TEST(SdemCase, TimeStepAboveTheStabilityLimitIsRefused) {
   // Lightest disc: r = 2 mm, rho = 3000 kg/m3: m = 3000·π·(0.002)² = 0.0376991 kg per m;
   // kn = 1e7 Pa: sqrt(m/kn) = 6.13996e-5 s. 1e-4 s explodes the packing (the auditor's

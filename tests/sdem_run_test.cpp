@@ -99,6 +99,14 @@ TEST(SdemRun, TinyRunWritesResultSnapshotsAndResumesAfterKill) {
   EXPECT_NEAR(ra["throw_m"].get<double>(), 0.05, 1e-3);
   EXPECT_EQ(ra["input"]["name"], "tiny");
   EXPECT_GT(ra["particles"].get<int>(), 1000);
+  // the measurement's options, defaults included, and a face flag per trace point
+  EXPECT_EQ(ra["measurement"]["trace_basement_face"], true);
+  EXPECT_EQ(ra["measurement"]["stations"], 20);
+  ASSERT_EQ(ra["fault_trace_on_face"].size(), ra["fault_trace"].size());
+  for (std::size_t k = 0; k < ra["fault_trace"].size(); ++k)
+    if (ra["fault_trace_on_face"][k].get<bool>()) {
+      EXPECT_LT(ra["fault_trace"][k][1].get<double>(), 0.0) << k;  // the face lies below y = 0
+    }
   EXPECT_TRUE(fs::exists(a / "snapshot-0-throw-00.0cm.vtp"));
   EXPECT_TRUE(fs::exists(a / "snapshot-2-throw-05.0cm.vtp"));
   EXPECT_TRUE(fs::exists(a / "snapshot-2-throw-05.0cm-material.png"));

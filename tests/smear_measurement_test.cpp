@@ -32,33 +32,43 @@ double normal_distance(double x, double y) {
   return (x - xf) * std::sin(kDip);
 }
 
+// Adds a disc of radius r at each site of a hexagonal lattice filling 0.6 m x 0.3 m for which
+// `site(x, y, frac, src)` returns true: frac is its share of the hanging wall's displacement,
+// src whether it is source bed.
+void fill_lattice(Layout& L, double r, const std::function<bool(double, double, double&, bool&)>& site) {
+  const double dy = r * std::sqrt(3.0);
+  int row = 0;
+  for (double y = r; y < 0.3; y += dy, ++row)
+    for (double x = r + (row % 2) * r; x < 0.6; x += 2 * r) {
+      double frac = 0;
+      bool src = false;
+      if (!site(x, y, frac, src)) continue;
+      L.state.push_back(x, y, r, src ? 1 : 0, 0);
+      L.state.ux.back() = frac * L.hint.hanging_wall_ux_m;
+      L.state.uy.back() = frac * L.hint.hanging_wall_uy_m;
+      L.source.push_back(src ? 1 : 0);
+    }
+}
+
 Layout make_layout(const std::function<double(double)>& band, double zone_width = 0.02,
                    double r = 0.0015) {
   Layout L;
   const double throw_m = 0.15;
   const double slip = throw_m / std::sin(kDip);
   L.hint = {slip * std::cos(kDip), -slip * std::sin(kDip), 0.05};
-  const double dy = r * std::sqrt(3.0);
-  int row = 0;
   const double lf = 0.10 / std::sin(kDip);
-  for (double y = r; y < 0.3; y += dy, ++row) {
-    for (double x = r + (row % 2) * r; x < 0.6; x += 2 * r) {
-      double b = normal_distance(x, y);
-      double frac = std::clamp((b + 0.5 * zone_width) / zone_width, 0.0, 1.0);
-      bool src = false;
-      if (b < 0 && y >= 0.17 && y <= 0.22) src = true;
-      if (b > 0 && y >= 0.02 && y <= 0.07) src = true;
-      if (y > 0.07 && y < 0.17) {
-        double d = (0.17 - y) / std::sin(kDip) / lf;  // distance down the trace / Lf
-        double t = band(d);
-        if (t > 0 && std::abs(b) <= 0.5 * t) src = true;
-      }
-      L.state.push_back(x, y, r, src ? 1 : 0, 0);
-      L.state.ux.back() = frac * L.hint.hanging_wall_ux_m;
-      L.state.uy.back() = frac * L.hint.hanging_wall_uy_m;
-      L.source.push_back(src ? 1 : 0);
+  fill_lattice(L, r, [&](double x, double y, double& frac, bool& src) {
+    double b = normal_distance(x, y);
+    frac = std::clamp((b + 0.5 * zone_width) / zone_width, 0.0, 1.0);
+    if (b < 0 && y >= 0.17 && y <= 0.22) src = true;
+    if (b > 0 && y >= 0.02 && y <= 0.07) src = true;
+    if (y > 0.07 && y < 0.17) {
+      double d = (0.17 - y) / std::sin(kDip) / lf;  // distance down the trace / Lf
+      double t = band(d);
+      if (t > 0 && std::abs(b) <= 0.5 * t) src = true;
     }
-  }
+    return true;
+  });
   return L;
 }
 
@@ -104,6 +114,162 @@ TEST(SmearMeasurement, ATraceShortOfACutoffIsReportedWithItsCoverage) {
   EXPECT_LT(m.fault_trace_length_m, 0.8 * mf.fault_trace_length_m);
   EXPECT_NE(m.message.find("reaches only"), std::string::npos) << m.message;
   EXPECT_NE(m.message.find("between the cutoffs"), std::string::npos) << m.message;
+}
+
+// The sandbox's geometry (sandbox.hpp): below y = 0.10 the footwall is a rigid basement face
+// along the fault's centre line, so no footwall particles lie there (removed), the particles
+// beside the face moved at least half the slip (the right half of the 2 cm ramp) and the
+// 1 cm of clay lies against the face (0 ≤ b ≤ 1 cm) instead of around the centre line. By
+// hand: no row below 0.10 has a particle split, so the trace without the face stops there
+// (coverage about 0.7 of the 0.07–0.17 m gap, as in the test above); with the face given in
+// the hint it runs down the face to the hanging-wall cutoff at 0.07 m, Lf = 0.10/sin 65° =
+// 0.110 m, and every station reads the 1 cm of clay (bins of 3 mm: ±1.5 mm). The trace points
+// below the face top lie on the face and are flagged, and the layer dips leave them out.
+Layout make_layout_with_face(double face_top_y) {
+  auto L = make_layout([](double) { return 0.01; });
+  Layout F;
+  F.hint = L.hint;
+  F.hint.face_top_x_m = 0.3 + (0.15 - face_top_y) / std::tan(kDip);
+  F.hint.face_top_y_m = face_top_y;
+  F.hint.face_dip_deg = 65.0;
+  F.hint.face_length_m = face_top_y / std::sin(kDip);
+  for (std::size_t i = 0; i < L.state.size(); ++i) {
+    const double x = L.state.x[i], y = L.state.y[i], b = normal_distance(x, y);
+    bool src = L.source[i] != 0;
+    if (y < face_top_y) {
+      if (b < 0) continue;  // inside the basement block
+      if (y > 0.07 && y < 0.17) src = b <= 0.01;
+    }
+    F.state.push_back(x, y, L.state.radius[i], src ? 1 : 0, 0);
+    F.state.ux.back() = L.state.ux[i];
+    F.state.uy.back() = L.state.uy[i];
+    F.source.push_back(src ? 1 : 0);
+  }
+  return F;
+}
+
+TEST(SmearMeasurement, TheTraceFollowsARigidFootwallFaceToACutoffOnIt) {
+  const auto F = make_layout_with_face(0.10);
+  FaultHint no_face = F.hint;
+  no_face.face_length_m = 0;
+  const auto m0 = measure_smear(F.state, F.source, no_face);
+  ASSERT_EQ(m0.status, SmearStatus::ok) << m0.message;
+  EXPECT_NEAR(m0.trace_coverage, 0.7, 0.06);
+  SmearMeasurementOptions off;
+  off.trace_footwall_face = false;
+  const auto m_off = measure_smear(F.state, F.source, F.hint, off);
+  EXPECT_EQ(m_off.trace_coverage, m0.trace_coverage);
+  EXPECT_EQ(m_off.thickness_mean_m, m0.thickness_mean_m);
+
+  const auto m = measure_smear(F.state, F.source, F.hint);
+  ASSERT_EQ(m.status, SmearStatus::ok) << m.message;
+  EXPECT_EQ(m.trace_coverage, 1.0);
+  EXPECT_EQ(m.message, "continuous smear");
+  EXPECT_NEAR(m.hanging_wall_cutoff_y_m, 0.07, 0.003);
+  EXPECT_NEAR(m.fault_trace_length_m, 0.10 / std::sin(kDip), 0.007);
+  EXPECT_NEAR(m.thickness_mean_m, 0.01, 0.0015);
+  for (const auto& s : m.profile) EXPECT_NEAR(s.thickness_m, 0.01, 0.0035) << s.d_over_lf;
+  EXPECT_TRUE(m.continuous);
+  std::size_t on_face = 0;
+  for (const auto& p : m.trace) {
+    if (p.y_m < 0.095 && p.y_m > 0.005) {
+      EXPECT_TRUE(p.on_face) << p.y_m;
+      EXPECT_NEAR(p.x_m, 0.3 + (0.15 - p.y_m) / std::tan(kDip), 1e-9) << p.y_m;
+    }
+    if (p.y_m > 0.105) {
+      EXPECT_FALSE(p.on_face) << p.y_m;
+    }
+    on_face += p.on_face ? 1 : 0;
+  }
+  EXPECT_GE(on_face, 10u);
+  // one layer everywhere: the dip fit uses the trace points off the face only
+  const std::vector<int> layer(F.state.size(), 0);
+  const auto dips = fault_dip_by_layer(F.state, m.trace, layer, 1);
+  ASSERT_EQ(dips.size(), 1u);
+  EXPECT_EQ(dips[0].rows + on_face, m.trace.size());
+  EXPECT_GT(dips[0].y_base_m, 0.095);  // the row straddling the face top (0.0915–0.1005) is a split row
+}
+
+// The same geometry at any dip δ, the face top at y = 0.10 and a drag layer: the particles
+// within w (normal distance) of the face moved 0.3 of the slip. The fault line passes
+// through (0.3, 0.15); beds as above, so the cutoffs lie at 0.17 and 0.07 m and
+// Lf = 0.10/sin δ by hand; the clay lies in 0 ≤ b ≤ 1 cm against the face.
+Layout make_dipping_face_layout(double dip_deg, double drag_w, double r = 0.0015) {
+  const double dip = dip_deg * 3.14159265358979323846 / 180.0;
+  const double slip = 0.15 / std::sin(dip), zone = 0.02;
+  Layout L;
+  L.hint = {slip * std::cos(dip), -slip * std::sin(dip), 0.05};
+  L.hint.face_top_x_m = 0.3 + 0.05 * std::cos(dip) / std::sin(dip);
+  L.hint.face_top_y_m = 0.10;
+  L.hint.face_dip_deg = dip_deg;
+  L.hint.face_length_m = 0.10 / std::sin(dip);
+  fill_lattice(L, r, [&](double x, double y, double& frac, bool& src) {
+    const double b = (x - (0.3 + (0.15 - y) * std::cos(dip) / std::sin(dip))) * std::sin(dip);
+    frac = std::clamp((b + 0.5 * zone) / zone, 0.0, 1.0);
+    src = (b < 0 && y >= 0.17 && y <= 0.22) || (b > 0 && y >= 0.02 && y <= 0.07);
+    if (y < 0.10) {
+      if (b < 0) return false;  // the basement block
+      if (b < drag_w) frac = 0.3;
+      if (y > 0.07) src = b <= 0.01;
+    } else if (y < 0.17 && std::abs(b) <= 0.005) {
+      src = true;
+    }
+    return true;
+  });
+  return L;
+}
+
+TEST(SmearMeasurement, TheFaceTraceHasTheLengthOfTheGapAtAnyDip) {
+  for (double dip : {90.0, 65.0, 50.0}) {
+    const auto L = make_dipping_face_layout(dip, 0.0);
+    const auto m = measure_smear(L.state, L.source, L.hint);
+    ASSERT_EQ(m.status, SmearStatus::ok) << dip << ": " << m.message;
+    EXPECT_EQ(m.trace_coverage, 1.0) << dip;
+    EXPECT_NEAR(m.hanging_wall_cutoff_y_m, 0.07, 0.003) << dip;
+    EXPECT_NEAR(m.footwall_cutoff_y_m, 0.17, 0.003) << dip;
+    const double lf = 0.10 / std::sin(dip * 3.14159265358979323846 / 180.0);
+    EXPECT_NEAR(m.fault_trace_length_m, lf, 0.07 * lf) << dip;
+    EXPECT_NEAR(m.thickness_mean_m, 0.01, 0.002) << dip;
+    // no point of a face row (wholly below the face top: y < 0.10 − half a row, 4.5 mm) lies
+    // left of the face, and the trace never turns back up
+    for (std::size_t k = 0; k < m.trace.size(); ++k) {
+      const auto& p = m.trace[k];
+      if (p.y_m < 0.095) {
+        EXPECT_GE(p.x_m, 0.3 + (0.15 - p.y_m) / std::tan(dip * 3.14159265358979323846 / 180.0) - 1e-12)
+            << dip << " " << p.y_m;
+      }
+      if (k > 0) {
+        EXPECT_LT(p.y_m, m.trace[k - 1].y_m);
+      }
+    }
+  }
+}
+
+TEST(SmearMeasurement, MaterialDraggedBesideTheFaceIsTracedAtItsEdge) {
+  // By hand: the split between the drag layer (f = 0.3) and the hanging wall lies w/sin 65°
+  // right of the face in each row (2 cm: 2.21 cm); the trace's face rows sit there, off the
+  // face, within a particle diameter (the split is placed between two particles).
+  const double w = 0.02, dip = 65.0 * 3.14159265358979323846 / 180.0;
+  const auto L = make_dipping_face_layout(65.0, w);
+  const auto m = measure_smear(L.state, L.source, L.hint);
+  ASSERT_EQ(m.status, SmearStatus::ok) << m.message;
+  std::size_t checked = 0;
+  for (const auto& p : m.trace)
+    if (p.y_m < 0.085 && p.y_m > 0.015) {
+      const double x_face = 0.3 + (0.15 - p.y_m) / std::tan(dip);
+      EXPECT_FALSE(p.on_face) << p.y_m;
+      EXPECT_NEAR(p.x_m - x_face, w / std::sin(dip), 0.003) << p.y_m;
+      ++checked;
+    }
+  EXPECT_GE(checked, 5u);
+  // the same layer 0.3 cm wide (under a grain diameter) leaves the trace on the face
+  const auto thin = measure_smear(make_dipping_face_layout(65.0, 0.003).state,
+                                  make_dipping_face_layout(65.0, 0.003).source, L.hint);
+  ASSERT_EQ(thin.status, SmearStatus::ok) << thin.message;
+  for (const auto& p : thin.trace)
+    if (p.y_m < 0.085 && p.y_m > 0.015) {
+      EXPECT_TRUE(p.on_face) << p.y_m;
+    }
 }
 
 TEST(SmearMeasurement, LinearlyThinningBand) {

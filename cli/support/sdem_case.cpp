@@ -256,12 +256,14 @@ LoadedSdemCase load_sdem_case(const JsonNode& root) {
   }
   if (auto m = root.find("measurement")) {
     m->require_object();
-    m->allow_only({"stations", "far_min", "far_max"});
+    m->allow_only({"stations", "far_min", "far_max", "trace_basement_face"});
     c.measurement.stations =
         std::size_t(m->integer_or("stations", static_cast<long long>(c.measurement.stations), 1, 1000));
     c.measurement.far_min = m->number_or("far_min", c.measurement.far_min, Range::closed(0, 10));
     c.measurement.far_max =
         m->number_or("far_max", c.measurement.far_max, Range::open_closed(c.measurement.far_min, 20));
+    c.measurement.trace_footwall_face =
+        m->boolean_or("trace_basement_face", c.measurement.trace_footwall_face);
   }
   return out;
 }

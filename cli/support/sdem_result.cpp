@@ -53,8 +53,11 @@ nlohmann::json sdem_result_json(const sdem::SandboxResult& r, const sdem::Sandbo
                        {"y_m", s.y_m},
                        {"zone_width_m", s.zone_width_m},
                        {"sealed", s.sealed}});
-  nlohmann::json trace = nlohmann::json::array();
-  for (const auto& p : r.smear.trace) trace.push_back({p.x_m, p.y_m});
+  nlohmann::json trace = nlohmann::json::array(), on_face = nlohmann::json::array();
+  for (const auto& p : r.smear.trace) {
+    trace.push_back({p.x_m, p.y_m});
+    on_face.push_back(p.on_face);
+  }
   nlohmann::json snaps = nlohmann::json::array();
   for (const auto& s : r.snapshots) snaps.push_back(sdem_snapshot_json(s, c));
   return {
@@ -88,6 +91,12 @@ nlohmann::json sdem_result_json(const sdem::SandboxResult& r, const sdem::Sandbo
        {{"footwall", {r.smear.footwall_cutoff_x_m, r.smear.footwall_cutoff_y_m}},
         {"hanging_wall", {r.smear.hanging_wall_cutoff_x_m, r.smear.hanging_wall_cutoff_y_m}}}},
       {"fault_trace", trace},
+      {"fault_trace_on_face", on_face},
+      {"measurement",
+       {{"stations", c.measurement.stations},
+        {"far_min", c.measurement.far_min},
+        {"far_max", c.measurement.far_max},
+        {"trace_basement_face", c.measurement.trace_footwall_face}}},
       {"snapshots", snaps},
       {"final", sdem_snapshot_json(r.final_stats, c)},
       {"input", input}};

@@ -24,6 +24,16 @@
 #include <stdexcept>
 
 namespace smear::sdem {
+
+FaultHint basement_fault_hint(const SandboxCase& c, double ux, double uy, double tc, double slip) {
+  FaultHint h{ux, uy, tc};
+  h.face_top_x_m = c.fault_x_m;
+  h.face_top_y_m = 0.0;
+  h.face_dip_deg = c.fault_dip_deg;
+  h.face_length_m = std::max(0.0, slip);
+  return h;
+}
+
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -666,7 +676,8 @@ void fault_zone_stats(const SandboxCase& c, const ParticleState& s,
     ParticleState v = s;
     v.ux = s.vx;
     v.uy = s.vy;
-    const FaultHint basement{c.fault_speed_m_s * std::cos(dip), -c.fault_speed_m_s * std::sin(dip), tc};
+    const FaultHint basement =
+        basement_fault_hint(c, c.fault_speed_m_s * std::cos(dip), -c.fault_speed_m_s * std::sin(dip), tc, slip);
     out.active_trace = measure_smear(v, src, basement, c.measurement).trace;
     out.active_fault_dips = fault_dip_by_layer(s, out.active_trace, layer_of, layers);
   }
@@ -1117,7 +1128,7 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
     SandboxSnapshotStats stats;
     stats.throw_m = slip * std::sin(dip);
     stats.particles = st.size();
-    FaultHint hint{slip * std::cos(dip), -slip * std::sin(dip), tc};
+    const FaultHint hint = basement_fault_hint(c, slip * std::cos(dip), -slip * std::sin(dip), tc, slip);
     stats.smear = measure_smear(st, mask, hint, c.measurement);
     fault_zone_stats(c, st, mask, slip, d.settled_height_m, solid_fraction, stats);
     if (cb.snapshot) {
@@ -1263,7 +1274,7 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
   r.throw_m = slip * std::sin(dip);
   const ParticleState& st = sim->state();
   auto mask = source_mask_of(st, source_layer);
-  FaultHint hint{slip * std::cos(dip), -slip * std::sin(dip), tc};
+  const FaultHint hint = basement_fault_hint(c, slip * std::cos(dip), -slip * std::sin(dip), tc, slip);
   r.smear = measure_smear(st, mask, hint, c.measurement);
   r.final_stats.throw_m = r.throw_m;
   r.final_stats.particles = st.size();

@@ -16,6 +16,8 @@ constexpr double kPi = 3.14159265358979323846;
 struct Row {
   double y;
   double x;
+  bool face_row = false;  ///< the row lies on the footwall face (measure_smear step 1)
+  double x_face = 0;      ///< the face's x at the row's centre (face rows)
 };
 
 /// Area-weighted quantile q of values v with weights w.
@@ -133,19 +135,25 @@ SmearMeasurement measure_smear(const ParticleState& st, const std::vector<std::u
     std::size_t r = std::min(nrows - 1, std::size_t((st.y[i] - ymin) / row_h));
     rows[r].push_back(i);
   }
-  std::vector<Row> found;
-  for (std::size_t r = nrows; r-- > 0;) {  // top to bottom
-    auto& idx = rows[r];
-    if (idx.size() < 4) continue;
-    std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) {
-      return st.x[a] < st.x[b] || (st.x[a] == st.x[b] && a < b);
-    });
+  // The footwall face of the hint, if any: rows lying wholly below its top, with their
+  // centre above its lower end, have no footwall particles.
+  const bool face = opt.trace_footwall_face && hint.face_length_m > 0 &&
+                    hint.face_dip_deg > 0 && hint.face_dip_deg < 180;
+  const double face_sin = std::sin(hint.face_dip_deg * kPi / 180.0);
+  const double face_cos = std::cos(hint.face_dip_deg * kPi / 180.0);
+  const double face_bottom_y = hint.face_top_y_m - hint.face_length_m * face_sin;
+  auto face_x_at = [&](double y) { return hint.face_top_x_m + (hint.face_top_y_m - y) * face_cos / face_sin; };
+  // The split that best separates f < ½ (left) from f ≥ ½ (right) among the particles idx
+  // (sorted by x), or none: fewer than 4 particles, a hanging-wall share of the area outside
+  // 5–95 %, less than 80 % of the area classified, or the split at an end.
+  auto best_split = [&](const std::vector<std::size_t>& idx, double& x_split) {
+    if (idx.size() < 4) return false;
     double total = 0, hw_total = 0;
     for (auto i : idx) {
       total += area[i];
       if (f[i] >= 0.5) hw_total += area[i];
     }
-    if (hw_total < 0.05 * total || hw_total > 0.95 * total) continue;
+    if (hw_total < 0.05 * total || hw_total > 0.95 * total) return false;
     // score(k) = footwall area left of k + hanging-wall area right of k
     double left_fw = 0, right_hw = hw_total, best = -1;
     std::size_t best_k = 0;
@@ -161,16 +169,42 @@ SmearMeasurement measure_smear(const ParticleState& st, const std::vector<std::u
         else right_hw -= area[i];
       }
     }
-    if (best < 0.8 * total || best_k == 0 || best_k == idx.size()) continue;
-    double xc = 0.5 * (st.x[idx[best_k - 1]] + st.x[idx[best_k]]);
-    found.push_back({ymin + (double(r) + 0.5) * row_h, xc});
+    if (best < 0.8 * total || best_k == 0 || best_k == idx.size()) return false;
+    x_split = 0.5 * (st.x[idx[best_k - 1]] + st.x[idx[best_k]]);
+    return true;
+  };
+  std::vector<Row> found;
+  std::vector<std::size_t> near;
+  for (std::size_t r = nrows; r-- > 0;) {  // top to bottom
+    auto& idx = rows[r];
+    const double y_row = ymin + (double(r) + 0.5) * row_h;
+    std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) {
+      return st.x[a] < st.x[b] || (st.x[a] == st.x[b] && a < b);
+    });
+    if (face && y_row + 0.5 * row_h <= hint.face_top_y_m && y_row > face_bottom_y) {
+      // A face row: the split among the particles within 2 Tc of the face (material
+      // dragged down beside it that moved less than half the slip) where that lies right
+      // of the face, else the face; no point where no particle lies that close.
+      const double x_face = face_x_at(y_row);
+      near.clear();
+      for (auto i : idx)
+        if (st.x[i] >= x_face && st.x[i] <= x_face + 2.0 * tc) near.push_back(i);
+      if (near.empty()) continue;
+      double xs = 0;
+      const bool split = best_split(near, xs) && xs > x_face;
+      found.push_back({y_row, split ? xs : x_face, true, x_face});
+      continue;
+    }
+    double xc = 0;
+    if (best_split(idx, xc)) found.push_back({y_row, xc});
   }
   if (found.size() < 3) {
     m.status = SmearStatus::no_fault;
     m.message = "no band where the displacement jumps from footwall to hanging-wall values";
     return m;
   }
-  // Running median of x over rows.
+  // Running median of x over rows; in a face row the result is clamped to the face (then
+  // the point lies on it), so a lone face row between split rows is smoothed away.
   const std::size_t half = opt.smoothing_rows / 2;
   for (std::size_t i = 0; i < found.size(); ++i) {
     std::size_t lo = i >= half ? i - half : 0;
@@ -179,6 +213,10 @@ SmearMeasurement measure_smear(const ParticleState& st, const std::vector<std::u
     for (std::size_t j = lo; j <= hi; ++j) xs.push_back(found[j].x);
     std::nth_element(xs.begin(), xs.begin() + xs.size() / 2, xs.end());
     TracePoint p{xs[xs.size() / 2], found[i].y, 0.0};
+    if (found[i].face_row && p.x_m <= found[i].x_face) {
+      p.x_m = found[i].x_face;
+      p.on_face = true;
+    }
     if (!m.trace.empty()) {
       const auto& q = m.trace.back();
       p.s_m = q.s_m + std::hypot(p.x_m - q.x_m, p.y_m - q.y_m);
@@ -193,8 +231,13 @@ SmearMeasurement measure_smear(const ParticleState& st, const std::vector<std::u
     if (!source[i]) continue;
     ++n_source;
     double dx = st.x[i] - trace_x_at(m.trace, st.y[i]);
+    // With the face traced, the hanging-wall window also leaves out fault-zone particles
+    // (f < 1 − f_edge): measured from the face, it reaches into the clay dragged along the
+    // face, whose top is not the bed's. (The footwall far field moves by up to 0.2 of the
+    // slip, so f does not tell its bed from the zone.)
+    const bool hw_side = !face || f[i] >= 1.0 - opt.f_edge;
     if (dx <= -opt.far_min * tc && dx >= -opt.far_max * tc) fw.push_back({st.y[i], area[i]});
-    if (dx >= opt.far_min * tc && dx <= opt.far_max * tc) hw.push_back({st.y[i], area[i]});
+    if (hw_side && dx >= opt.far_min * tc && dx <= opt.far_max * tc) hw.push_back({st.y[i], area[i]});
   }
   if (n_source == 0 || fw.size() < 3 || hw.size() < 3) {
     m.status = SmearStatus::no_source_bed;
@@ -356,6 +399,7 @@ std::vector<LayerFaultDip> fault_dip_by_layer(const ParticleState& st,
   std::vector<std::vector<const TracePoint*>> in_layer(out.size());
   std::vector<double> area_of(out.size());
   for (const auto& p : trace) {
+    if (p.on_face) continue;  // the basement's dip, not a layer's
     std::fill(area_of.begin(), area_of.end(), 0.0);
     for (std::size_t i = 0; i < st.size(); ++i) {
       const int l = layer_of[i];

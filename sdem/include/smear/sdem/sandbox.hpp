@@ -220,6 +220,14 @@ class SandboxCheckpointError : public std::runtime_error {
 /// gravity may not have loaded the whole column when faulting starts.
 double settling_time_needed_s(const SandboxCase& config);
 
+/// What the smear measurement (smear_measurement.hpp) is told of the basement fault after
+/// `slip_m` [m] of slip down-dip: the hanging-wall block's displacement, or for the active
+/// trace its velocity, (ux, uy) [m or m/s]; the source bed's thickness tc [m]; and the
+/// footwall block's fixed face from (fault_x_m, 0) at fault_dip_deg, as far as the moving
+/// base has uncovered it (slip_m, at least 0).
+FaultHint basement_fault_hint(const SandboxCase& config, double ux, double uy, double tc,
+                              double slip_m);
+
 /// The explicit integration's stability limit √(m_min/kn) [s] for the lightest disc of the
 /// case, m_min = ρ·density_scaling·π·r_min² [kg/m] (2D, per unit depth), kn =
 /// normal_stiffness_pa [N/m per m]: a time step above it makes the packing explode (the

@@ -22,10 +22,16 @@
 //     x_c(y) is smoothed by a running median over `smoothing_rows` rows. The method is
 //     validated on faults of about 65° (tests, docs/sdem-cases.md); below about 50° the
 //     horizontal rows cut the fault too obliquely and Lf reads far too short.
+//     Where the hint gives a rigid footwall face (the sandbox's basement block), rows wholly
+//     below its top have no footwall particles: there the candidate is the split among the
+//     particles within 2 Tc of the face if that lies right of the face, else the face; the
+//     running median runs over all rows and clamps these rows to the face (option
+//     trace_footwall_face), so the trace reaches cutoffs that lie on the face.
 //  2. Cutoffs. Away from the fault (horizontal distance from the trace in
 //     [far_min, far_max] · Tc) the footwall bed's base y_fb and the hanging-wall bed's top
 //     y_ht are the 2% / 98% area quantiles of source particles' y, widened by one mean
-//     particle radius. The footwall cutoff is the trace point at y_fb, the hanging-wall
+//     particle radius; with the face traced, the hanging-wall window counts only particles
+//     with f ≥ 1 − f_edge. The footwall cutoff is the trace point at y_fb, the hanging-wall
 //     cutoff the one at y_ht; Lf is the trace arclength between them (0 while the beds
 //     still touch across the fault, y_ht ≥ y_fb). A trace that ends between the cutoffs is
 //     clamped at its end: Lf is then the traced part only (trace_coverage < 1).
@@ -56,6 +62,15 @@ struct FaultHint {
   double hanging_wall_ux_m = 0.0;  ///< displacement of the moving basement block [m]
   double hanging_wall_uy_m = 0.0;  ///< (negative: down) [m]
   double source_thickness_m = 0.1; ///< initial thickness Tc of the source bed [m]
+  /// The fixed face of the footwall basement block, where it bounds the particles (the
+  /// sandbox's, sandbox.hpp): from its top (face_top_x_m, face_top_y_m) down-dip, direction
+  /// (cos face_dip_deg, −sin face_dip_deg), for face_length_m [m]. Below its top the
+  /// footwall side of the fault is this face, not particles. face_length_m = 0 (the
+  /// default): no face.
+  double face_top_x_m = 0.0;
+  double face_top_y_m = 0.0;
+  double face_dip_deg = 90.0;
+  double face_length_m = 0.0;
 };
 
 struct SmearMeasurementOptions {
@@ -68,11 +83,20 @@ struct SmearMeasurementOptions {
   double bin_width_m = 0.0;        ///< normal bin width; 0 = 1 mean diameter
   double f_edge = 0.05;            ///< fault zone: mean displacement fraction in (f_edge, 1−f_edge)
   int zone_margin_bins = 1;        ///< bins added on each side of the zone
+  /// Continue the trace down the hint's footwall face (step 1): in a row wholly below the
+  /// face's top the trace lies at the particle split near the face where that is right of
+  /// it, else on the face; the hanging-wall far-field window then counts only particles with
+  /// f ≥ 1 − f_edge (step 2). false: such rows are ordinary rows (one without a split is
+  /// dropped, so the trace ends at the lowest split row), as before 13 Dec 2026.
+  bool trace_footwall_face = true;
 };
 
 struct TracePoint {
   double x_m = 0, y_m = 0;
   double s_m = 0;  ///< arclength from the top of the trace [m]
+  /// The point lies on the hint's footwall face (step 1), whose dip is the boundary's, not
+  /// the fault's: fault_dip_by_layer leaves it out.
+  bool on_face = false;
 };
 
 struct SmearStation {
@@ -140,7 +164,8 @@ struct LayerFaultDip {
 /// the particle area just on the footwall side of it (x in [x_trace − window, x_trace),
 /// |y − y_trace| ≤ half the trace's row spacing; window 0 = 2 mean particle diameters), and
 /// a least-squares line x = a + b·y through each layer's points gives
-/// dip = atan2(1, −b) [deg]. Inputs: the state, a trace from measure_smear (top to bottom),
+/// dip = atan2(1, −b) [deg]. Trace points on a footwall face (TracePoint::on_face) are left
+/// out: their dip is the basement's. Inputs: the state, a trace from measure_smear (top to bottom),
 /// layer_of[i] = the layer index of particle i (negative: none, e.g. sediment) and the
 /// number of layers. Returns one entry per layer 0..layers−1, in order; a layer the trace
 /// crosses at fewer than 3 points has rows < 3 and dip_deg 0. Throws std::invalid_argument
