@@ -66,6 +66,22 @@ TEST(JsonInput, UnknownKeyIsNamed) {
   EXPECT_NE(msg.find("f.json: thorw: unknown key"), std::string::npos) << msg;
 }
 
+TEST(JsonInput, AnOddKeyIsNamedEscapedOnOneLine) {
+  // a newline, a backslash, a quote, a dot or an empty key: the path writes the key as an
+  // escaped JSON string in brackets (the newline used to break the message in two)
+  auto root = JsonNode::parse(R"({"fault": {"thr\now": 1, "a\\b": 2, "x.y": 3, "": 4, "q\"": 5}})", "f.json");
+  const auto fault = root.at("fault");
+  const std::string msg = error_of([&] { fault.allow_only({"throw_m"}); });
+  EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+  EXPECT_EQ(msg.rfind("f.json: fault[\"\"]: unknown key", 0), 0u) << msg;  // keys in order: "" first
+  const std::pair<std::string, std::string> keys[] = {
+      {"thr\now", "thr\\now"}, {"a\\b", "a\\\\b"}, {"x.y", "x.y"}, {"q\"", "q\\\""}};
+  for (const auto& [key, escaped] : keys)
+    EXPECT_EQ(error_of([&] { fault.at(key).fail("m"); }), "f.json: fault[\"" + escaped + "\"]: m") << escaped;
+  // ordinary keys are unchanged
+  EXPECT_EQ(error_of([&] { root.at("fault").at("missing"); }), "f.json: fault.missing: required key is missing");
+}
+
 TEST(JsonInput, MissingWrongTypeAndNotJson) {
   auto root = JsonNode::parse(R"({"a":"x"})", "f.json");
   EXPECT_EQ(error_of([&] { root.number("b"); }), "f.json: b: required key is missing");

@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cctype>
 #include <array>
@@ -206,6 +207,14 @@ void JsonNode::fail(const std::string& message) const {
 }
 
 std::string JsonNode::child_path(const std::string& key) const {
+  // A key that would not read back as one path step (empty, or with a control character, a
+  // quote, a backslash, '.', '[' or ']') is written as a JSON string in brackets, escaped,
+  // so a message keeps to one line and names the key unambiguously: layers[0]["a\nb"].
+  const bool plain = !key.empty() && std::none_of(key.begin(), key.end(), [](unsigned char ch) {
+    return ch < 0x20 || ch == 0x7f || ch == '"' || ch == '\\' || ch == '.' || ch == '[' || ch == ']';
+  });
+  if (!plain)
+    return path_ + "[" + nlohmann::json(key).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "]";
   return path_.empty() ? key : path_ + "." + key;
 }
 std::string JsonNode::child_path(std::size_t index) const {
