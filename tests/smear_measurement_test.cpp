@@ -245,6 +245,25 @@ TEST(SmearMeasurement, TheFaceTraceHasTheLengthOfTheGapAtAnyDip) {
   }
 }
 
+TEST(SmearMeasurement, AHangingWallThatLagsTheBlockStillGivesItsBedTop) {
+  // The hanging wall beyond the 2 cm zone moved 0.8 of the slip, not all of it (as at small
+  // throw in the sandbox): no particle of its far-field window passes the f ≥ 0.95 filter of
+  // the face rows, so the whole window counts and the cutoff is the bed's top, 0.07 m (a
+  // first version read no_source_bed here).
+  auto L = make_dipping_face_layout(65.0, 0.0);
+  for (std::size_t i = 0; i < L.state.size(); ++i) {
+    const double frac = L.state.ux[i] / L.hint.hanging_wall_ux_m;
+    if (frac > 0.8) {
+      L.state.ux[i] = 0.8 * L.hint.hanging_wall_ux_m;
+      L.state.uy[i] = 0.8 * L.hint.hanging_wall_uy_m;
+    }
+  }
+  const auto m = measure_smear(L.state, L.source, L.hint);
+  ASSERT_EQ(m.status, SmearStatus::ok) << m.message;
+  EXPECT_NEAR(m.hanging_wall_cutoff_y_m, 0.07, 0.003);
+  EXPECT_EQ(m.trace_coverage, 1.0);
+}
+
 TEST(SmearMeasurement, MaterialDraggedBesideTheFaceIsTracedAtItsEdge) {
   // By hand: the split between the drag layer (f = 0.3) and the hanging wall lies w/sin 65°
   // right of the face in each row (2 cm: 2.21 cm); the trace's face rows sit there, off the

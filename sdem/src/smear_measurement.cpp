@@ -225,20 +225,32 @@ SmearMeasurement measure_smear(const ParticleState& st, const std::vector<std::u
   }
 
   // 2. Bed boundaries far from the fault, and the cutoffs.
-  std::vector<std::pair<double, double>> fw, hw;
+  std::vector<std::pair<double, double>> fw, hw, hw_all;
   std::size_t n_source = 0;
+  // Below the face's top (where the trace reaches it) the hanging-wall window leaves out
+  // fault-zone particles (f < 1 − f_edge): there it reaches into the clay dragged down along
+  // the face, whose top is not the bed's. Above it, and in the footwall window, f is not
+  // used: the hanging wall's far field above the face has moved only 0.6–0.9 of the slip at
+  // small throw, and the footwall's 0.05–0.2, so f does not tell bed from zone there.
+  double y_face_start = -std::numeric_limits<double>::infinity();
+  for (const auto& p : m.trace)
+    if (p.on_face) {
+      y_face_start = hint.face_top_y_m;
+      break;
+    }
   for (std::size_t i = 0; i < n; ++i) {
     if (!source[i]) continue;
     ++n_source;
     double dx = st.x[i] - trace_x_at(m.trace, st.y[i]);
-    // With the face traced, the hanging-wall window also leaves out fault-zone particles
-    // (f < 1 − f_edge): measured from the face, it reaches into the clay dragged along the
-    // face, whose top is not the bed's. (The footwall far field moves by up to 0.2 of the
-    // slip, so f does not tell its bed from the zone.)
-    const bool hw_side = !face || f[i] >= 1.0 - opt.f_edge;
     if (dx <= -opt.far_min * tc && dx >= -opt.far_max * tc) fw.push_back({st.y[i], area[i]});
-    if (hw_side && dx >= opt.far_min * tc && dx <= opt.far_max * tc) hw.push_back({st.y[i], area[i]});
+    if (dx >= opt.far_min * tc && dx <= opt.far_max * tc) {
+      hw_all.push_back({st.y[i], area[i]});
+      if (st.y[i] >= y_face_start || f[i] >= 1.0 - opt.f_edge) hw.push_back({st.y[i], area[i]});
+    }
   }
+  // a hanging wall that has not moved with the block (f < 1 − f_edge all through the window)
+  // has no zone to tell apart: the whole window then
+  if (hw.size() < 3) hw = hw_all;
   if (n_source == 0 || fw.size() < 3 || hw.size() < 3) {
     m.status = SmearStatus::no_source_bed;
     m.message = n_source == 0 ? "no source-bed particles"

@@ -30,8 +30,9 @@
 //  2. Cutoffs. Away from the fault (horizontal distance from the trace in
 //     [far_min, far_max] · Tc) the footwall bed's base y_fb and the hanging-wall bed's top
 //     y_ht are the 2% / 98% area quantiles of source particles' y, widened by one mean
-//     particle radius; with the face traced, the hanging-wall window counts only particles
-//     with f ≥ 1 − f_edge. The footwall cutoff is the trace point at y_fb, the hanging-wall
+//     particle radius; when the trace has points on the face, the hanging-wall window
+//     counts below the face's top only particles with f ≥ 1 − f_edge (all of them if fewer
+//     than 3 pass). The footwall cutoff is the trace point at y_fb, the hanging-wall
 //     cutoff the one at y_ht; Lf is the trace arclength between them (0 while the beds
 //     still touch across the fault, y_ht ≥ y_fb). A trace that ends between the cutoffs is
 //     clamped at its end: Lf is then the traced part only (trace_coverage < 1).
@@ -85,9 +86,10 @@ struct SmearMeasurementOptions {
   int zone_margin_bins = 1;        ///< bins added on each side of the zone
   /// Continue the trace down the hint's footwall face (step 1): in a row wholly below the
   /// face's top the trace lies at the particle split near the face where that is right of
-  /// it, else on the face; the hanging-wall far-field window then counts only particles with
-  /// f ≥ 1 − f_edge (step 2). false: such rows are ordinary rows (one without a split is
-  /// dropped, so the trace ends at the lowest split row), as before 13 Dec 2026.
+  /// it, else on the face; below the face's top the hanging-wall far-field window then
+  /// counts only particles with f ≥ 1 − f_edge (step 2). false: such rows are ordinary rows
+  /// (one without a split is dropped, so the trace ends at the lowest split row), as before
+  /// 13 Dec 2026. (CASE.json: measurement.trace_basement_face.)
   bool trace_footwall_face = true;
 };
 
