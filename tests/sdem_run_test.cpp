@@ -170,6 +170,32 @@ TEST(SdemRun, AFaultTooFastForQuasiStaticFlowIsWarnedAbout) {
   }
 }
 
+TEST(SdemRun, AFaceOffRunAtFortyTwoCentimetresSaysItsTraceIsPartial) {
+  // The calibration's base case (the tiny preset at 42 cm of throw, ~25 s) measured the old
+  // way, "trace_basement_face": false: the trace ends near y = 0 and reaches 43 % of the height
+  // between the cutoffs (docs/sdem-cases.md), which the run now says on stderr as well as in
+  // result.json; the measurement block records the option.
+  auto c = nlohmann::json::parse(slurp(std::string(SMEAR_SOURCE_DIR) + "/data/calibration/default-base-case.json"));
+  c["measurement"] = {{"trace_basement_face", false}};
+  const fs::path dir = scratch("face-off");
+  fs::create_directories(dir);
+  std::ofstream(dir / "case.json") << c.dump();
+  ASSERT_EQ(run("sdem run " + (dir / "case.json").string() + " --out " + (dir / "out").string() +
+                    " --threads 1 --no-pictures",
+                dir / "log"),
+            0)
+      << slurp(dir / "log");
+  const auto r = nlohmann::json::parse(slurp(dir / "out" / "result.json"));
+  ASSERT_EQ(r["smear_status"], "ok") << r["smear_message"];
+  EXPECT_LT(r["fault_trace_coverage"].get<double>(), 0.9);
+  EXPECT_EQ(r["measurement"]["trace_basement_face"], false);
+  for (const auto& on : r["fault_trace_on_face"]) EXPECT_FALSE(on.get<bool>());
+  const std::string log = slurp(dir / "log");
+  EXPECT_NE(log.find("note: the fault trace reaches only "), std::string::npos) << log;
+  // every snapshot reports its coverage too (0 where no smear was measured)
+  for (const auto& snap : r["snapshots"]) EXPECT_TRUE(snap.contains("fault_trace_coverage"));
+}
+
 TEST(SdemRun, LayersRescaledFarFromTheBoxHeightAreNoted) {
   // 600 uniform discs of the tiny preset settle to 0.474 m in a box of 0.3 m: every layer is
   // scaled x1.58, which used to pass without a word (helper qa); the shipped tiny settles

@@ -168,7 +168,15 @@ TEST(SmearMeasurement, TheTraceFollowsARigidFootwallFaceToACutoffOnIt) {
   EXPECT_NEAR(m.hanging_wall_cutoff_y_m, 0.07, 0.003);
   EXPECT_NEAR(m.fault_trace_length_m, 0.10 / std::sin(kDip), 0.007);
   EXPECT_NEAR(m.thickness_mean_m, 0.01, 0.0015);
-  for (const auto& s : m.profile) EXPECT_NEAR(s.thickness_m, 0.01, 0.0035) << s.d_over_lf;
+  for (const auto& s : m.profile) {
+    EXPECT_NEAR(s.thickness_m, 0.01, 0.0035) << s.d_over_lf;
+    // on the face (below the first face row's centre) the zone starts at the face: the 1 cm
+    // ramp to f = 0.95 is 4 bins of 3 mm with the margin, not the 17 empty bins inside the
+    // basement as well
+    if (s.y_m < 0.085) {
+      EXPECT_LE(s.zone_width_m, 0.0121) << s.d_over_lf;
+    }
+  }
   EXPECT_TRUE(m.continuous);
   std::size_t on_face = 0;
   for (const auto& p : m.trace) {

@@ -505,10 +505,12 @@ void run_fit(const FitCliOptions& o) {
       if (short_runs > 0)
         std::cerr << "calibrate fit: in " << short_runs << " of " << coverages.size()
                   << " runs the fault trace reaches less than 90 % of the height between the "
-                     "cutoffs (fault_trace_coverage " << format_value(min, 2) << " to "
-                  << format_value(max, 2)
-                  << "): their smear_thickness_mean_m is measured on the traced part only "
-                     "(docs/sdem-cases.md, smear measurement step 2)\n";
+                     "cutoffs (the lowest fault_trace_coverage: " << format_value(min, 2)
+                  << "): their smear_thickness_mean_m is measured on the traced part only; a "
+                     "result measured without the basement face "
+                     "(measurement.trace_basement_face false, or written before 14 Dec 2026) "
+                     "stops where the face begins (docs/sdem-cases.md, smear measurement steps "
+                     "1-2)\n";
     }
     provenance["source"] = "batch";
     provenance["batch"] = fs::absolute(o.batch).lexically_normal().string();

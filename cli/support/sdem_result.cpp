@@ -25,6 +25,7 @@ nlohmann::json sdem_snapshot_json(const sdem::SandboxSnapshotStats& s, const sde
           {"particles", s.particles},
           {"smear_status", sdem::to_string(s.smear.status)},
           {"fault_trace_length_m", s.smear.fault_trace_length_m},
+          {"fault_trace_coverage", s.smear.trace_coverage},
           {"smear_thickness_mean_m", s.smear.thickness_mean_m},
           {"smear_thickness_min_m", s.smear.thickness_min_m},
           {"continuous", s.smear.continuous},

@@ -362,10 +362,14 @@ SmearMeasurement measure_smear(const ParticleState& st, const std::vector<std::u
       double fm = bin_f[bi] / bin_area[bi];
       return fm > opt.f_edge && fm < 1.0 - opt.f_edge;
     };
-    int lo = nb - 1, hi = nb;  // the two bins either side of the trace
-    while (lo > 0 && in_zone(lo - 1)) --lo;
+    // On the face the footwall side is the basement block, not zone: the zone starts at the
+    // face (else its empty bins, which do not end a zone, widened it by up to Tc).
+    const bool station_on_face = face && s.y_m < hint.face_top_y_m &&
+                                 std::fabs(s.x_m - face_x_at(s.y_m)) <= 1e-9 * bw;
+    int lo = station_on_face ? nb : nb - 1, hi = nb;  // the bins either side of the trace
+    while (!station_on_face && lo > 0 && in_zone(lo - 1)) --lo;
     while (hi < nbins - 1 && in_zone(hi + 1)) ++hi;
-    lo = std::max(0, lo - opt.zone_margin_bins);
+    if (!station_on_face) lo = std::max(0, lo - opt.zone_margin_bins);
     hi = std::min(nbins - 1, hi + opt.zone_margin_bins);
     double thick = 0;
     for (int bi = lo; bi <= hi; ++bi) {
