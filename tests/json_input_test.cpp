@@ -80,6 +80,17 @@ TEST(JsonInput, AnOddKeyIsNamedEscapedOnOneLine) {
     EXPECT_EQ(error_of([&] { fault.at(key).fail("m"); }), "f.json: fault[\"" + escaped + "\"]: m") << escaped;
   // ordinary keys are unchanged
   EXPECT_EQ(error_of([&] { root.at("fault").at("missing"); }), "f.json: fault.missing: required key is missing");
+  // the parse-time checks name their paths the same way: a duplicate key, an overflowing
+  // number; DEL and non-ASCII come out as \u escapes
+  EXPECT_EQ(error_of([] { JsonNode::parse("{\"a\\nb\": {\"x\": 1, \"x\": 2}}", "d.json"); }),
+            "d.json: [\"a\\nb\"].x: duplicate key (each key may appear once in an object)");
+  EXPECT_EQ(error_of([] { JsonNode::parse("{\"a.b\": 1, \"a.b\": 2}", "d.json"); }),
+            "d.json: [\"a.b\"]: duplicate key (each key may appear once in an object)");
+  const std::string ovf = error_of([] { JsonNode::parse("{\"a\\nb\": 1e400}", "o.json"); });
+  EXPECT_EQ(ovf.rfind("o.json: [\"a\\nb\"]: ", 0), 0u) << ovf;
+  auto odd = JsonNode::parse("{\"d\u007f\u00e9.\": 1}", "u.json");
+  EXPECT_EQ(error_of([&] { odd.allow_only({"z"}); }).rfind("u.json: [\"d\\u007f\\u00e9.\"]: unknown key", 0), 0u)
+      << error_of([&] { odd.allow_only({"z"}); });
 }
 
 TEST(JsonInput, MissingWrongTypeAndNotJson) {

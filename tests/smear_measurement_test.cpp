@@ -170,9 +170,13 @@ TEST(SmearMeasurement, TheTraceFollowsARigidFootwallFaceToACutoffOnIt) {
   EXPECT_NEAR(m.thickness_mean_m, 0.01, 0.0015);
   for (const auto& s : m.profile) {
     EXPECT_NEAR(s.thickness_m, 0.01, 0.0035) << s.d_over_lf;
-    // on the face (below the first face row's centre) the zone starts at the face: the 1 cm
-    // ramp to f = 0.95 is 4 bins of 3 mm with the margin, not the 17 empty bins inside the
-    // basement as well
+    // below the face's top the zone stops at the face: the 1 cm ramp to f = 0.95 is 4 bins
+    // of 3 mm with the margin (5 where the station lies just off the face, near its top), not
+    // the 17 empty bins inside the basement as well (a station whose strip reaches past the
+    // face's top, within 3 mm of it, keeps them)
+    if (s.y_m < 0.097) {
+      EXPECT_LE(s.zone_width_m, 0.0151) << s.d_over_lf << " " << s.y_m;
+    }
     if (s.y_m < 0.085) {
       EXPECT_LE(s.zone_width_m, 0.0121) << s.d_over_lf;
     }

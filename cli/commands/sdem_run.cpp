@@ -389,14 +389,13 @@ void run_command(const RunOptions& o) {
               << (result.smear.continuous ? "continuous" : "not continuous") << " ("
               << sdem::to_string(result.smear.status) << "), wall time " << hms(result.wall_time_s)
               << "\n";
-    // a partial trace is said here too, not only in result.json's smear_message
-    if (result.smear.status == sdem::SmearStatus::ok && result.smear.trace_coverage < 0.9)
-      std::cerr << "smear sdem run: note: the fault trace reaches only "
-                << std::lround(100.0 * result.smear.trace_coverage)
-                << " % of the height between the cutoffs, so Lf and the mean smear thickness "
-                   "describe the traced part (fault_trace_coverage, smear_message in "
-                   "result.json)\n";
   }
+  // a partial trace is said here too (a note, so also with --quiet), not only in result.json
+  if (result.smear.status == sdem::SmearStatus::ok && result.smear.trace_coverage < 0.9)
+    std::cerr << "smear sdem run: note: the fault trace reaches only "
+              << std::floor(100.0 * result.smear.trace_coverage)
+              << " % of the height between the cutoffs, so Lf and the mean smear thickness "
+                 "describe the traced part (fault_trace_coverage in result.json)\n";
 }
 
 void add_sdem_run(CLI::App& root) {

@@ -27,6 +27,20 @@ std::string format_value(double v, int significant_digits) {
 
 namespace {
 
+// The path of `key` under `parent`: parent.key, or parent["..."] for a key that would not
+// read back as one path step (empty, or with a control character, DEL, a quote, a
+// backslash, '.', '[' or ']'), written as an escaped, ASCII-only JSON string so that a
+// message keeps to one line and names the key unambiguously: layers[0]["a\nb"].
+std::string json_path_step(const std::string& parent, const std::string& key) {
+  const bool plain = !key.empty() && std::none_of(key.begin(), key.end(), [](unsigned char ch) {
+    return ch < 0x20 || ch == 0x7f || ch == '"' || ch == '\\' || ch == '.' || ch == '[' || ch == ']';
+  });
+  if (!plain)
+    return parent + "[" + nlohmann::json(key).dump(-1, ' ', true, nlohmann::json::error_handler_t::replace) + "]";
+  return parent.empty() ? key : parent + "." + key;
+}
+
+
 std::string format_number(double v) {
   if (v >= 1e307) return "inf";
   if (v <= -1e307) return "-inf";
@@ -106,7 +120,7 @@ class DuplicateKeyFinder : public nlohmann::json_sax<nlohmann::json> {
     std::string path;
     for (const Frame& f : stack_) {
       if (f.object) {
-        path += (path.empty() ? "" : ".") + f.last_key;
+        path = json_path_step(path, f.last_key);
       } else {
         path += "[" + std::to_string(f.index) + "]";
       }
@@ -206,17 +220,7 @@ void JsonNode::fail(const std::string& message) const {
                    message);
 }
 
-std::string JsonNode::child_path(const std::string& key) const {
-  // A key that would not read back as one path step (empty, or with a control character, a
-  // quote, a backslash, '.', '[' or ']') is written as a JSON string in brackets, escaped,
-  // so a message keeps to one line and names the key unambiguously: layers[0]["a\nb"].
-  const bool plain = !key.empty() && std::none_of(key.begin(), key.end(), [](unsigned char ch) {
-    return ch < 0x20 || ch == 0x7f || ch == '"' || ch == '\\' || ch == '.' || ch == '[' || ch == ']';
-  });
-  if (!plain)
-    return path_ + "[" + nlohmann::json(key).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "]";
-  return path_.empty() ? key : path_ + "." + key;
-}
+std::string JsonNode::child_path(const std::string& key) const { return json_path_step(path_, key); }
 std::string JsonNode::child_path(std::size_t index) const {
   return path_ + "[" + std::to_string(index) + "]";
 }

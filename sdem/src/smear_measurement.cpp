@@ -362,14 +362,28 @@ SmearMeasurement measure_smear(const ParticleState& st, const std::vector<std::u
       double fm = bin_f[bi] / bin_area[bi];
       return fm > opt.f_edge && fm < 1.0 - opt.f_edge;
     };
-    // On the face the footwall side is the basement block, not zone: the zone starts at the
-    // face (else its empty bins, which do not end a zone, widened it by up to Tc).
-    const bool station_on_face = face && s.y_m < hint.face_top_y_m &&
-                                 std::fabs(s.x_m - face_x_at(s.y_m)) <= 1e-9 * bw;
-    int lo = station_on_face ? nb : nb - 1, hi = nb;  // the bins either side of the trace
-    while (!station_on_face && lo > 0 && in_zone(lo - 1)) --lo;
+    // Below the face's top the bins beyond the face lie in the basement block, not in the
+    // zone: the zone may not run past the face (else those empty bins, which do not end a
+    // zone, widened it by up to Tc). A point s + a·t + b·n of the strip lies on the face
+    // (x = face_x_at(y)) at b = (face_x_at(s.y + a·ty) − s.x − a·tx)/(nx + ny·cot δ); the
+    // strip's bins wholly beyond the face are those below the smaller b of its two ends.
+    int lo_min = 0;
+    if (face && s.y_m < hint.face_top_y_m) {
+      const double den = nx + ny * face_cos / face_sin;
+      if (std::fabs(den) > 1e-12) {
+        auto b_face = [&](double a) { return (face_x_at(s.y_m + a * ty) - s.x_m - a * tx) / den; };
+        const double b_min = std::min(b_face(-0.5 * strip), b_face(0.5 * strip));
+        // the highest point of the strip's footwall side (it climbs where the trace leans
+        // back over the footwall, ny < 0): past the face's top lies footwall sediment
+        const double y_hi = s.y_m + 0.5 * strip * std::fabs(ty) + bmax * std::max(0.0, -ny);
+        if (y_hi <= hint.face_top_y_m && b_min > -bmax)
+          lo_min = std::clamp(int(std::floor(b_min / bw + 0.25)) + nb, 0, nb);  // a bin less than a quarter past the face counts
+      }
+    }
+    int lo = std::max(nb - 1, lo_min), hi = nb;  // the bins either side of the trace
+    while (lo > lo_min && in_zone(lo - 1)) --lo;
     while (hi < nbins - 1 && in_zone(hi + 1)) ++hi;
-    if (!station_on_face) lo = std::max(0, lo - opt.zone_margin_bins);
+    lo = std::max(lo_min, lo - opt.zone_margin_bins);
     hi = std::min(nbins - 1, hi + opt.zone_margin_bins);
     double thick = 0;
     for (int bi = lo; bi <= hi; ++bi) {
