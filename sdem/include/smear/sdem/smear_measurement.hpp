@@ -41,7 +41,7 @@
 //     trace are binned by their signed distance normal to the trace (bins of
 //     `bin_width_m`, out to ±Tc). The fault zone is the run of bins around the trace
 //     whose mean f lies in (f_edge, 1 − f_edge), widened by `zone_margin_bins` bins each
-//     side (at a station on the hint's face: from the face into the hanging wall only). The
+//     side (below the hint's face top, not past the face: the bins beyond it are basement). The
 //     clay thickness is Σ over the zone's bins of (source area / particle area)
 //     × bin width: the bulk thickness of clay crossed by the trace normal. A station is
 //     "sealed" when at least one zone bin is mostly (≥ ½ by area) clay; the smear is
