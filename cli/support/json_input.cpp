@@ -40,7 +40,6 @@ std::string json_path_step(const std::string& parent, const std::string& key) {
   return parent.empty() ? key : parent + "." + key;
 }
 
-
 std::string format_number(double v) {
   if (v >= 1e307) return "inf";
   if (v <= -1e307) return "-inf";

@@ -17,7 +17,6 @@ struct Row {
   double y;
   double x;
   bool face_row = false;  ///< the row lies on the footwall face (measure_smear step 1)
-  double x_face = 0;      ///< the face's x at the row's centre (face rows)
 };
 
 /// Area-weighted quantile q of values v with weights w.
@@ -192,7 +191,7 @@ SmearMeasurement measure_smear(const ParticleState& st, const std::vector<std::u
       if (near.empty()) continue;
       double xs = 0;
       const bool split = best_split(near, xs) && xs > x_face;
-      found.push_back({y_row, split ? xs : x_face, true, x_face});
+      found.push_back({y_row, split ? xs : x_face, true});
       continue;
     }
     double xc = 0;
@@ -213,8 +212,8 @@ SmearMeasurement measure_smear(const ParticleState& st, const std::vector<std::u
     for (std::size_t j = lo; j <= hi; ++j) xs.push_back(found[j].x);
     std::nth_element(xs.begin(), xs.begin() + xs.size() / 2, xs.end());
     TracePoint p{xs[xs.size() / 2], found[i].y, 0.0};
-    if (found[i].face_row && p.x_m <= found[i].x_face) {
-      p.x_m = found[i].x_face;
+    if (found[i].face_row && p.x_m <= face_x_at(found[i].y)) {
+      p.x_m = face_x_at(found[i].y);
       p.on_face = true;
     }
     if (!m.trace.empty()) {
@@ -232,12 +231,9 @@ SmearMeasurement measure_smear(const ParticleState& st, const std::vector<std::u
   // the face, whose top is not the bed's. Above it, and in the footwall window, f is not
   // used: the hanging wall's far field above the face has moved only 0.6–0.9 of the slip at
   // small throw, and the footwall's 0.05–0.2, so f does not tell bed from zone there.
-  double y_face_start = -std::numeric_limits<double>::infinity();
-  for (const auto& p : m.trace)
-    if (p.on_face) {
-      y_face_start = hint.face_top_y_m;
-      break;
-    }
+  const bool trace_on_face =
+      std::any_of(m.trace.begin(), m.trace.end(), [](const TracePoint& p) { return p.on_face; });
+  const double y_face_start = trace_on_face ? hint.face_top_y_m : -std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < n; ++i) {
     if (!source[i]) continue;
     ++n_source;
