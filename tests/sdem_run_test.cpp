@@ -194,6 +194,80 @@ TEST(SdemRun, AFaceOffRunAtFortyTwoCentimetresSaysItsTraceIsPartial) {
   EXPECT_NE(log.find("note: the fault trace reaches only "), std::string::npos) << log;
   // every snapshot reports its coverage too (0 where no smear was measured)
   for (const auto& snap : r["snapshots"]) EXPECT_TRUE(snap.contains("fault_trace_coverage"));
+
+  // `smear sdem measure` on the last snapshot: with the run's options it gives result.json's
+  // smear exactly (the snapshot keeps positions, radii and displacements to 17 digits) ...
+  const fs::path same = dir / "same.json", face = dir / "face.json", png = dir / "face.png";
+  ASSERT_EQ(run("sdem measure " + (dir / "out").string() + " --out " + same.string(), dir / "m.log"), 0)
+      << slurp(dir / "m.log");
+  const auto m = nlohmann::json::parse(slurp(same));
+  for (const char* key : {"throw_m", "fault_trace_length_m", "fault_trace_coverage", "smear_thickness_mean_m",
+                          "smear_thickness_min_m", "continuous", "smear_status", "profile", "cutoffs",
+                          "fault_trace", "fault_trace_on_face", "measurement", "input", "snapshots"})
+    EXPECT_EQ(m[key], r[key]) << key;
+  ASSERT_EQ(m["final"]["fault_dip_by_layer"].size(), 3u);
+  for (std::size_t l = 0; l < 3; ++l)
+    EXPECT_EQ(m["final"]["fault_dip_by_layer"][l]["dip_deg"], r["final"]["fault_dip_by_layer"][l]["dip_deg"]) << l;
+  EXPECT_EQ(m["remeasured"]["snapshot"], r["snapshots"].size() - 1);
+  EXPECT_EQ(m["remeasured"]["run"]["fault_trace_length_m"], r["fault_trace_length_m"]);
+  // ... and with the trace down the basement face, the whole height between the cutoffs, a
+  // longer Lf, the option recorded; the profile figure beside it
+  ASSERT_EQ(run("sdem measure " + (dir / "out").string() + " --out " + face.string() +
+                    " --trace-basement-face true --stations 10 --plot " + png.string(),
+                dir / "m2.log"),
+            0)
+      << slurp(dir / "m2.log");
+  const auto f = nlohmann::json::parse(slurp(face));
+  ASSERT_EQ(f["smear_status"], "ok") << f["smear_message"];
+  EXPECT_GT(f["fault_trace_coverage"].get<double>(), 0.95);
+  EXPECT_GT(f["fault_trace_length_m"].get<double>(), r["fault_trace_length_m"].get<double>());
+  EXPECT_EQ(f["measurement"]["trace_basement_face"], true);
+  EXPECT_EQ(f["measurement"]["stations"], 10);
+  EXPECT_EQ(f["profile"].size(), 10u);
+  EXPECT_EQ(f["remeasured"]["run"]["measurement"]["trace_basement_face"], false);
+  EXPECT_TRUE(fs::exists(png));
+  EXPECT_NE(slurp(dir / "m2.log").find("the run measured in it: Lf"), std::string::npos);
+}
+
+TEST(SdemRun, MeasureRefusesWhatIsNotAFinishedRunsSnapshot) {
+  // a finished tiny run, then bad uses of `smear sdem measure`: exit 2, a message naming the
+  // file or option, nothing written, the run's files untouched
+  const fs::path dir = scratch("measure-bad");
+  auto tiny = nlohmann::json::parse(slurp(kTiny));
+  ASSERT_EQ(run_case_quietly(tiny, dir), 0) << slurp(dir / "log");
+  const fs::path out = dir / "out", m = dir / "m.json";
+  const std::string result_before = slurp(out / "result.json");
+  auto refused = [&](const std::string& args, const std::string& says) {
+    SCOPED_TRACE(args);
+    EXPECT_EQ(run("sdem measure " + args, dir / "bad.log"), 2);
+    EXPECT_NE(slurp(dir / "bad.log").find(says), std::string::npos) << slurp(dir / "bad.log");
+    EXPECT_FALSE(fs::exists(m));
+  };
+  refused((dir / "nothere").string() + " --out " + m.string(), "not a directory");
+  refused(dir.string() + " --out " + m.string(), "holds no finished run");
+  refused(out.string() + " --out " + (out / "result.json").string(), "the run's own result.json");
+  refused(out.string() + " --out " + m.string() + " --snapshot 7", "--snapshot 7: the run has snapshots 0 to 2");
+  refused(out.string() + " --out " + m.string() + " --far-min 2.5", "far_min < far_max");
+  refused(out.string() + " --out " + m.string() + " --trace-basement-face maybe", "--trace-basement-face");
+  refused(out.string() + " --out " + (dir / "no" / "m.json").string(), "--out");
+  // a snapshot cut short, one with a radius not positive, one of another run
+  const fs::path vtp = out / "snapshot-2-throw-05.0cm.vtp";
+  const std::string text = slurp(vtp);
+  std::ofstream(vtp, std::ios::trunc) << text.substr(0, text.size() / 2);
+  refused(out.string() + " --out " + m.string(), "snapshot-2-throw-05.0cm.vtp: ");
+  std::string bad = text;
+  const auto at = bad.find("Name=\"radius\"");
+  ASSERT_NE(at, std::string::npos);
+  const auto first = bad.find('\n', at) + 1;
+  bad.insert(first, "-");
+  std::ofstream(vtp, std::ios::trunc) << bad;
+  refused(out.string() + " --out " + m.string(), "not positive");
+  // (1,500 discs at throw 0, 1,518 at 5 cm: sediment was added)
+  std::ofstream(vtp, std::ios::trunc) << slurp(out / "snapshot-0-throw-00.0cm.vtp");
+  refused(out.string() + " --out " + m.string(), "not this run's snapshot");
+  std::ofstream(vtp, std::ios::trunc) << text;
+  EXPECT_EQ(run("sdem measure " + out.string() + " --out " + m.string(), dir / "ok.log"), 0) << slurp(dir / "ok.log");
+  EXPECT_EQ(slurp(out / "result.json"), result_before);
 }
 
 TEST(SdemRun, LayersRescaledFarFromTheBoxHeightAreNoted) {

@@ -44,10 +44,9 @@ nlohmann::json sdem_snapshot_json(const sdem::SandboxSnapshotStats& s, const sde
           {"fault_dip_by_layer", dips}};
 }
 
-nlohmann::json sdem_result_json(const sdem::SandboxResult& r, const sdem::SandboxCase& c,
-                                const nlohmann::json& input) {
+nlohmann::json sdem_smear_json(const sdem::SmearMeasurement& m) {
   nlohmann::json profile = nlohmann::json::array();
-  for (const auto& s : r.smear.profile)
+  for (const auto& s : m.profile)
     profile.push_back({{"d_over_lf", s.d_over_lf},
                        {"thickness_m", s.thickness_m},
                        {"x_m", s.x_m},
@@ -55,24 +54,40 @@ nlohmann::json sdem_result_json(const sdem::SandboxResult& r, const sdem::Sandbo
                        {"zone_width_m", s.zone_width_m},
                        {"sealed", s.sealed}});
   nlohmann::json trace = nlohmann::json::array(), on_face = nlohmann::json::array();
-  for (const auto& p : r.smear.trace) {
+  for (const auto& p : m.trace) {
     trace.push_back({p.x_m, p.y_m});
     on_face.push_back(p.on_face);
   }
+  return {{"fault_trace_length_m", m.fault_trace_length_m},
+          {"fault_trace_coverage", m.trace_coverage},
+          {"smear_thickness_mean_m", m.thickness_mean_m},
+          {"smear_thickness_min_m", m.thickness_min_m},
+          {"continuous", m.continuous},
+          {"smear_status", sdem::to_string(m.status)},
+          {"smear_message", m.message},
+          {"profile", profile},
+          {"cutoffs",
+           {{"footwall", {m.footwall_cutoff_x_m, m.footwall_cutoff_y_m}},
+            {"hanging_wall", {m.hanging_wall_cutoff_x_m, m.hanging_wall_cutoff_y_m}}}},
+          {"fault_trace", trace},
+          {"fault_trace_on_face", on_face}};
+}
+
+nlohmann::json sdem_measurement_options_json(const sdem::SmearMeasurementOptions& o) {
+  return {{"stations", o.stations},
+          {"far_min", o.far_min},
+          {"far_max", o.far_max},
+          {"trace_basement_face", o.trace_footwall_face}};
+}
+
+nlohmann::json sdem_result_json(const sdem::SandboxResult& r, const sdem::SandboxCase& c,
+                                const nlohmann::json& input) {
   nlohmann::json snaps = nlohmann::json::array();
   for (const auto& s : r.snapshots) snaps.push_back(sdem_snapshot_json(s, c));
-  return {
+  nlohmann::json doc = {
       {"schema", "smear-sdem-result/1"},
       {"name", c.name},
       {"throw_m", r.throw_m},
-      {"fault_trace_length_m", r.smear.fault_trace_length_m},
-      {"fault_trace_coverage", r.smear.trace_coverage},
-      {"smear_thickness_mean_m", r.smear.thickness_mean_m},
-      {"smear_thickness_min_m", r.smear.thickness_min_m},
-      {"continuous", r.smear.continuous},
-      {"smear_status", sdem::to_string(r.smear.status)},
-      {"smear_message", r.smear.message},
-      {"profile", profile},
       {"clay_thickness_m", r.clay_thickness_m},
       {"phi_clay_deg", r.phi_clay_deg},
       {"phi_sand_deg", r.phi_sand_deg},
@@ -88,19 +103,12 @@ nlohmann::json sdem_result_json(const sdem::SandboxResult& r, const sdem::Sandbo
       {"layer_scale", r.layer_scale},
       {"density_scaling", c.engine.density_scaling},
       {"inertial_number", r.inertial_number},
-      {"cutoffs",
-       {{"footwall", {r.smear.footwall_cutoff_x_m, r.smear.footwall_cutoff_y_m}},
-        {"hanging_wall", {r.smear.hanging_wall_cutoff_x_m, r.smear.hanging_wall_cutoff_y_m}}}},
-      {"fault_trace", trace},
-      {"fault_trace_on_face", on_face},
-      {"measurement",
-       {{"stations", c.measurement.stations},
-        {"far_min", c.measurement.far_min},
-        {"far_max", c.measurement.far_max},
-        {"trace_basement_face", c.measurement.trace_footwall_face}}},
+      {"measurement", sdem_measurement_options_json(c.measurement)},
       {"snapshots", snaps},
       {"final", sdem_snapshot_json(r.final_stats, c)},
       {"input", input}};
+  doc.update(sdem_smear_json(r.smear));
+  return doc;
 }
 
 }  // namespace smear::cli

@@ -12,6 +12,13 @@ namespace smear::cli {
 nlohmann::json sdem_result_json(const sdem::SandboxResult& result, const sdem::SandboxCase& config,
                                 const nlohmann::json& input);
 
+/// The smear keys of result.json (docs/sdem-cases.md): Lf, coverage, mean and minimum
+/// thickness, continuity, status and message, the profile, the cutoffs and the trace.
+nlohmann::json sdem_smear_json(const sdem::SmearMeasurement& m);
+
+/// result.json's "measurement" block: the options the smear was measured with.
+nlohmann::json sdem_measurement_options_json(const sdem::SmearMeasurementOptions& o);
+
 /// One snapshot's statistics as JSON (also used in result.json "snapshots").
 nlohmann::json sdem_snapshot_json(const sdem::SandboxSnapshotStats& s, const sdem::SandboxCase& c);
 

@@ -816,6 +816,21 @@ std::vector<std::uint8_t> source_mask_of(const ParticleState& s, int source_laye
   return m;
 }
 
+SandboxSnapshotStats measure_sandbox_state(const SandboxCase& c, const ParticleState& st, double slip_m,
+                                           double clay_thickness_m, double settled_height_m,
+                                           double settled_porosity) {
+  const double dip = c.fault_dip_deg * kPi / 180.0;
+  const auto mask = source_mask_of(st, c.source_layer());
+  SandboxSnapshotStats stats;
+  stats.throw_m = slip_m * std::sin(dip);
+  stats.particles = st.size();
+  const FaultHint hint =
+      basement_fault_hint(c, slip_m * std::cos(dip), -slip_m * std::sin(dip), clay_thickness_m, slip_m);
+  stats.smear = measure_smear(st, mask, hint, c.measurement);
+  fault_zone_stats(c, st, mask, slip_m, settled_height_m, 1.0 - settled_porosity, stats);
+  return stats;
+}
+
 namespace {
 
 PackingOptions packing_options_of(const SandboxCase& c) {
@@ -1125,12 +1140,7 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
     const double slip = slip_now();
     const ParticleState& st = sim->state();
     auto mask = source_mask_of(st, source_layer);
-    SandboxSnapshotStats stats;
-    stats.throw_m = slip * std::sin(dip);
-    stats.particles = st.size();
-    const FaultHint hint = basement_fault_hint(c, slip * std::cos(dip), -slip * std::sin(dip), tc, slip);
-    stats.smear = measure_smear(st, mask, hint, c.measurement);
-    fault_zone_stats(c, st, mask, slip, d.settled_height_m, solid_fraction, stats);
+    SandboxSnapshotStats stats = measure_sandbox_state(c, st, slip, tc, d.settled_height_m, d.settled_porosity);
     if (cb.snapshot) {
       SandboxSnapshot snap;
       snap.state = &st;
@@ -1273,13 +1283,8 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
   const double slip = slip_now();
   r.throw_m = slip * std::sin(dip);
   const ParticleState& st = sim->state();
-  auto mask = source_mask_of(st, source_layer);
-  const FaultHint hint = basement_fault_hint(c, slip * std::cos(dip), -slip * std::sin(dip), tc, slip);
-  r.smear = measure_smear(st, mask, hint, c.measurement);
-  r.final_stats.throw_m = r.throw_m;
-  r.final_stats.particles = st.size();
-  r.final_stats.smear = r.smear;
-  fault_zone_stats(c, st, mask, slip, d.settled_height_m, solid_fraction, r.final_stats);
+  r.final_stats = measure_sandbox_state(c, st, slip, tc, d.settled_height_m, d.settled_porosity);
+  r.smear = r.final_stats.smear;
   r.final_stats.smear.trace.clear();
   r.final_stats.active_trace.clear();
   r.final_stats.smear.profile.clear();

@@ -45,13 +45,18 @@ void write_vtp(const ParticleState& s, const std::string& path) {
   o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
     << "  <PolyData>\n    <Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"" << n
     << "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n";
+  // what the smear measurement reads (positions, radii, displacements) to 17 significant
+  // digits, the doubles exactly, so that `smear sdem measure` re-measures a snapshot as the
+  // run measured it (vtk_reader.hpp); the rest to 9
+  o.precision(17);
   o << "      <Points>\n";
   array(o, "Points", 3, n, [&](auto& os, std::size_t i) { os << s.x[i] << ' ' << s.y[i] << " 0"; });
   o << "      </Points>\n      <PointData Scalars=\"radius\">\n";
   array(o, "radius", 1, n, [&](auto& os, std::size_t i) { os << s.radius[i]; });
+  array(o, "displacement", 3, n, [&](auto& os, std::size_t i) { os << s.ux[i] << ' ' << s.uy[i] << " 0"; });
+  o.precision(9);
   array(o, "velocity", 3, n, [&](auto& os, std::size_t i) { os << s.vx[i] << ' ' << s.vy[i] << " 0"; });
   array(o, "speed", 1, n, [&](auto& os, std::size_t i) { os << std::hypot(s.vx[i], s.vy[i]); });
-  array(o, "displacement", 3, n, [&](auto& os, std::size_t i) { os << s.ux[i] << ' ' << s.uy[i] << " 0"; });
   array(o, "stress", 3, n, [&](auto& os, std::size_t i) { os << s.sxx[i] << ' ' << s.syy[i] << ' ' << s.sxy[i]; });
   array(o, "mean_stress_p", 1, n, [&](auto& os, std::size_t i) { os << s.mean_stress_pa(i); });
   array(o, "material", 1, n, [&](auto& os, std::size_t i) { os << s.material[i]; }, "UInt16");

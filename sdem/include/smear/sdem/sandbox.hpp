@@ -253,6 +253,20 @@ SandboxResult run_sandbox(const SandboxCase& config, const SandboxRunOptions& ru
 /// and the material table (settling, frictionless wall, base wall, one per layer).
 Simulation sandbox_initial_simulation(const SandboxCase& config, int threads = 0);
 
+/// The measurement a run makes of its state at a snapshot and at the end, as a function of
+/// that state alone (`smear sdem measure` re-measures a snapshot with it): the smear
+/// (measure_smear, smear_measurement.hpp, with config.measurement and the basement fault's
+/// hint after `slip_m` [m] of slip, throw = slip · sin(fault_dip_deg)), the fault's dip by
+/// layer along the displacement and the velocity traces, and the Fig. 3B statistics.
+/// `clay_thickness_m` is the source bed's thickness Tc as run (after rescaling to the
+/// settled height, SandboxResult::clay_thickness_m) [m]; `settled_height_m` and
+/// `settled_porosity` are the settled packing's (SandboxResult), for depths below the surface
+/// and the lithostatic stress scale. The source bed is config.source_layer() of the particle
+/// tags (layer_of_tag). The traces and the profile are kept in the returned stats.
+SandboxSnapshotStats measure_sandbox_state(const SandboxCase& config, const ParticleState& state,
+                                           double slip_m, double clay_thickness_m,
+                                           double settled_height_m, double settled_porosity);
+
 /// Source-bed mask of a state: 1 where the particle's tag belongs to `source_layer`.
 std::vector<std::uint8_t> source_mask_of(const ParticleState& s, int source_layer);
 

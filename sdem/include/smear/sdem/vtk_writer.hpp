@@ -12,6 +12,8 @@
 namespace smear::sdem {
 
 /// Writes `state` to `path` (written to a temporary file beside it, then renamed).
+/// Positions, radii and displacements go to 17 significant digits (read_vtp,
+/// vtk_reader.hpp, reads them back exactly), the other fields to 9.
 /// Throws std::runtime_error when the file cannot be written.
 void write_vtp(const ParticleState& state, const std::string& path);
 
