@@ -440,6 +440,26 @@ TEST(CalibrateFitK, OneValueOfVOverLfHasNoRSquaredAndNoInterval) {
   EXPECT_TRUE(cal::fit_k(synthetic_cases(1.3, 0.01, 3)).has_interval);
 }
 
+TEST(CalibrateFitK, AnIntervalFromFewerThanSixCasesIsCalledCoarse) {
+  // n cases have C(2n - 1, n) distinct bootstrap resamples: 3 for 2 cases, 10 for 3, 126 for
+  // 5, 462 for 6. Below 6 the interval is given with a warning that says so; from 6 on, none.
+  const std::pair<int, const char*> few[] = {{2, "at most 3 distinct"}, {3, "at most 10 distinct"},
+                                             {5, "at most 126 distinct"}};
+  for (const auto& [n, says] : few) {
+    SCOPED_TRACE(n);
+    const auto s = cal::fit_k(synthetic_cases(1.3, 0.05, 2, n));
+    ASSERT_TRUE(s.ok()) << s.full_report();
+    EXPECT_TRUE(s.has_interval);
+    ASSERT_EQ(s.warnings.size(), 1u);
+    EXPECT_NE(s.warnings[0].find(says), std::string::npos) << s.warnings[0];
+    EXPECT_NE(s.full_report().find("warning: only " + std::to_string(n) + " cases"), std::string::npos);
+  }
+  EXPECT_TRUE(cal::fit_k(synthetic_cases(1.3, 0.05, 2, 6)).warnings.empty());
+  cal::FitOptions none;
+  none.bootstrap_samples = 0;  // no bootstrap, no interval: nothing to call coarse
+  EXPECT_TRUE(cal::fit_k(synthetic_cases(1.3, 0.05, 2, 2), none).warnings.empty());
+}
+
 TEST(CalibrateFitK, UnderflowAndOverflowOfVOverLfSayWhy) {
   auto cases = synthetic_cases(1.0, 0.0, 1, 4);
   for (auto& c : cases) c.clay_thickness_m = 1e-300;  // Tc² underflows: V/Lf = 0

@@ -445,6 +445,17 @@ FitSummary fit_proportional(const std::vector<Observation>& obs, const FitOption
       return s;
     }
     s.bootstrap_samples = static_cast<int>(estimates.size());
+    // n cases have only C(2n − 1, n) distinct resamples (3 for 2 cases, 126 for 5): the
+    // percentile interval of so few is coarse, however many are drawn (reported without a
+    // word before; session-16 note)
+    if (n < 6 && estimates.size() >= 2) {
+      double distinct = 1.0;
+      for (std::size_t j = 1; j <= n; ++j) distinct = distinct * double(n - 1 + j) / double(j);
+      s.warnings.push_back("only " + std::to_string(n) + " cases: the bootstrap can draw at most " +
+                           std::to_string(std::llround(distinct)) +
+                           " distinct resamples of them, so the confidence interval is coarse; "
+                           "6 or more cases give a usable one");
+    }
     if (estimates.size() >= 2) {
       s.k_bootstrap_sd = gsl_stats_sd(estimates.data(), 1, estimates.size());
       s.k_ci95 = percentile_interval(estimates, o.confidence);
