@@ -5,6 +5,7 @@
 // earlier runs, --out problems found before the run, and progress reports in every phase.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -245,11 +246,32 @@ TEST(SdemRun, MeasureRefusesWhatIsNotAFinishedRunsSnapshot) {
   };
   refused((dir / "nothere").string() + " --out " + m.string(), "not a directory");
   refused(dir.string() + " --out " + m.string(), "holds no finished run");
-  refused(out.string() + " --out " + (out / "result.json").string(), "the run's own result.json");
+  refused(out.string() + " --out " + (out / "result.json").string(), "result.json is one of the run's own files");
   refused(out.string() + " --out " + m.string() + " --snapshot 7", "--snapshot 7: the run has snapshots 0 to 2");
   refused(out.string() + " --out " + m.string() + " --far-min 2.5", "far_min < far_max");
   refused(out.string() + " --out " + m.string() + " --trace-basement-face maybe", "--trace-basement-face");
   refused(out.string() + " --out " + (dir / "no" / "m.json").string(), "--out");
+  // none of the run's own files may be replaced (helper review: a snapshot and
+  // checkpoint/case.json were), nor a figure written in an unknown format after the work
+  refused(out.string() + " --out " + (out / "snapshot-2-throw-05.0cm.vtp").string(), "one of the run's own files");
+  refused(out.string() + " --out " + (out / "checkpoint" / "case.json").string(), "one of the run's own files");
+  refused(out.string() + " --out " + m.string() + " --plot " + (out / "profile.png").string(),
+          "--plot " + (out / "profile.png").string() + " is one of the run's own files");
+  refused(out.string() + " --out " + m.string() + " --plot " + (dir / "p.txt").string(), "unsupported figure format");
+  EXPECT_FALSE(fs::exists(dir / "p.txt"));
+  // result.json's numbers must be this run's: a settled height that is not the layers' x
+  // layer_scale (1e300 reached the measurement's allocations)
+  {
+    auto doc = nlohmann::json::parse(result_before);
+    doc["settled_height_m"] = 1e300;
+    std::ofstream(out / "result.json", std::ios::trunc) << doc.dump();
+    refused(out.string() + " --out " + m.string(), "settled_height_m: is 1e+300 m, not the layers'");
+    doc = nlohmann::json::parse(result_before);
+    doc["snapshots"][2]["throw_m"] = 0.03;  // the file's name says 5.0 cm
+    std::ofstream(out / "result.json", std::ios::trunc) << doc.dump();
+    refused(out.string() + " --out " + m.string(), "its name does not carry the throw");
+    std::ofstream(out / "result.json", std::ios::trunc) << result_before;
+  }
   // a snapshot cut short, one with a radius not positive, one of another run
   const fs::path vtp = out / "snapshot-2-throw-05.0cm.vtp";
   const std::string text = slurp(vtp);
@@ -262,6 +284,21 @@ TEST(SdemRun, MeasureRefusesWhatIsNotAFinishedRunsSnapshot) {
   bad.insert(first, "-");
   std::ofstream(vtp, std::ios::trunc) << bad;
   refused(out.string() + " --out " + m.string(), "not positive");
+  bad = text;
+  bad.insert(first, "9");  // a radius of 90 mm and more, beyond the tiny preset's 18 mm
+  std::ofstream(vtp, std::ios::trunc) << bad;
+  refused(out.string() + " --out " + m.string(), "not of the case's radii");
+  // a disc moved far out of the box (it sized the measurement's rows: out of memory)
+  bad = text;
+  const auto points = bad.find('\n', bad.find("Name=\"Points\"")) + 1;
+  bad.replace(points, bad.find(' ', points) - points, "1e9");
+  std::ofstream(vtp, std::ios::trunc) << bad;
+  refused(out.string() + " --out " + m.string(), "point 0 at (1e+09");
+  // a FIFO in place of the snapshot: refused at once, not read forever
+  fs::remove(vtp);
+  ASSERT_EQ(mkfifo(vtp.c_str(), 0600), 0);
+  refused(out.string() + " --out " + m.string(), "not a regular file");
+  fs::remove(vtp);
   // (1,500 discs at throw 0, 1,518 at 5 cm: sediment was added)
   std::ofstream(vtp, std::ios::trunc) << slurp(out / "snapshot-0-throw-00.0cm.vtp");
   refused(out.string() + " --out " + m.string(), "not this run's snapshot");

@@ -2,6 +2,7 @@
 // fields exact, and every broken file is refused with a message naming the file and the
 // fault, never a crash.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <cmath>
 #include <filesystem>
@@ -148,6 +149,27 @@ TEST(VtkReader, BrokenFilesAreRefusedNamingTheFileAndTheFault) {
   t.insert(radius_at, "-");
   expect_refused(t, "not positive");
   expect_refused(replaced(" 65535 ", " 65536 "), "DataArray \"tag\": point 1 has 65536");
+  expect_refused(replaced("Name=\"speed\"", "Name=\"radius\""), "two DataArrays named \"radius\"");
+  // a NUL byte in a value is shown as '?', and the message goes on past it (it was cut there)
+  t = text;
+  t.insert(radius_at, std::string("x\0y", 3));
+  {
+    const std::string why = refusal_of(t);
+    EXPECT_EQ(why.find('\0'), std::string::npos);
+    EXPECT_NE(why.find("(\"x?y"), std::string::npos) << why;
+    EXPECT_NE(why.find("is not a finite number"), std::string::npos) << why;
+  }
+  // not a regular file: a FIFO would block the read forever
+  const fs::path fifo = scratch("fifo.vtp");
+  fs::remove(fifo);
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  try {
+    smear::sdem::read_vtp(fifo.string());
+    ADD_FAILURE() << "a FIFO was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("fifo.vtp: not a regular file"), std::string::npos) << e.what();
+  }
+  fs::remove(fifo);
   // every prefix of the file: refused or read, never a crash
   for (std::size_t n = 0; n < text.size(); n += 97) (void)refusal_of(text.substr(0, n), "prefix.vtp");
 }

@@ -90,6 +90,29 @@ TEST(SmearMeasurement, StraightBandOfKnownThickness) {
   EXPECT_NEAR(m.profile.front().d_over_lf, 0.025, 1e-12);
 }
 
+TEST(SmearMeasurement, OneDiscFarAwayChangesNothingAndCostsNothing) {
+  // A damaged snapshot's disc at y = 10^12 m sized the rows by the extent (10^14 rows, out of
+  // memory; helper review): only rows holding particles count now. A sand disc far above the
+  // box, in a row of its own, gives no trace point and lies in no far-field window of the bed.
+  const auto L = make_layout([](double) { return 0.01; });
+  const auto m = measure_smear(L.state, L.source, L.hint);
+  for (const double y_far : {1e12, 1e300}) {
+    SCOPED_TRACE(y_far);
+    auto far = L;
+    far.state.push_back(0.3, y_far, 0.0015, 0, 0);
+    far.source.push_back(0);
+    const auto mf = measure_smear(far.state, far.source, far.hint);
+    ASSERT_EQ(mf.status, SmearStatus::ok) << mf.message;
+    EXPECT_EQ(mf.trace.size(), m.trace.size());
+    EXPECT_EQ(mf.fault_trace_length_m, m.fault_trace_length_m);
+    EXPECT_EQ(mf.thickness_mean_m, m.thickness_mean_m);
+  }
+  // and a source thickness far beyond the box: bounded work, no overflow (a result, whatever it is)
+  auto huge = L;
+  huge.hint.source_thickness_m = 1e300;
+  (void)measure_smear(huge.state, huge.source, huge.hint);
+}
+
 // A trace that stops short of the hanging-wall cutoff (below y = 0.10 every particle moved
 // with the hanging wall, as where the basement forms the footwall) is clamped at its end:
 // the status stays ok, but the coverage says how much of the 0.07–0.17 m gap it reaches

@@ -11,6 +11,7 @@
 // "remeasured" block saying what was measured and what the run's own result said. So
 // `smear calibrate fit` reads it like a result.json. Nothing is written on bad input (exit 2).
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -58,6 +59,22 @@ fs::path snapshot_file(const fs::path& dir, std::size_t k) {
   return found.front();
 }
 
+/// True when `path` is one of the files a run writes in `dir` (result.json, profile.png, a
+/// snapshot, anything in checkpoint/): an output of this command must not replace it.
+bool is_a_run_file(const fs::path& dir, const std::string& path) {
+  std::error_code ec;
+  const fs::path run = fs::weakly_canonical(fs::absolute(dir, ec), ec);
+  const fs::path out = fs::path(resolved_output_path(path));
+  const std::string name = out.filename().string();
+  if (out.parent_path() == run)
+    return name == "result.json" || name == "profile.png" || name == "checkpoint" || name.starts_with("snapshot-");
+  const fs::path in_ckpt = out.lexically_relative(run / "checkpoint");
+  return !in_ckpt.empty() && *in_ckpt.begin() != "..";
+}
+
+/// |a − b| within `rel` of |b| (the run's own numbers, written and read back).
+bool agrees(double a, double b, double rel) { return std::abs(a - b) <= rel * std::abs(b); }
+
 void measure_command(const MeasureOptions& o) {
   const fs::path dir(o.run_dir);
   std::error_code ec;
@@ -67,15 +84,20 @@ void measure_command(const MeasureOptions& o) {
   if (!fs::exists(fs::symlink_status(result_path, ec)))
     throw InputError(result_path + ": no such file: " + o.run_dir +
                      " holds no finished run (result.json is written at its end)");
+  // a regular file only: a FIFO there blocked the read forever (helper review)
+  if (!fs::is_regular_file(result_path, ec))
+    throw InputError(result_path + ": not a regular file; a finished run's result.json is one");
   if (o.out.empty()) throw InputError("--out: empty path; give the file to write");
-  if (same_file(o.out, result_path))
-    throw InputError("--out " + o.out + " is the run's own result.json; write the re-measurement elsewhere");
+  for (const auto& [option, path] : {std::pair<std::string, std::string>{"--out", o.out}, {"--plot", o.plot}})
+    if (!path.empty() && is_a_run_file(dir, path))
+      throw InputError(option + " " + path + " is one of the run's own files (result.json, profile.png, "
+                       "a snapshot, checkpoint/); write the re-measurement elsewhere");
   if (!o.plot.empty() && same_file(o.plot, o.out))
     throw InputError("--plot and --out name the same file " + o.out);
   require_writable_output("--out", o.out);
   if (!o.plot.empty()) {
+    figures::check_figure_output("--plot", o.plot);  // .png/.svg/.pdf and the library, before the work
     require_writable_output("--plot", o.plot);
-    figures::figure_library();  // before the work, not after it
   }
 
   const JsonNode result = JsonNode::load_file(result_path);
@@ -87,17 +109,43 @@ void measure_command(const MeasureOptions& o) {
   sdem::SandboxCase& config = loaded.config;
   // the options given here, on top of the run's (its case's "measurement" block or defaults)
   auto& m = config.measurement;
+  const auto run_measurement = result.at("input").find("measurement");
+  auto origin = [&](const char* key, bool given) {
+    if (given) return std::string("--") + (std::string(key) == "far_min" ? "far-min" : "far-max");
+    if (run_measurement && run_measurement->has(key)) return "the run's input.measurement." + std::string(key);
+    return "the default " + std::string(key);
+  };
   if (o.stations) m.stations = *o.stations;
   if (o.far_min) m.far_min = *o.far_min;
   if (o.far_max) m.far_max = *o.far_max;
   if (!o.trace_basement_face.empty()) m.trace_footwall_face = o.trace_basement_face == "true";
   if (!(m.far_max > m.far_min))
-    throw InputError("--far-min " + format_value(m.far_min) + " and --far-max " + format_value(m.far_max) +
-                     ": the far-field window needs far_min < far_max");
+    throw InputError(origin("far_min", bool(o.far_min)) + " = " + format_value(m.far_min) + " is not below " +
+                     origin("far_max", bool(o.far_max)) + " = " + format_value(m.far_max) +
+                     ": the far-field window needs far_min < far_max (far_min in [0, 10], far_max in (far_min, 20])");
 
-  const double tc = result.number("clay_thickness_m", Range::positive());
+  // the settled packing's numbers, checked against the case as the run derived them (a run
+  // scales every layer by settled height / Σ thickness; helper review: 1e300 reached the
+  // measurement's allocations)
+  const double layer_scale = result.number("layer_scale", Range::closed(1e-3, 1e3));
   const double settled_height = result.number("settled_height_m", Range::positive());
+  if (!agrees(settled_height, config.layers_thickness_m() * layer_scale, 1e-9))
+    result.at("settled_height_m").fail("is " + format_value(settled_height) + " m, not the layers' " +
+                                       format_value(config.layers_thickness_m()) + " m x layer_scale " +
+                                       format_value(layer_scale) + " of this run");
+  const int source = config.source_layer();
+  const double tc_case = config.layers[static_cast<std::size_t>(source >= 0 ? source : int(config.layers.size() / 2))]
+                             .thickness_m * layer_scale;
+  const double tc = result.number("clay_thickness_m", Range::positive());
+  if (!agrees(tc, tc_case, 1e-9))
+    result.at("clay_thickness_m").fail("is " + format_value(tc) + " m, not the source bed's " +
+                                       format_value(tc_case) + " m (its thickness x layer_scale) of this run");
   const double settled_porosity = result.number("settled_porosity", Range::half_open(0, 1));
+  // (a run may end a step or so past its target throw: 0.0500094 m for 0.05 in the tiny preset)
+  const double run_throw = result.number("throw_m", Range::closed(0, 1.1 * config.target_throw_m + 0.001));
+  if (!result.has("snapshots") || result.at("snapshots").raw().empty())
+    throw InputError(result_path + ": snapshots: the run wrote no snapshot (its snapshot_throws_m is empty), so "
+                     "there is no state to measure; run it again with snapshot_throws_m listing the throw");
   const auto snaps = result.array("snapshots", 1);
   std::size_t k = snaps.size() - 1;
   if (o.snapshot >= 0) {
@@ -106,26 +154,54 @@ void measure_command(const MeasureOptions& o) {
                        std::to_string(snaps.size() - 1) + " (result.json: snapshots)");
     k = static_cast<std::size_t>(o.snapshot);
   }
-  const double throw_m = snaps[k].number("throw_m", Range::non_negative());
+  const double throw_m = snaps[k].number("throw_m", Range::closed(0, run_throw * (1 + 1e-12)));
+  const long long particles = snaps[k].integer("particles", 1, 1LL << 40);
   const fs::path vtp = snapshot_file(dir, k);
+  {
+    // the file's name carries the throw to 0.1 cm (snapshot-K-throw-XX.Xcm.vtp)
+    const std::string name = vtp.filename().string();
+    const auto at = name.find("-throw-") + 7;
+    double named_cm = -1;
+    const char* b = name.c_str() + at;
+    char* e = nullptr;
+    named_cm = std::strtod(b, &e);
+    if (e == b || std::string(e) != "cm.vtp" || !(std::abs(named_cm - 100 * throw_m) <= 0.05 + 1e-6))
+      throw InputError(vtp.string() + ": its name does not carry the throw of result.json's snapshots[" +
+                       std::to_string(k) + "], " + format_value(100 * throw_m, 4) + " cm: not this run's snapshot");
+  }
   sdem::ParticleState state;
   try {
     state = sdem::read_vtp(vtp.string());
   } catch (const std::runtime_error& e) {
-    throw InputError(e.what());
+    throw InputError(std::string(e.what()));
   }
-  if (state.size() == 0) throw InputError(vtp.string() + ": the snapshot holds no particles");
-  if (const auto want = snaps[k].find("particles"); want && want->is_number()) {
-    const long long n = want->as_integer(0, 1LL << 40);
-    if (static_cast<std::size_t>(n) != state.size())
-      throw InputError(vtp.string() + ": " + std::to_string(state.size()) + " particles, but result.json's snapshots[" +
-                       std::to_string(k) + "] has " + std::to_string(n) + ": not this run's snapshot");
-  }
-
+  if (static_cast<std::size_t>(particles) != state.size())
+    throw InputError(vtp.string() + ": " + std::to_string(state.size()) + " particles, but result.json's snapshots[" +
+                     std::to_string(k) + "] has " + std::to_string(particles) + ": not this run's snapshot");
   constexpr double kPi = 3.14159265358979323846;
   const double slip = throw_m / std::sin(config.fault_dip_deg * kPi / 180.0);
+  {
+    // every disc of the case's size distribution inside the box the run can have filled:
+    // the box, the hanging wall moved by the slip, the sediment above (generous margins)
+    const double w = config.box_width_m, h = std::max(config.box_height_m, settled_height);
+    const double x_lo = -w, x_hi = 2 * w + slip, y_lo = -throw_m - h, y_hi = 3 * h;
+    for (std::size_t i = 0; i < state.size(); ++i) {
+      const bool inside = state.x[i] >= x_lo && state.x[i] <= x_hi && state.y[i] >= y_lo && state.y[i] <= y_hi;
+      const bool sized = state.radius[i] >= config.radius_min_m * (1 - 1e-6) &&
+                         state.radius[i] <= config.radius_max_m * (1 + 1e-6);
+      if (!inside || !sized)
+        throw InputError(vtp.string() + ": point " + std::to_string(i) + " at (" + format_value(state.x[i]) + ", " +
+                         format_value(state.y[i]) + ") m with radius " + format_value(state.radius[i]) + " m is " +
+                         (inside ? "not of the case's radii [" + format_value(config.radius_min_m) + ", " +
+                                       format_value(config.radius_max_m) + "] m"
+                                 : "outside [" + format_value(x_lo) + ", " + format_value(x_hi) + "] x [" +
+                                       format_value(y_lo) + ", " + format_value(y_hi) + "] m, where this run's discs lie") +
+                         ": not this run's snapshot, or damaged");
+    }
+  }
   const sdem::SandboxSnapshotStats stats =
       sdem::measure_sandbox_state(config, state, slip, tc, settled_height, settled_porosity);
+  const bool final_state = throw_m == run_throw;
 
   nlohmann::json doc = result.raw();
   // what the run measured in the same snapshot (result.json: snapshots[k]), for comparison
@@ -142,14 +218,16 @@ void measure_command(const MeasureOptions& o) {
       {"continuous", run_value("continuous")},
       {"smear_status", run_value("smear_status")},
       {"measurement", doc.contains("measurement") ? doc["measurement"] : nlohmann::json(nullptr)}};
+  // the state's keys are the snapshot's (a non-final one: its throw, particles, statistics)
   doc.update(sdem_smear_json(stats.smear));
   doc["throw_m"] = stats.throw_m;
+  doc["particles"] = stats.particles;
   doc["measurement"] = sdem_measurement_options_json(m);
-  nlohmann::json final_stats = sdem_snapshot_json(stats, config);
-  doc["final"] = final_stats;
+  doc["final"] = sdem_snapshot_json(stats, config);
   doc["remeasured"] = {{"snapshot", k},
                        {"snapshot_file", vtp.filename().string()},
-                       {"run_result", result_path},
+                       {"final_state", final_state},
+                       {"run_result", fs::absolute(result_path, ec).lexically_normal().string()},
                        {"run", original}};
 
   sdem::SandboxResult for_plot;
@@ -171,7 +249,10 @@ void measure_command(const MeasureOptions& o) {
     std::cout << sdem::to_string(s.status) << ": " << s.message;
   const auto& lf = original["fault_trace_length_m"];
   const auto& tm = original["smear_thickness_mean_m"];
-  if (lf.is_number() && tm.is_number())
+  const auto& st = original["smear_status"];
+  if (st.is_string() && st.get<std::string>() != "ok")
+    std::cout << "\n  the run measured in it: " << st.get<std::string>();
+  else if (lf.is_number() && tm.is_number())
     std::cout << "\n  the run measured in it: Lf " << format_value(lf.get<double>(), 4) << " m, mean smear thickness "
               << format_value(tm.get<double>(), 4) << " m";
   std::cout << "\nwrote " << o.out;
@@ -184,6 +265,11 @@ void measure_command(const MeasureOptions& o) {
     if (plotted) remove_committed_figure(o.plot);  // no figure without its result
     throw;
   }
+  if (!final_state)
+    std::cerr << "smear sdem measure: note: snapshot " << k << " is at a throw of " << format_value(100 * throw_m, 4)
+              << " cm, not the run's final " << format_value(100 * run_throw, 4)
+              << " cm; the document describes that state (remeasured.final_state false)"
+              << (o.snapshot < 0 ? ": the run's snapshot_throws_m stops short of its throw" : "") << "\n";
   if (!o.plot.empty() && !plotted)
     std::cerr << "smear sdem measure: note: no profile to plot (" << sdem::to_string(s.status) << "), "
               << o.plot << " not written\n";

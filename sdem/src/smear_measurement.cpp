@@ -128,12 +128,16 @@ SmearMeasurement measure_smear(const ParticleState& st, const std::vector<std::u
   }
 
   // 1. Fault trace: best footwall/hanging-wall split per row.
-  const std::size_t nrows = std::max<std::size_t>(1, std::size_t(std::ceil((ymax - ymin) / row_h)));
-  std::vector<std::vector<std::size_t>> rows(nrows);
-  for (std::size_t i = 0; i < n; ++i) {
-    std::size_t r = std::min(nrows - 1, std::size_t((st.y[i] - ymin) / row_h));
-    rows[r].push_back(i);
-  }
+  // Only rows that hold particles can give a trace point, so the rows are the particles
+  // grouped by row number (a double: one stray disc far away must not size a vector; a
+  // damaged snapshot's disc at y = 1e9 asked for 10^11 rows, helper review)
+  const double nrows = std::max(1.0, std::ceil((ymax - ymin) / row_h));
+  std::vector<std::pair<double, std::size_t>> by_row(n);
+  for (std::size_t i = 0; i < n; ++i)
+    by_row[i] = {std::min(nrows - 1.0, std::floor((st.y[i] - ymin) / row_h)), i};
+  std::sort(by_row.begin(), by_row.end(), [&](const auto& a, const auto& b) {
+    return a.first > b.first;  // top to bottom; within a row sorted by x below
+  });
   // The footwall face of the hint, if any: rows lying wholly below its top, with their
   // centre above its lower end, have no footwall particles.
   const bool face = opt.trace_footwall_face && hint.face_length_m > 0 &&
@@ -174,9 +178,12 @@ SmearMeasurement measure_smear(const ParticleState& st, const std::vector<std::u
   };
   std::vector<Row> found;
   std::vector<std::size_t> near;
-  for (std::size_t r = nrows; r-- > 0;) {  // top to bottom
-    auto& idx = rows[r];
-    const double y_row = ymin + (double(r) + 0.5) * row_h;
+  std::vector<std::size_t> idx;
+  for (std::size_t g = 0; g < n;) {  // top to bottom, one row at a time
+    const double r = by_row[g].first;
+    idx.clear();
+    for (; g < n && by_row[g].first == r; ++g) idx.push_back(by_row[g].second);
+    const double y_row = ymin + (r + 0.5) * row_h;
     std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) {
       return st.x[a] < st.x[b] || (st.x[a] == st.x[b] && a < b);
     });
@@ -311,7 +318,8 @@ SmearMeasurement measure_smear(const ParticleState& st, const std::vector<std::u
   // 3. Stations.
   const std::size_t ns = std::max<std::size_t>(1, opt.stations);
   const double bmax = tc;
-  const int nb = int(std::ceil(bmax / bw));
+  // (at most 10^6 bins a side: a Tc of 1e300 m overflowed the int; never for a real bed)
+  const int nb = int(std::min(std::ceil(bmax / bw), 1e6));
   const int nbins = 2 * nb;
   std::vector<double> bin_area(nbins), bin_src(nbins), bin_f(nbins);
   m.continuous = true;

@@ -2,6 +2,7 @@
 #include "smear/sdem/vtk_reader.hpp"
 
 #include <charconv>
+#include <filesystem>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -41,12 +42,27 @@ bool parse_count(const std::string& text, long long lo, long long hi, long long&
 
 bool is_space(char c) { return c == ' ' || c == '\n' || c == '\t' || c == '\r'; }
 
+/// `text` for a message: bytes outside printable ASCII as '?' (a NUL cut the message short)
+std::string shown(std::string_view text) {
+  std::string out(text);
+  for (char& c : out)
+    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
+  return out;
+}
+
 }  // namespace
 
 ParticleState read_vtp(const std::string& path) {
   auto fail = [&](const std::string& why) -> std::runtime_error {
-    return std::runtime_error(path + ": " + why);
+    return std::runtime_error(path + ": " + shown(why));  // what the file holds, printable
   };
+  // a regular file only: a FIFO would block the read forever, /dev/zero never end (helper review)
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(status)) throw fail("cannot open the file: it does not exist");
+  if (!std::filesystem::is_regular_file(status)) throw fail("not a regular file (a snapshot is one)");
+  if (const auto size = std::filesystem::file_size(path, ec); !ec && size > kMaxVtpBytes)
+    throw fail("is larger than " + std::to_string(kMaxVtpBytes >> 20) + " MiB, too large for a snapshot");
   std::ifstream f(path, std::ios::binary);
   if (!f) throw fail("cannot open the file");
   std::stringstream ss;
@@ -81,7 +97,7 @@ ParticleState read_vtp(const std::string& path) {
     if (name.empty()) throw fail("a <DataArray> without a Name");
     const std::string format = attribute(tag, "format");
     if (format != "ascii")
-      throw fail("DataArray \"" + name + "\" is in format \"" + format +
+      throw fail("DataArray \"" + shown(name) + "\" is in format \"" + shown(format) +
                  "\"; only the ASCII data smear writes is read");
     long long components = 1;
     if (const auto c = attribute(tag, "NumberOfComponents"); !c.empty() && !parse_count(c, 1, 9, components))
@@ -103,7 +119,8 @@ ParticleState read_vtp(const std::string& path) {
       const auto r = std::from_chars(p, q, v);
       if (r.ec != std::errc() || r.ptr != q || !std::isfinite(v))
         throw fail("DataArray \"" + name + "\": value " + std::to_string(a.values.size() + 1) + " (\"" +
-                   std::string(p, std::min<std::size_t>(std::size_t(q - p), 40)) + "\") is not a finite number");
+                   shown(std::string_view(p, std::min<std::size_t>(std::size_t(q - p), 40))) +
+                   "\") is not a finite number");
       if (a.values.size() == expected)
         throw fail("DataArray \"" + name + "\" holds more than the " + std::to_string(expected) +
                    " values of " + std::to_string(n) + " points");
@@ -112,8 +129,10 @@ ParticleState read_vtp(const std::string& path) {
     }
     if (a.values.size() != expected)
       throw fail("DataArray \"" + name + "\" holds " + std::to_string(a.values.size()) + " values, not the " +
-                 std::to_string(expected) + " of " + std::to_string(n) + " points × " +
+                 std::to_string(expected) + " of " + std::to_string(n) + " points x " +
                  std::to_string(components) + " components");
+    if (arrays.count(name))
+      throw fail("two DataArrays named \"" + shown(name) + "\": smear writes each once");
     arrays[name] = std::move(a);
     pos = body_end;
   }
