@@ -230,6 +230,30 @@ TEST(SdemRun, AFaceOffRunAtFortyTwoCentimetresSaysItsTraceIsPartial) {
   EXPECT_NE(slurp(dir / "m2.log").find("the run measured in it: Lf"), std::string::npos);
 }
 
+TEST(SdemRun, MeasureTakesRunsWithRescaledLayersOrAFastFault) {
+  // legitimate runs the first checks refused (helper review): layers of 0.1 mm scaled x1021 to
+  // the settled height, and a fault so fast that its last step overshoots the target throw by
+  // 3 mm (0.0063 m for 0.0032); both measure as the run did
+  auto thin = nlohmann::json::parse(slurp(kTiny));
+  for (auto& l : thin["layers"]) l["thickness_m"] = 0.0001;
+  auto fast = nlohmann::json::parse(slurp(kTiny));
+  fast["fault"]["speed_m_s"] = 10;
+  fast["fault"]["throw_m"] = 0.0032;
+  fast["snapshot_throws_m"] = {0, 0.0032};
+  for (const auto& [name, c] : {std::pair<std::string, nlohmann::json>{"thin", thin}, {"fast", fast}}) {
+    SCOPED_TRACE(name);
+    const fs::path dir = scratch("measure-" + name);
+    ASSERT_EQ(run_case_quietly(c, dir), 0) << slurp(dir / "log");
+    ASSERT_EQ(run("sdem measure " + (dir / "out").string() + " --out " + (dir / "m.json").string(), dir / "m.log"), 0)
+        << slurp(dir / "m.log");
+    const auto r = nlohmann::json::parse(slurp(dir / "out" / "result.json"));
+    const auto m = nlohmann::json::parse(slurp(dir / "m.json"));
+    EXPECT_EQ(m["smear_status"], r["smear_status"]);
+    EXPECT_EQ(m["fault_trace"], r["fault_trace"]);
+    EXPECT_EQ(m["remeasured"]["final_state"], true);
+  }
+}
+
 TEST(SdemRun, MeasureRefusesWhatIsNotAFinishedRunsSnapshot) {
   // a finished tiny run, then bad uses of `smear sdem measure`: exit 2, a message naming the
   // file or option, nothing written, the run's files untouched
@@ -270,8 +294,25 @@ TEST(SdemRun, MeasureRefusesWhatIsNotAFinishedRunsSnapshot) {
     doc["snapshots"][2]["throw_m"] = 0.03;  // the file's name says 5.0 cm
     std::ofstream(out / "result.json", std::ios::trunc) << doc.dump();
     refused(out.string() + " --out " + m.string(), "its name does not carry the throw");
+    // a snapshot that measures otherwise than the run said, with the run's own options: a note
+    doc = nlohmann::json::parse(result_before);
+    doc["snapshots"][2]["smear_status"] = "ok";  // the run measured beds_in_contact there
+    std::ofstream(out / "result.json", std::ios::trunc) << doc.dump();
+    EXPECT_EQ(run("sdem measure " + out.string() + " --out " + m.string(), dir / "note.log"), 0);
+    EXPECT_NE(slurp(dir / "note.log").find("note: with the options the run recorded, this differs"), std::string::npos)
+        << slurp(dir / "note.log");
+    fs::remove(m);
     std::ofstream(out / "result.json", std::ios::trunc) << result_before;
   }
+  // no profile here (beds_in_contact): --plot is not written, and an old file of that name goes
+  std::ofstream(dir / "old.png") << "an earlier figure";
+  EXPECT_EQ(run("sdem measure " + out.string() + " --out " + m.string() + " --plot " + (dir / "old.png").string(),
+                dir / "plot.log"),
+            0)
+      << slurp(dir / "plot.log");
+  EXPECT_FALSE(fs::exists(dir / "old.png"));
+  EXPECT_EQ(slurp(dir / "plot.log").find("note: with the options"), std::string::npos) << slurp(dir / "plot.log");
+  fs::remove(m);
   // a snapshot cut short, one with a radius not positive, one of another run
   const fs::path vtp = out / "snapshot-2-throw-05.0cm.vtp";
   const std::string text = slurp(vtp);

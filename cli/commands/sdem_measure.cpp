@@ -67,7 +67,8 @@ bool is_a_run_file(const fs::path& dir, const std::string& path) {
   const fs::path out = fs::path(resolved_output_path(path));
   const std::string name = out.filename().string();
   if (out.parent_path() == run)
-    return name == "result.json" || name == "profile.png" || name == "checkpoint" || name.starts_with("snapshot-");
+    return name == "result.json" || name == "profile.png" || name == "checkpoint" ||
+           (name.starts_with("snapshot-") && name.find("-throw-") != std::string::npos);
   const fs::path in_ckpt = out.lexically_relative(run / "checkpoint");
   return !in_ckpt.empty() && *in_ckpt.begin() != "..";
 }
@@ -127,7 +128,7 @@ void measure_command(const MeasureOptions& o) {
   // the settled packing's numbers, checked against the case as the run derived them (a run
   // scales every layer by settled height / Σ thickness; helper review: 1e300 reached the
   // measurement's allocations)
-  const double layer_scale = result.number("layer_scale", Range::closed(1e-3, 1e3));
+  const double layer_scale = result.number("layer_scale", Range::positive());
   const double settled_height = result.number("settled_height_m", Range::positive());
   if (!agrees(settled_height, config.layers_thickness_m() * layer_scale, 1e-9))
     result.at("settled_height_m").fail("is " + format_value(settled_height) + " m, not the layers' " +
@@ -141,8 +142,13 @@ void measure_command(const MeasureOptions& o) {
     result.at("clay_thickness_m").fail("is " + format_value(tc) + " m, not the source bed's " +
                                        format_value(tc_case) + " m (its thickness x layer_scale) of this run");
   const double settled_porosity = result.number("settled_porosity", Range::half_open(0, 1));
-  // (a run may end a step or so past its target throw: 0.0500094 m for 0.05 in the tiny preset)
-  const double run_throw = result.number("throw_m", Range::closed(0, 1.1 * config.target_throw_m + 0.001));
+  // a run ends at the first whole step past its target throw (0.0500094 m for 0.05 in the
+  // tiny preset; a step's throw is speed x dt x sin(dip), a few mm for a fast fault)
+  const double dt = result.number("dt_s", Range::positive());
+  const double run_throw = result.number(
+      "throw_m", Range::closed(0, config.target_throw_m + 2.0 * config.fault_speed_m_s * dt + 1e-9));
+  if (result.has("snapshots") && !result.at("snapshots").is_array())
+    result.at("snapshots").fail("is not an array (result.json lists one entry per snapshot)");
   if (!result.has("snapshots") || result.at("snapshots").raw().empty())
     throw InputError(result_path + ": snapshots: the run wrote no snapshot (its snapshot_throws_m is empty), so "
                      "there is no state to measure; run it again with snapshot_throws_m listing the throw");
@@ -204,6 +210,7 @@ void measure_command(const MeasureOptions& o) {
   const bool final_state = throw_m == run_throw;
 
   nlohmann::json doc = result.raw();
+  const nlohmann::json doc_measurement_before = doc.contains("measurement") ? doc["measurement"] : nlohmann::json();
   // what the run measured in the same snapshot (result.json: snapshots[k]), for comparison
   const nlohmann::json& run_snapshot = snaps[k].raw();
   auto run_value = [&](const char* key) {
@@ -265,14 +272,34 @@ void measure_command(const MeasureOptions& o) {
     if (plotted) remove_committed_figure(o.plot);  // no figure without its result
     throw;
   }
+  // with the options the run recorded, a snapshot of this run measures as the run did (to
+  // 1e-9 for snapshots of 9 digits); otherwise say so: the snapshot may be another run's
+  // (same particle count), or the measurement changed since the run (helper review)
+  if (doc_measurement_before == sdem_measurement_options_json(m)) {
+    const auto& rs = original["smear_status"];
+    const bool same_status = rs.is_string() && rs.get<std::string>() == sdem::to_string(s.status);
+    auto close = [](const nlohmann::json& a, double b) {
+      return a.is_number() && std::abs(a.get<double>() - b) <= 1e-6 * std::max(std::abs(b), 1e-12);
+    };
+    if (!same_status || (s.status == sdem::SmearStatus::ok &&
+                         !(close(original["fault_trace_length_m"], s.fault_trace_length_m) &&
+                           close(original["smear_thickness_mean_m"], s.thickness_mean_m))))
+      std::cerr << "smear sdem measure: note: with the options the run recorded, this differs from what the "
+                   "run measured in snapshot "
+                << k << " (remeasured.run): the snapshot is not this run's, or the measurement itself "
+                        "changed since the run\n";
+  }
   if (!final_state)
     std::cerr << "smear sdem measure: note: snapshot " << k << " is at a throw of " << format_value(100 * throw_m, 4)
               << " cm, not the run's final " << format_value(100 * run_throw, 4)
               << " cm; the document describes that state (remeasured.final_state false)"
               << (o.snapshot < 0 ? ": the run's snapshot_throws_m stops short of its throw" : "") << "\n";
-  if (!o.plot.empty() && !plotted)
+  if (!o.plot.empty() && !plotted) {
+    // an earlier measurement's figure must not pass for this one's (helper review)
+    remove_committed_figure(o.plot);
     std::cerr << "smear sdem measure: note: no profile to plot (" << sdem::to_string(s.status) << "), "
               << o.plot << " not written\n";
+  }
 }
 
 void add_sdem_measure(CLI::App& root) {

@@ -10,8 +10,9 @@
 
 namespace smear::sdem {
 
-/// The largest snapshot read [bytes] (about 3 million discs).
-inline constexpr std::uintmax_t kMaxVtpBytes = std::uintmax_t{1} << 30;
+/// The largest snapshot read [bytes]: 4 GiB, about 20 million discs at the ~210 bytes a disc
+/// takes (a case allows up to 10^7).
+inline constexpr std::uintmax_t kMaxVtpBytes = std::uintmax_t{4} << 30;
 
 /// The state in a .vtp file written by write_vtp: positions and radii [m], displacement
 /// (ux, uy) [m], tags, and where present velocity [m/s], stress (σxx, σyy, σxy) [Pa,
