@@ -404,18 +404,18 @@ TEST(Predict, ThrowBelowTheClayThicknessIsSaidAndFollowsEq5) {
 }
 
 TEST(Predict, KSetWithoutMarkingCalibratedIsNotCalledKEqualsOne) {
-  // The README's library snippet set k = 1.943 and got the note "uncalibrated: k = 1"
+  // The README's library snippet set k = 1.852 and got the note "uncalibrated: k = 1"
   // (helper qa): the note now says what k was used.
   auto has = [](const Prediction& p, const std::string& s) {
     return std::any_of(p.notes.begin(), p.notes.end(),
                        [&](const std::string& n) { return n.find(s) != std::string::npos; });
   };
   Calibration c;
-  c.k = 1.943;
+  c.k = 1.852;
   auto p = predict(models_example(), fault(50, 70.0), c);
-  EXPECT_NEAR(p.beds[0].smear_thickness_mean_m, 1.943 * 28.921698 / 63.850666, 1e-5);
+  EXPECT_NEAR(p.beds[0].smear_thickness_mean_m, 1.852 * 28.921698 / 63.850666, 1e-5);
   EXPECT_FALSE(has(p, "k = 1 in Eq. 5"));
-  EXPECT_TRUE(has(p, "k = 1.943 in Eq. 5 was set without marking"));
+  EXPECT_TRUE(has(p, "k = 1.852 in Eq. 5 was set without marking"));
   c.calibrated = true;
   p = predict(models_example(), fault(50, 70.0), c);
   EXPECT_FALSE(has(p, "k = 1"));

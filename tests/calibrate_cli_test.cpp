@@ -891,13 +891,13 @@ TEST_F(CalibrateCli, ExtremeValidTablesNeverReachAnNloptFailure) {
 }
 
 TEST_F(CalibrateCli, TheShippedCalibrationIsReproducedFromItsTables) {
-  // data/calibration/default.json: the grain-floor fit of the four shipped tables (2000
-  // resamples, seed 1, LD_LBFGS; its provenance).
+  // data/calibration/default.json: the grain-floor fit of the two shipped re-run tables, the
+  // 30 tiny and the 30 small runs measured down the basement face, with c of Eq. 1 from their
+  // profiles (2000 resamples, seed 1, LD_LBFGS; its provenance).
   const std::string d = std::string(SMEAR_SOURCE_DIR) + "/data/calibration/";
-  const auto r = run("calibrate fit --table '" + d + "default-cases.csv' --table '" + d +
-                     "small-cases.csv' --table '" + d + "small-seed2-cases.csv' --table '" + d +
-                     "small-seed3-cases.csv' --profiles '" + d + "default-rerun-profiles.csv' --grain-floor --out '" +
-                     path("cal.json") + "'");
+  const auto r = run("calibrate fit --table '" + d + "default-rerun-cases.csv' --table '" + d +
+                     "small-rerun-cases.csv' --profiles '" + d + "default-rerun-profiles.csv' --profiles '" + d +
+                     "small-rerun-profiles.csv' --grain-floor --out '" + path("cal.json") + "'");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto got = nlohmann::json::parse(slurp(path("cal.json")));
   const auto shipped = nlohmann::json::parse(slurp(d + "default.json"));
