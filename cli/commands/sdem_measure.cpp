@@ -166,11 +166,9 @@ void measure_command(const MeasureOptions& o) {
   {
     // the file's name carries the throw to 0.1 cm (snapshot-K-throw-XX.Xcm.vtp)
     const std::string name = vtp.filename().string();
-    const auto at = name.find("-throw-") + 7;
-    double named_cm = -1;
-    const char* b = name.c_str() + at;
+    const char* b = name.c_str() + name.find("-throw-") + 7;
     char* e = nullptr;
-    named_cm = std::strtod(b, &e);
+    const double named_cm = std::strtod(b, &e);
     if (e == b || std::string(e) != "cm.vtp" || !(std::abs(named_cm - 100 * throw_m) <= 0.05 + 1e-6))
       throw InputError(vtp.string() + ": its name does not carry the throw of result.json's snapshots[" +
                        std::to_string(k) + "], " + format_value(100 * throw_m, 4) + " cm: not this run's snapshot");
@@ -210,7 +208,6 @@ void measure_command(const MeasureOptions& o) {
   const bool final_state = throw_m == run_throw;
 
   nlohmann::json doc = result.raw();
-  const nlohmann::json doc_measurement_before = doc.contains("measurement") ? doc["measurement"] : nlohmann::json();
   // what the run measured in the same snapshot (result.json: snapshots[k]), for comparison
   const nlohmann::json& run_snapshot = snaps[k].raw();
   auto run_value = [&](const char* key) {
@@ -275,7 +272,7 @@ void measure_command(const MeasureOptions& o) {
   // with the options the run recorded, a snapshot of this run measures as the run did (to
   // 1e-9 for snapshots of 9 digits); otherwise say so: the snapshot may be another run's
   // (same particle count), or the measurement changed since the run (helper review)
-  if (doc_measurement_before == sdem_measurement_options_json(m)) {
+  if (original["measurement"] == sdem_measurement_options_json(m)) {
     const auto& rs = original["smear_status"];
     const bool same_status = rs.is_string() && rs.get<std::string>() == sdem::to_string(s.status);
     auto close = [](const nlohmann::json& a, double b) {

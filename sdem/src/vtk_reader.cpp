@@ -97,7 +97,7 @@ ParticleState read_vtp(const std::string& path) {
     if (name.empty()) throw fail("a <DataArray> without a Name");
     const std::string format = attribute(tag, "format");
     if (format != "ascii")
-      throw fail("DataArray \"" + shown(name) + "\" is in format \"" + shown(format) +
+      throw fail("DataArray \"" + name + "\" is in format \"" + format +
                  "\"; only the ASCII data smear writes is read");
     long long components = 1;
     if (const auto c = attribute(tag, "NumberOfComponents"); !c.empty() && !parse_count(c, 1, 9, components))
@@ -119,7 +119,7 @@ ParticleState read_vtp(const std::string& path) {
       const auto r = std::from_chars(p, q, v);
       if (r.ec != std::errc() || r.ptr != q || !std::isfinite(v))
         throw fail("DataArray \"" + name + "\": value " + std::to_string(a.values.size() + 1) + " (\"" +
-                   shown(std::string_view(p, std::min<std::size_t>(std::size_t(q - p), 40))) +
+                   std::string(p, std::min<std::size_t>(std::size_t(q - p), 40)) +
                    "\") is not a finite number");
       if (a.values.size() == expected)
         throw fail("DataArray \"" + name + "\" holds more than the " + std::to_string(expected) +
@@ -132,7 +132,7 @@ ParticleState read_vtp(const std::string& path) {
                  std::to_string(expected) + " of " + std::to_string(n) + " points x " +
                  std::to_string(components) + " components");
     if (arrays.count(name))
-      throw fail("two DataArrays named \"" + shown(name) + "\": smear writes each once");
+      throw fail("two DataArrays named \"" + name + "\": smear writes each once");
     arrays[name] = std::move(a);
     pos = body_end;
   }
