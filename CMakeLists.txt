@@ -19,6 +19,7 @@ include(CMakePackageConfigHelpers)
 include(cmake/SmearLibrary.cmake)
 
 # Every dependency comes from Debian's packages through find_package.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)   # header-only, private to sdem and calibrate
 find_package(GSL REQUIRED)
 find_package(NLopt CONFIG REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)

@@ -7,7 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(build-essential cmake ninja-build pkg-config git
-  libgsl-dev libnlopt-dev libnlopt-cxx-dev libcli11-dev nlohmann-json3-dev
+  libeigen3-dev libgsl-dev libnlopt-dev libnlopt-cxx-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libcairo2-dev libomp-dev
   python3 jq)  # python3, jq: the validation and benchmark scripts (scripts/, bench/)
 

@@ -4,7 +4,8 @@ file(GLOB SMEAR_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_tes
 foreach(src ${SMEAR_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE smear_figures smear_cli_support GTest::gtest_main smear_warnings)
+  target_link_libraries(${name} PRIVATE smear_figures smear_cli_support GTest::gtest_main Eigen3::Eigen
+    smear_warnings)  # Eigen: independent reference solutions
   set_target_properties(${name} PROPERTIES ENABLE_EXPORTS ON)  # as the smear executable (cli/)
   target_compile_definitions(${name} PRIVATE
     SMEAR_EXE="$<TARGET_FILE:smear>"

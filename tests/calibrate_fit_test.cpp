@@ -357,7 +357,7 @@ TEST(CalibrateGrainFloor, NoisyDataStayCloseAndMatchTheNormalEquations) {
   o.bootstrap_samples = 300;
   const cal::FitSummary s = cal::fit_k(cases, o);
   ASSERT_TRUE(s.ok()) << s.full_report();
-  EXPECT_NEAR(s.k, s.k_closed_form, 1e-6 * s.k);  // bounds inactive: NLopt = normal equations
+  EXPECT_NEAR(s.k, s.k_closed_form, 1e-6 * s.k);  // bounds inactive: NLopt = unbounded least squares
   EXPECT_NEAR(s.floor_diameters, s.floor_closed_form, 1e-6);
   EXPECT_NEAR(s.k, 2.0, 0.3);
   EXPECT_NEAR(s.floor_diameters, 1.5, 0.3);

@@ -180,6 +180,24 @@ TEST(SdemBiaxial, EnvelopeFitRecoversPhiAndCohesion) {
   EXPECT_THROW(fit_mohr_coulomb_envelope({1.0}, {1.0}), std::invalid_argument);
 }
 
+TEST(SdemBiaxial, EnvelopeFitIsExactForCloseLargeConfiningStressesAndUndefinedForEqualOnes) {
+  // p = 100 MPa + 1.2 / 3.5 / 9.9 kPa on the line of φ = 30°, c = 2 kPa: the normal
+  // equations' n Σp² − (Σp)² cancels to a few digits here and read c = 2015 Pa (worked out
+  // in double precision); the QR of [1 p] keeps c to a millipascal.
+  const double phi = 30 * M_PI / 180, c = 2000;
+  std::vector<double> p{1e8 + 1234.5, 1e8 + 3456.7, 1e8 + 9876.1}, q;
+  for (double pp : p) q.push_back(pp * std::sin(phi) + c * std::cos(phi));
+  const EnvelopeFit f = fit_mohr_coulomb_envelope(p, q);
+  EXPECT_NEAR(f.friction_angle_deg, 30.0, 1e-9);
+  EXPECT_NEAR(f.cohesion_pa, 2000.0, 1e-3);
+  EXPECT_NEAR(f.r2, 1.0, 1e-9);
+  // every p equal: no line through the points, so no φ and no c
+  const EnvelopeFit same = fit_mohr_coulomb_envelope({1e4, 1e4, 1e4}, {6e3, 7e3, 8e3});
+  EXPECT_TRUE(std::isnan(same.friction_angle_deg));
+  EXPECT_TRUE(std::isnan(same.cohesion_pa));
+  EXPECT_TRUE(std::isnan(same.r2));
+}
+
 TEST(SdemBiaxial, BandOrientationFindsAStraightBand) {
   // random points, shear strain high within 1 unit of the line y = tan(60°) x
   std::mt19937 rng(3);

@@ -10,7 +10,10 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <random>
 #include <unistd.h>
+
+#include <Eigen/Dense>
 
 #include "smear/sdem/checkpoint.hpp"
 #include "smear/sdem/neighbour_list.hpp"
@@ -118,6 +121,29 @@ TEST(SdemRegulation, FabricSylvesterSolutionSatisfiesTheEquation) {
   EXPECT_NEAR(xx, m.xx, 1e-12);
   EXPECT_NEAR(yy, m.yy, 1e-12);
   EXPECT_NEAR(xy, m.xy, 1e-12);
+}
+
+TEST(SdemRegulation, FabricSylvesterAgreesWithAGeneralLinearSolveOverManyFabrics) {
+  // Independent reference: ½(GΛ + ΛG) = M written out as the 3×3 system in (Λxx, Λyy, Λxy)
+  // and solved by Eigen's full-pivot LU, for 200 random symmetric positive-definite
+  // fabrics (some strongly anisotropic, off-diagonal up to 0.99 √(gxx gyy)) and random M.
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    const double gxx = std::pow(10.0, 3.0 * u(rng)), gyy = std::pow(10.0, 3.0 * u(rng));
+    const Stress2 g{gxx, gyy, 0.99 * u(rng) * std::sqrt(gxx * gyy)};
+    const Stress2 m{1e4 * u(rng), 1e4 * u(rng), 1e4 * u(rng)};
+    Eigen::Matrix3d a;
+    a << g.xx, 0.0, g.xy,  //
+        0.0, g.yy, g.xy,   //
+        0.5 * g.xy, 0.5 * g.xy, 0.5 * (g.xx + g.yy);
+    const Eigen::Vector3d ref = a.fullPivLu().solve(Eigen::Vector3d(m.xx, m.yy, m.xy));
+    const Stress2 l = solve_fabric_sylvester(g, m);
+    const double scale = ref.cwiseAbs().maxCoeff();
+    EXPECT_NEAR(l.xx, ref(0), 1e-9 * scale) << trial;
+    EXPECT_NEAR(l.yy, ref(1), 1e-9 * scale) << trial;
+    EXPECT_NEAR(l.xy, ref(2), 1e-9 * scale) << trial;
+  }
 }
 
 TEST(SdemRobustness, ScatteredDiscsNeedNoGridOfTheirBoundingBoxAndNanVelocitiesAreRefused) {

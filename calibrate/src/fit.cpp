@@ -97,7 +97,7 @@ std::string FitSummary::full_report() const {
   for (const auto& w : warnings) os << "  warning: " << w << "\n";
   os << "  algorithm: NLopt " << algorithm << ", result " << optimizer_result << "\n";
   if (grain_floor)
-    os << "  closed form (normal equations): k " << k_closed_form << ", f " << floor_closed_form
+    os << "  closed form (least squares, QR): k " << k_closed_form << ", f " << floor_closed_form
        << "\n";
   else
     os << "  closed form (Σxy/Σx²): " << k_closed_form << "\n";

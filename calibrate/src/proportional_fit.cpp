@@ -1,5 +1,6 @@
 #include "proportional_fit.hpp"
 
+#include <Eigen/Dense>
 #include <gsl/gsl_rng.h>
 #include <gsl/gsl_statistics_double.h>
 
@@ -268,7 +269,7 @@ FitSummary fit_proportional(const std::vector<Observation>& obs, const FitOption
     return s;
   }
   const Moments m = weighted_moments(obs, nullptr);
-  const double sxx = m.xx, sxy = m.xy, syy = m.yy, szz = m.zz, sxz = m.xz, szy = m.zy;
+  const double sxx = m.xx, sxy = m.xy, syy = m.yy, szz = m.zz, sxz = m.xz;
   s.n_zero_regressor = static_cast<std::size_t>(
       std::count_if(obs.begin(), obs.end(), [](const Observation& ob) { return ob.x == 0.0; }));
   if (!(sxx > 0.0)) {
@@ -300,8 +301,25 @@ FitSummary fit_proportional(const std::vector<Observation>& obs, const FitOption
     }
     single_x = x_max - x_min <= 1e-9 * x_max;
   }
-  s.k_closed_form = with_z ? (sxy * szz - szy * sxz) / det : sxy / sxx;
-  if (with_z) s.floor_closed_form = (sxx * szy - sxz * sxy) / det;
+  if (with_z) {
+    // The unbounded least-squares (k, f) of y = k·x + f·z, from a Householder QR of the
+    // design matrix [x z] rather than the 2×2 normal equations (whose determinant, checked
+    // above, squares the design's condition number).
+    const auto n = static_cast<Eigen::Index>(obs.size());
+    Eigen::MatrixXd design(n, 2);
+    Eigen::VectorXd y(n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const Observation& ob = obs[static_cast<std::size_t>(i)];
+      design(i, 0) = ob.x;
+      design(i, 1) = ob.z;
+      y(i) = ob.y;
+    }
+    const Eigen::Vector2d kf = design.householderQr().solve(y);
+    s.k_closed_form = kf(0);
+    s.floor_closed_form = kf(1);
+  } else {
+    s.k_closed_form = sxy / sxx;  // Σxy/Σx²: one regressor, nothing to condition
+  }
 
   const nlopt_algorithm alg_c = nlopt_algorithm_from_string(o.algorithm.c_str());
   const auto algorithm = static_cast<nlopt::algorithm>(alg_c);

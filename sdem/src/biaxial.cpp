@@ -10,6 +10,8 @@
 #include <random>
 #include <stdexcept>
 
+#include <Eigen/Dense>
+
 #include "smear/sdem/packing.hpp"
 #include "splitmix.hpp"
 
@@ -248,26 +250,27 @@ BiaxialSummary summarise_biaxial_runs(const std::vector<BiaxialResult>& runs,
 EnvelopeFit fit_mohr_coulomb_envelope(const std::vector<double>& p, const std::vector<double>& q) {
   if (p.size() != q.size() || p.size() < 2)
     throw std::invalid_argument("envelope fit needs at least two (p, q) points");
-  const double n = static_cast<double>(p.size());
-  double sp = 0, sq = 0, spp = 0, spq = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    sp += p[i];
-    sq += q[i];
-    spp += p[i] * p[i];
-    spq += p[i] * q[i];
-  }
-  const double slope = (n * spq - sp * sq) / (n * spp - sp * sp);
-  const double intercept = (sq - slope * sp) / n;
+  const auto m = static_cast<Eigen::Index>(p.size());
+  // The line q = a + b·p by least squares: Householder QR with column pivoting of the design
+  // matrix [1 p] (not the normal equations, whose n Σp² − (Σp)² cancels when the confining
+  // stresses are large and close together); rank 1 when every p is equal.
+  Eigen::MatrixXd design(m, 2);
+  const Eigen::VectorXd qv = Eigen::Map<const Eigen::VectorXd>(q.data(), m);
+  design.col(0).setOnes();
+  design.col(1) = Eigen::Map<const Eigen::VectorXd>(p.data(), m);
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(design);
   EnvelopeFit f;
+  if (qr.rank() < 2) {
+    f.friction_angle_deg = f.cohesion_pa = f.r2 = std::numeric_limits<double>::quiet_NaN();
+    return f;
+  }
+  const Eigen::Vector2d line = qr.solve(qv);
+  const double intercept = line(0), slope = line(1);
   const double s = std::clamp(slope, -1.0, 1.0);
   f.friction_angle_deg = std::asin(s) / kDeg;
   f.cohesion_pa = intercept / std::cos(std::asin(s));
-  double ss_res = 0, ss_tot = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const double e = q[i] - (intercept + slope * p[i]);
-    ss_res += e * e;
-    ss_tot += (q[i] - sq / n) * (q[i] - sq / n);
-  }
+  const double ss_res = (design * line - qv).squaredNorm();
+  const double ss_tot = (qv.array() - qv.mean()).square().sum();
   f.r2 = ss_tot > 0 ? 1.0 - ss_res / ss_tot : 1.0;
   return f;
 }
@@ -392,27 +395,24 @@ std::vector<double> shear_strain_direction_correlation(const std::vector<double>
 namespace {
 /// Least-squares displacement gradient F of du = F·dx over point pairs: sums of dx⊗dx and
 /// du⊗dx, then F = B S⁻¹ (incremental_shear_strain per neighbourhood, and the affine fit
-/// of shear_band_null_score over the whole specimen).
+/// of shear_band_null_score over the whole specimen). Eigen's fixed-size 2×2 types: no
+/// allocation, the inverse in closed form.
 struct GradientFit {
-  double sxx = 0, sxy = 0, syy = 0, bxx = 0, bxy = 0, byx = 0, byy = 0;
+  Eigen::Matrix2d s = Eigen::Matrix2d::Zero();  // Σ dx dxᵀ [m²]
+  Eigen::Matrix2d b = Eigen::Matrix2d::Zero();  // Σ du dxᵀ [m²]
   void add(double dx, double dy, double dux, double duy) {
-    sxx += dx * dx;
-    sxy += dx * dy;
-    syy += dy * dy;
-    bxx += dux * dx;
-    bxy += dux * dy;
-    byx += duy * dx;
-    byy += duy * dy;
+    const Eigen::Vector2d d(dx, dy);
+    s.noalias() += d * d.transpose();
+    b.noalias() += Eigen::Vector2d(dux, duy) * d.transpose();
   }
   /// {Fxx, Fxy, Fyx, Fyy}; false when the points do not span the plane.
   bool solve(double f[4]) const {
-    const double det = sxx * syy - sxy * sxy;
-    if (!(det > 0)) return false;
-    const double ixx = syy / det, ixy = -sxy / det, iyy = sxx / det;
-    f[0] = bxx * ixx + bxy * ixy;
-    f[1] = bxx * ixy + bxy * iyy;
-    f[2] = byx * ixx + byy * ixy;
-    f[3] = byx * ixy + byy * iyy;
+    if (!(s.determinant() > 0)) return false;
+    const Eigen::Matrix2d g = b * s.inverse();
+    f[0] = g(0, 0);
+    f[1] = g(0, 1);
+    f[2] = g(1, 0);
+    f[3] = g(1, 1);
     return true;
   }
 };

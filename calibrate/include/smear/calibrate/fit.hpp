@@ -104,9 +104,10 @@ struct FitSummary {
   double confidence = 0.95;
   double k_bootstrap_sd = 0.0;  ///< standard deviation of the bootstrap estimates
   double k_closed_form = 0.0;   ///< Σxy/Σx², the exact least-squares answer, as a check
-                                ///< (with a grain floor: k of the 2×2 normal equations)
+                                ///< (with a grain floor: the unbounded least-squares k
+                                ///< of y = k·x + f·z, by Householder QR of [x z])
   /// Grain-floor fit only (grain_floor true): f [mean particle diameters], its percentile
-  /// bootstrap interval and the normal-equation value, as for k.
+  /// bootstrap interval and the unbounded least-squares value, as for k.
   bool grain_floor = false;
   double floor_diameters = 0.0;
   std::array<double, 2> floor_ci95{0.0, 0.0};

@@ -212,8 +212,9 @@ std::string dilatancy_exceeds_friction_note(double dilatancy_deg, double frictio
 
 /// Least-squares fit of q = p sin φ + c cos φ (the SDEM criterion, docs/design/SDEM.md §1)
 /// to peak (p, q) pairs [Pa], compression positive (≥ 2 points, else std::invalid_argument):
-/// an ordinary line q = a + b·p, then φ = asin(b) [deg] (b clamped to [−1, 1]),
-/// c = a / cos φ [Pa], r2 the line's R². NaN when every p is equal.
+/// an ordinary line q = a + b·p (Householder QR of the design matrix [1 p], Eigen), then
+/// φ = asin(b) [deg] (b clamped to [−1, 1]), c = a / cos φ [Pa], r2 the line's R². All
+/// three NaN when every p is equal (the line is not determined).
 EnvelopeFit fit_mohr_coulomb_envelope(const std::vector<double>& p, const std::vector<double>& q);
 
 /// Per-particle incremental shear strain γ = √((Fxx − Fyy)² + (Fxy + Fyx)²) [-]: the maximum
