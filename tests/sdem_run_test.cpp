@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -668,13 +669,127 @@ TEST(SdemRun, OutputProblemsExitTwoBeforeTheRun) {
   EXPECT_EQ(slurp(od / "result.json"), before);
 }
 
-TEST(SdemRun, ProgressComesInEveryPhaseFromTheWallClockWithAnHonestTimeLeft) {
+/// tiny, cut down for library runs of a fraction of a second: 400 discs, 0.1–0.3 s of
+/// settling, 1 cm of throw, snapshots at 0 and 1 cm.
+smear::sdem::SandboxCase quick_library_case() {
   auto config = smear::cli::load_sdem_case_file(kTiny).config;
   config.target_count = 400;
   config.settling_min_time_s = 0.1;
   config.settling_max_time_s = 0.3;
   config.target_throw_m = 0.01;
   config.snapshot_throws_m = {0.0, 0.01};
+  return config;
+}
+
+TEST(SdemRun, AStopRequestWritesACheckpointAndTheResumedRunIsTheUninterruptedOne) {
+  // A run asked to stop before its first settling chunk ends, resumed and asked again at
+  // 4 mm of throw, resumed to the end, against one uninterrupted run: every figure of the
+  // result and the final snapshot's particles agree bit for bit.
+  auto config = quick_library_case();
+  config.checkpoint_interval_s = 1e6;  // only the stop requests write checkpoints
+  auto final_state_hash = [](std::uint64_t& hash) {
+    smear::sdem::SandboxCallbacks cb;
+    cb.snapshot = [&hash](const smear::sdem::SandboxSnapshot& s) {
+      auto bytes = [](const std::vector<double>& v) {
+        return std::string_view(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(double));
+      };
+      hash = smear::test::fnv1a(bytes(s.state->x)) ^ (31 * smear::test::fnv1a(bytes(s.state->y)));
+    };
+    return cb;
+  };
+  smear::sdem::SandboxRunOptions plain;
+  plain.threads = 1;
+  std::uint64_t hash_plain = 0;
+  const auto a = smear::sdem::run_sandbox(config, plain, final_state_hash(hash_plain));
+
+  const fs::path dir = scratch("stop-request");
+  fs::create_directories(dir);
+  std::atomic<bool> stop{true};  // asked before the run: it stops at the first settling chunk
+  smear::sdem::SandboxRunOptions options;
+  options.threads = 1;
+  options.checkpoint_dir = dir.string();
+  options.stop = &stop;
+  std::uint64_t hash_resumed = 0;
+  try {
+    smear::sdem::run_sandbox(config, options, final_state_hash(hash_resumed));
+    FAIL() << "the run did not stop";
+  } catch (const smear::sdem::SandboxStopped& e) {
+    EXPECT_EQ(e.phase, "settling");
+    EXPECT_EQ(e.throw_m, 0.0);
+    EXPECT_TRUE(e.checkpointed);
+  }
+  ASSERT_TRUE(fs::exists(dir / "driver.txt"));
+  stop = false;
+  options.resume = true;
+  options.progress_interval_s = 0;
+  auto cb = final_state_hash(hash_resumed);
+  cb.progress = [&stop](const smear::sdem::SandboxProgress& p) {
+    if (p.phase == "faulting" && p.throw_m >= 0.004) stop = true;
+  };
+  try {
+    smear::sdem::run_sandbox(config, options, cb);
+    FAIL() << "the resumed run did not stop";
+  } catch (const smear::sdem::SandboxStopped& e) {
+    EXPECT_EQ(e.phase, "faulting");
+    EXPECT_GE(e.throw_m, 0.004);
+    EXPECT_LT(e.throw_m, 0.01);
+  }
+  stop = false;
+  const auto b = smear::sdem::run_sandbox(config, options, final_state_hash(hash_resumed));
+  EXPECT_EQ(b.resumes, 2u);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.settling_steps, b.settling_steps);
+  EXPECT_EQ(a.particles, b.particles);
+  EXPECT_EQ(a.throw_m, b.throw_m);
+  EXPECT_EQ(a.settled_height_m, b.settled_height_m);
+  EXPECT_EQ(a.smear.thickness_mean_m, b.smear.thickness_mean_m);
+  EXPECT_EQ(a.smear.fault_trace_length_m, b.smear.fault_trace_length_m);
+  EXPECT_NE(hash_plain, 0u);
+  EXPECT_EQ(hash_plain, hash_resumed);
+}
+
+TEST(SdemRun, ASignalStopsTheRunAtACheckpointAndSaysHowToGoOn) {
+  // SIGINT to `smear sdem run`: it writes a checkpoint at its next control step, names the
+  // --resume command and dies of the signal (so a shell or batch runner sees it).
+  const fs::path root = scratch("signal-stop");
+  auto doc = nlohmann::json::parse(slurp(kTiny));
+  doc["fault"]["throw_m"] = 0.15;  // a faulting phase of seconds to stop in
+  doc["snapshot_throws_m"] = {0.0, 0.15};
+  fs::create_directories(root);
+  const fs::path tiny = root / "tiny-long.json";
+  std::ofstream(tiny) << doc.dump();
+  const fs::path dir = root / "out";
+  const fs::path log = root / "log";
+  pid_t pid = fork();
+  if (pid == 0) {
+    std::freopen("/dev/null", "w", stdout);
+    std::freopen(log.c_str(), "w", stderr);
+    execl(kExe.c_str(), kExe.c_str(), "sdem", "run", tiny.c_str(), "--out", dir.c_str(), "--threads", "1",
+          "--no-pictures", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  ASSERT_GT(pid, 0);
+  // wait until faulting has begun (the first snapshot, at throw 0, is written)
+  for (int i = 0; i < 3000 && !fs::exists(dir / "snapshot-0-throw-00.0cm.vtp"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before the signal came: " << slurp(log);
+  EXPECT_EQ(WTERMSIG(status), SIGINT);
+  const std::string err = slurp(log);
+  EXPECT_NE(err.find("stopping at the next control step"), std::string::npos) << err;
+  EXPECT_NE(err.find("--out " + dir.string() + " --resume --threads 1 --no-pictures"), std::string::npos) << err;
+  EXPECT_TRUE(fs::exists(dir / "checkpoint" / "driver.txt"));
+  EXPECT_FALSE(fs::exists(dir / "result.json"));
+  // a fresh run into the same directory says what it removes
+  ASSERT_EQ(run("sdem run " + tiny.string() + " --out " + dir.string() + " --threads 1 --no-pictures --quiet", log), 0)
+      << slurp(log);
+  EXPECT_NE(slurp(log).find("holds an earlier run's checkpoint"), std::string::npos) << slurp(log);
+}
+
+TEST(SdemRun, ProgressComesInEveryPhaseFromTheWallClockWithAnHonestTimeLeft) {
+  auto config = quick_library_case();
   smear::sdem::SandboxRunOptions options;
   options.threads = 1;
   options.progress_interval_s = 0;  // every piece of steps: shows where reports can come

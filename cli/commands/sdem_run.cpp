@@ -11,6 +11,7 @@
 // that is then stopped. A checkpoint that cannot be resumed from is bad input (exit 2).
 #include <unistd.h>
 
+#include <atomic>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -28,6 +29,7 @@
 #include "support/json_input.hpp"
 #include "support/sdem_case.hpp"
 #include "support/sdem_result.hpp"
+#include "support/temporary_files.hpp"
 #include "smear/analytic/mohr_coulomb.hpp"
 
 namespace smear::cli {
@@ -230,6 +232,10 @@ void run_command(const RunOptions& o) {
   // leftovers of a killed run: the writers' temporaries (never a finished file)
   remove_files_matching(dir, is_writer_temporary);
   remove_files_matching(ckpt, is_writer_temporary);
+  if (!o.resume && fs::exists(ckpt / "driver.txt", ec))
+    std::cerr << "smear sdem run: note: " << dir.string() << " holds an earlier run's checkpoint; "
+              << "this run starts from the beginning and removes it and that run's results "
+              << "(--resume would have continued it)\n";
   if (!o.resume) fs::remove_all(ckpt, ec);
   // a run from the beginning: nothing of an earlier run may look like its result
   if (!(o.resume && have_driver_state)) remove_files_matching(dir, is_previous_result);
@@ -338,9 +344,31 @@ void run_command(const RunOptions& o) {
     }
   };
 
+  // A stop signal ends the run at its next control step, after a checkpoint, with the
+  // command that goes on; a second signal ends it at once (checkpoints are periodic too).
+  static std::atomic<bool> stop_requested{false};
+  install_graceful_stop(&stop_requested,
+                        "\nsmear sdem run: stopping at the next control step, after writing a "
+                        "checkpoint (signal again to stop at once)\n");
+  run.stop = &stop_requested;
+  if (const std::string ignored = ignored_stop_signals(); !ignored.empty() && !o.quiet)
+    std::cerr << "smear sdem run: note: " << ignored << " is ignored in this process (as in a "
+              << "script's background job or under nohup); stop the run with `kill "
+              << ::getpid() << "` (SIGTERM) and go on later with --resume\n";
   sdem::SandboxResult result;
   try {
     result = sdem::run_sandbox(config, run, cb);
+  } catch (const sdem::SandboxStopped& e) {
+    char reached[96] = "";
+    if (e.phase == "faulting")
+      std::snprintf(reached, sizeof reached, " at a throw of %.2f cm of %.2f cm", 100 * e.throw_m,
+                    100 * config.target_throw_m);
+    std::cerr << (tty && !o.quiet ? "\n" : "") << "smear sdem run: stopped while " << e.phase
+              << reached << "; the checkpoint is in " << ckpt.string()
+              << "; go on with: smear sdem run " << o.case_file << " --out " << o.out << " --resume"
+              << (o.threads > 0 ? " --threads " + std::to_string(o.threads) : "")
+              << (o.no_pictures ? " --no-pictures" : "") << (o.quiet ? " --quiet" : "") << "\n";
+    die_of_signal(graceful_stop_signal());
   } catch (const sdem::SandboxCheckpointError& e) {
     throw InputError(std::string("--resume: ") + e.what() +
                      "; the checkpoint cannot be resumed from: run again without --resume to start "
@@ -408,7 +436,9 @@ void add_sdem_run(CLI::App& root) {
                   "OpenMP threads (default 0: 1 thread below 20,000 discs, where a second thread "
                   "gains nothing, else all); results do not depend on it")
       ->check(whole_number_in(0, 256));
-  cmd->add_flag("--resume", o->resume, "Continue from DIR/checkpoint after an interruption");
+  cmd->add_flag("--resume", o->resume,
+                "Continue from DIR/checkpoint after an interruption (without it a run starts "
+                "from the beginning and removes an earlier run's checkpoint and results in DIR)");
   cmd->add_flag("--quiet", o->quiet, "No progress lines on stderr");
   cmd->add_flag("--no-pictures", o->no_pictures, "Write result.json and .vtp only (no PNG)");
   cmd->add_option("--picture-width", o->picture_width_pt, "Width of the snapshot pictures [pt]")

@@ -5,7 +5,10 @@
 
 #include <array>
 #include <atomic>
+#include <cstdlib>
 #include <cstring>
+#include <string>
+#include <utility>
 
 namespace smear::cli {
 namespace {
@@ -24,7 +27,57 @@ void remove_temporaries_and_die(int sig) {
   ::raise(sig);
 }
 
+std::atomic<bool>* stop_flag = nullptr;
+std::atomic<int> stop_signal{0};
+const char* stop_message = "";
+std::size_t stop_message_bytes = 0;
+
+void request_graceful_stop(int sig) {
+  int none = 0;
+  if (stop_signal.compare_exchange_strong(none, sig)) {
+    if (stop_flag) stop_flag->store(true);
+    if (stop_message_bytes > 0) {
+      const ssize_t written = ::write(2, stop_message, stop_message_bytes);
+      (void)written;  // nothing to do about a closed stderr in a handler
+    }
+    return;
+  }
+  remove_temporaries_and_die(sig);  // the second signal: at once
+}
+
+bool ignored_at_start(int sig) {
+  struct sigaction before {};
+  return ::sigaction(sig, nullptr, &before) == 0 && before.sa_handler == SIG_IGN;
+}
+
 }  // namespace
+
+void install_graceful_stop(std::atomic<bool>* flag, const char* message) {
+  stop_flag = flag;
+  stop_message = message ? message : "";
+  stop_message_bytes = std::strlen(stop_message);
+  struct sigaction sa {};
+  sa.sa_handler = request_graceful_stop;
+  sigemptyset(&sa.sa_mask);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+    if (ignored_at_start(sig)) continue;
+    ::sigaction(sig, &sa, nullptr);
+  }
+}
+
+int graceful_stop_signal() { return stop_signal.load(); }
+
+std::string ignored_stop_signals() {
+  std::string names;
+  for (const auto& [sig, name] : {std::pair{SIGINT, "SIGINT"}, {SIGTERM, "SIGTERM"}, {SIGHUP, "SIGHUP"}})
+    if (ignored_at_start(sig)) names += (names.empty() ? "" : ", ") + std::string(name);
+  return names;
+}
+
+void die_of_signal(int sig) {
+  remove_temporaries_and_die(sig);
+  std::_Exit(128 + sig);  // not reached: the default action of a stop signal ends the process
+}
 
 void install_temporary_cleanup() {
   struct sigaction sa {};

@@ -4,6 +4,7 @@
 // (helper qa). The registry is a fixed table that a signal handler can read.
 #pragma once
 
+#include <atomic>
 #include <string>
 
 namespace smear::cli {
@@ -14,6 +15,21 @@ namespace smear::cli {
 /// handles stop signals itself (calibrate run: calibrate::install_stop_handlers) installs
 /// its own over these.
 void install_temporary_cleanup();
+
+/// For a command that stops at its next checkpoint (sdem run): the first SIGINT, SIGTERM or
+/// SIGHUP sets `*flag`, records the signal (graceful_stop_signal) and writes `message` (a
+/// string literal or other storage that outlives the handler) to stderr; a second one
+/// removes the temporaries and dies at once, as install_temporary_cleanup's handlers do.
+/// A signal ignored when smear started stays ignored.
+void install_graceful_stop(std::atomic<bool>* flag, const char* message);
+/// The signal that asked for the graceful stop, 0 when none has.
+int graceful_stop_signal();
+/// The signals ignored when smear started, among SIGINT, SIGTERM and SIGHUP (a script's
+/// `cmd &` ignores SIGINT, nohup SIGHUP): their names, e.g. "SIGINT"; empty when none is.
+std::string ignored_stop_signals();
+/// Removes the registered temporaries and dies of `sig` (its default action), as if it had
+/// not been caught: the end of a graceful stop, so a shell or a batch runner sees the signal.
+[[noreturn]] void die_of_signal(int sig);
 
 /// Registers `path` for removal on a signal; returns its slot for unregister_temporary, or
 /// -1 when the table of 64 is full or the path is longer than 4095 bytes (the temporary is

@@ -1036,6 +1036,13 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
         std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >= c.checkpoint_interval_s)
       save();
   };
+  // A stop request is honoured where a periodic checkpoint could be taken, so the run
+  // resumed from the checkpoint written here is the uninterrupted run.
+  auto stop_if_asked = [&](const char* phase, double throw_m) {
+    if (run.stop == nullptr || !run.stop->load()) return;
+    save();
+    throw SandboxStopped(phase, throw_m, checkpoints);
+  };
 
   // ---- 1. settling -------------------------------------------------------------
   if (d.phase == 0) {
@@ -1077,6 +1084,7 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
       if (settled) break;
       report(false);
       maybe_checkpoint();
+      stop_if_asked("settling", 0.0);
     }
     settling_cost_s = phase_cost_s();
     // layers by depth below the settled surface
@@ -1272,7 +1280,10 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
       // never checkpoint where a snapshot is due next: it reads the stresses of the last
       // step, which a checkpoint does not carry
       const bool snapshot_due = d.next_snapshot < snapshots_due_at(c, throw_after(c, d.fault_steps, dt));
-      if (!snapshot_due && d.fault_steps < total_fault_steps) maybe_checkpoint();
+      if (!snapshot_due && d.fault_steps < total_fault_steps) {
+        maybe_checkpoint();
+        stop_if_asked("faulting", slip * std::sin(dip));
+      }
     }
     d.phase = 2;
     d.rng = rng.s;

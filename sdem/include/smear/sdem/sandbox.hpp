@@ -21,6 +21,7 @@
 // (docs/sdem-cases.md).
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <stdexcept>
@@ -178,6 +179,12 @@ struct SandboxRunOptions {
   bool resume = false;         ///< continue from checkpoint_dir's latest checkpoint
   int threads = 0;             ///< 0 = OpenMP default
   double progress_interval_s = 2.0;  ///< wall-clock seconds between progress callbacks
+  /// A stop request, read at each control step where a checkpoint may be taken (each
+  /// settling chunk, each faulting control interval not followed by a snapshot). When it
+  /// reads true the driver writes a checkpoint (if checkpoint_dir is set) and throws
+  /// SandboxStopped; a run resumed from that checkpoint ends as the uninterrupted one would.
+  /// May be set from a signal handler (std::atomic<bool> is lock-free here). Null: never.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 struct SandboxCallbacks {
@@ -213,6 +220,19 @@ class SandboxCheckpointError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A run stopped on request (SandboxRunOptions::stop) at a control step: the phase it was
+/// in ("settling" or "faulting"), the throw reached [m] (0 while settling), and whether a
+/// checkpoint to resume from was written there.
+class SandboxStopped : public std::runtime_error {
+ public:
+  SandboxStopped(const std::string& phase, double throw_m, bool checkpointed)
+      : std::runtime_error("stopped on request while " + phase), phase(phase), throw_m(throw_m),
+        checkpointed(checkpointed) {}
+  std::string phase;
+  double throw_m = 0;
+  bool checkpointed = false;
+};
+
 /// The settling time the column needs before "static" may count [s]: settling_min_time_s,
 /// or when that is 0, 12·H/c with c = √(kn/(ρ·density_scaling)) [m/s] a compressional wave
 /// speed (six round trips, 2H/c each, through the column of height H = box_height_m). A
@@ -235,8 +255,9 @@ FaultHint basement_fault_hint(const SandboxCase& config, double ux, double uy, d
 double stability_time_step_limit_s(const SandboxCase& config);
 
 /// Runs the experiment. Throws std::invalid_argument for an inconsistent case,
-/// SandboxCheckpointError for a checkpoint that cannot be resumed from (run.resume) and
-/// std::runtime_error when a checkpoint cannot be written.
+/// SandboxCheckpointError for a checkpoint that cannot be resumed from (run.resume),
+/// SandboxStopped when run.stop asked it to stop, and std::runtime_error when a
+/// checkpoint cannot be written.
 ///
 /// A resume checks every field of the driver state (allowed phase, finite numbers in their
 /// ranges, an engine file named engine-N.ckpt inside checkpoint_dir), that the engine file
