@@ -60,6 +60,10 @@ set(SMEAR_INSTALL_DATA_DIR ${CMAKE_INSTALL_DATADIR}/smear)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/examples ${PROJECT_SOURCE_DIR}/data/calibration
                   ${PROJECT_SOURCE_DIR}/data/cases
         DESTINATION ${SMEAR_INSTALL_DATA_DIR})
+# The documentation the headers point to (docs/models.md, docs/design/SDEM.md, ...), with
+# the README, under <prefix>/share/doc/smear/.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 # the package config asks for NLopt and OpenMP (private dependencies) only of static libraries
 if(BUILD_SHARED_LIBS)
   set(SMEAR_STATIC_LIBRARIES FALSE)

@@ -80,7 +80,14 @@ int main(int argc, char** argv) {
     }
     // the parser's own messages (a missing value, an unknown option) get the prefix every
     // other error has
-    std::cerr << "smear: error: " << printable(e.what()) << "\n(see --help of the command)\n";
+    // name the command whose --help to read: the deepest sub-command parsed so far
+    std::string command = "smear";
+    for (const CLI::App* at = &app; at != nullptr;) {
+      const auto subs = at->get_subcommands();
+      at = subs.empty() ? nullptr : subs.front();
+      if (at) command += " " + at->get_name();
+    }
+    std::cerr << "smear: error: " << printable(e.what()) << "\n(see `" << command << " --help`)\n";
     return 2;
   } catch (const InputError& e) {
     std::cerr << "smear: error: " << e.what() << "\n";

@@ -70,6 +70,24 @@ TEST(Predict, CspCapAtTcOverTwoIsSaid) {
   EXPECT_TRUE(said);
 }
 
+TEST(Predict, AnglesThatLookLikeRadiansAreSaidInDegrees) {
+  // 70° given as 1.2217 rad passes (0, 90]: the note gives 1.2217 rad = 70 deg; so for a
+  // friction angle of 0.2094 (12°). Degrees of 2 or more, and φ = 0, say nothing.
+  auto has = [](const Prediction& p, const std::string& text) {
+    return std::any_of(p.notes.begin(), p.notes.end(),
+                       [&](const std::string& n) { return n.find(text) != std::string::npos; });
+  };
+  const auto p = predict(models_example(), fault(50, 1.2217, 200, 1200), {});
+  EXPECT_TRUE(has(p, "fault dip_deg = 1.222 is a dip of under 1.6 deg: if it was given in radians it is 70 deg"));
+  Stratigraphy s = models_example();
+  s.footwall[1].friction_angle_deg = 0.2094;
+  const auto q = predict(s, fault(50, 70.0, 200, 1200), {});
+  EXPECT_TRUE(has(q, "friction_angle_deg = 0.2094 is under 1.6 deg: if it was given in radians it is 12 deg"));
+  EXPECT_FALSE(has(q, "fault dip_deg"));
+  s.footwall[1].friction_angle_deg = 0.0;
+  EXPECT_FALSE(has(predict(s, fault(50, 2.0, 200, 1200), {}), "radians"));
+}
+
 TEST(Predict, PaperConfigurationDipsAtThetaSand) {
   // φc = 5°, φs = 35°, Tc = 0.10 m, throw 0.42 m, no dip given -> δ = θs = 62.5°.
   // V/Lf = 3.957641e-3/0.586239 = 6.7509e-3 m (arithmetic in analytic_equations_test.cpp).

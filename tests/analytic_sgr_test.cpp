@@ -66,6 +66,15 @@ TEST(Column, LayerLookupAndNonClayTables) {
   EXPECT_NEAR(nc.phi_thickness_deg_m, 2 * 30 + 6 * 36 + 2 * 40, 1e-9);
 }
 
+TEST(Column, AnEmptyColumnHasNoShaleThroughEitherLookup) {
+  // the cursor overload read vshale_[0] of an empty column (out of bounds; library review)
+  const Column empty;
+  Column::Cursor a, b;
+  EXPECT_EQ(empty.sgr_pct(10.0, 20.0), 0.0);
+  EXPECT_EQ(empty.sgr_pct(10.0, 20.0, a, b), 0.0);
+  EXPECT_EQ(empty.sgr_pct(10.0, 10.0, a, b), 0.0);
+}
+
 TEST(ShaleGougeRatio, PredictStationMatchesHandWindow) {
   // docs/design/MODELS.md example: FW top 1200 m, throw 50, stations every 1 m from 1200 to 1310.
   // At 1240 m the footwall window is [1190, 1240]: upper sand (extended) 10·0.1 + upper

@@ -163,6 +163,9 @@ TEST_F(PredictCli, CalibrationFileSetsK) {
   ASSERT_EQ(rp.code, 0) << rp.err;
   const auto jp = nlohmann::json::parse(rp.out);
   EXPECT_NE(jp["calibration"]["warning"].get<std::string>().find("provisional"), std::string::npos);
+  EXPECT_NE(rp.err.find("smear predict: warning: the calibration fits its cases poorly"), std::string::npos)
+      << rp.err;  // on the terminal too
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
   // --uncalibrated with --calibration is a usage error.
   const auto both = run("predict --strat '" + write("s.json", kStrat) + "' --fault '" +
                         write("f.json", kFault) + "' --calibration '" + cal + "' --uncalibrated");
@@ -401,6 +404,7 @@ TEST_F(PredictCli, UnreadableFilesAndBadOutputDirectory) {
   r = run("predict --fault '" + write("f.json", kFault) + "'");  // --strat is required
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--strat"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(see `smear predict --help`)"), std::string::npos) << r.err;  // names the command
 }
 
 TEST_F(PredictCli, DipBelowOneDegreeIsAFault) {
@@ -502,8 +506,12 @@ TEST_F(PredictCli, FiguresComeFromTheFigureLibraryLoadedOnlyWhenOneIsDrawn) {
   fs::remove(path("r.json"));
   const int status = std::system((exe + args + " --plot '" + path("p.png") + "' 2>'" + path("err.txt") + "'").c_str());
   EXPECT_EQ(WEXITSTATUS(status), 1);
-  EXPECT_NE(slurp(path("err.txt")).find("cannot load the figure library libsmear_figures.so"), std::string::npos)
+  EXPECT_NE(slurp(path("err.txt")).find("smear: error: cannot load the figure library libsmear_figures.so"),
+            std::string::npos)
       << slurp(path("err.txt"));
+  EXPECT_NE(slurp(path("err.txt")).find("it must lie beside the smear executable"), std::string::npos)
+      << slurp(path("err.txt"));
+  EXPECT_EQ(slurp(path("err.txt")).find("internal error"), std::string::npos) << slurp(path("err.txt"));
   EXPECT_FALSE(fs::exists(path("r.json")));
   EXPECT_FALSE(fs::exists(path("p.png")));
   // the shipped executable draws it

@@ -526,6 +526,23 @@ Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibrat
       break;
     }
   }
+  // An angle in radians passes every range check (a 70° dip given as 1.2217 predicted a
+  // smear 44 times too thin; library review): say what it would be in degrees.
+  constexpr double kHalfPi = 1.5707963267948966;
+  if (fault.dip_deg && *fault.dip_deg <= kHalfPi)
+    out.notes.push_back("fault dip_deg = " + fmt(*fault.dip_deg) +
+                        " is a dip of under 1.6 deg: if it was given in radians it is " +
+                        fmt(*fault.dip_deg / kDegToRad) + " deg (angles are in degrees)");
+  std::vector<std::string> radian_like;
+  for (const auto* wall : {&fw_layers, &hw_layers})
+    for (const auto& l : *wall)
+      if (l.friction_angle_deg > 0.0 && l.friction_angle_deg <= kHalfPi &&
+          std::find(radian_like.begin(), radian_like.end(), l.name) == radian_like.end()) {
+        radian_like.push_back(l.name);
+        out.notes.push_back("layer '" + l.name + "': friction_angle_deg = " + fmt(l.friction_angle_deg) +
+                            " is under 1.6 deg: if it was given in radians it is " +
+                            fmt(l.friction_angle_deg / kDegToRad) + " deg (angles are in degrees)");
+      }
   const bool same_walls =
       fw_layers.size() == hw_layers.size() &&
       std::equal(fw_layers.begin(), fw_layers.end(), hw_layers.begin(), [](const Layer& a, const Layer& b) {

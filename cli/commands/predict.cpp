@@ -88,6 +88,10 @@ void run_predict(const PredictOptions& o) {
       if (!std::cout) throw OutputError("standard output: write failed");
     }
     AtomicOutput::commit_all({json_out ? &*json_out : nullptr, csv_out ? &*csv_out : nullptr});
+    // a poor calibration is said on the terminal too, not only inside the JSON (new-user
+    // review: a 2-case fit with R2 0.04 passed without a word)
+    if (const auto w = doc["calibration"].find("warning"); w != doc["calibration"].end())
+      std::cerr << "smear predict: warning: " << w->get<std::string>() << " (" << calibration.source << ")\n";
   } catch (...) {
     // no figure without its result (it stayed behind a failed --out; helper review)
     if (!o.extras.plot.empty()) remove_committed_figure(o.extras.plot);

@@ -76,8 +76,12 @@ const FigureLibrary* load_figure_library() {
     }
     return library;  // the library stays loaded for the rest of the process
   }
-  throw std::runtime_error("cannot load the figure library " SMEAR_FIGURES_LIBRARY_NAME
-                           " that draws smear's figures (an incomplete installation?); tried:" + why);
+  // an installation problem, not a fault of smear's: an error (exit 1) that says what to do
+  // (it read "internal error"; new-user review, a copied executable)
+  throw OutputError("cannot load the figure library " SMEAR_FIGURES_LIBRARY_NAME
+                    ", which draws smear's figures: it must lie beside the smear executable (as in "
+                    "the build tree's cli/) or in the installed lib/smear/; copy or install both "
+                    "(cmake --install), or leave the figure options out; tried:" + why);
 }
 
 }  // namespace

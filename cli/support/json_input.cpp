@@ -177,8 +177,23 @@ JsonNode JsonNode::parse(std::string_view text, const std::string& file) {
   } catch (const nlohmann::json::parse_error& e) {
     std::string what = e.what();
     auto pos = what.find("parse error");
-    throw InputError(file + ": not valid JSON: " +
-                     (pos == std::string::npos ? what : what.substr(pos)));
+    // NaN/Infinity, which Python's json.dump writes: the JSON path of the value (the SAX
+    // pass) and what to write instead (predict review)
+    DuplicateKeyFinder finder;
+    nlohmann::json::sax_parse(text.begin(), text.end(), &finder, nlohmann::json::input_format_t::json,
+                              true, false);
+    const std::string where =
+        finder.error_path.empty() || finder.error_path == "(root)" ? "" : finder.error_path + ": ";
+    const auto last = what.rfind("last read: '");
+    const std::string read = last == std::string::npos ? "" : what.substr(last + 12);
+    const auto token = read.find_last_of(" :[,");
+    const std::string tail = token == std::string::npos ? read : read.substr(token + 1);
+    const bool non_finite = tail.rfind("N", 0) == 0 || tail.rfind("I", 0) == 0 || tail.rfind("-I", 0) == 0;
+    // the path only for a non-finite number: a structural error is found past the value
+    // the SAX pass names last, so that path would point at the wrong value
+    throw InputError(file + ": " + (non_finite ? where : std::string()) + "not valid JSON: " +
+                     (pos == std::string::npos ? what : what.substr(pos)) +
+                     (non_finite ? " (NaN and Infinity are not JSON numbers: give a finite number)" : ""));
   } catch (const nlohmann::json::exception& e) {
     // e.g. out_of_range.406 "number overflow parsing '1e400'" (found by the fuzzer): the
     // SAX pass names the JSON path of the value.

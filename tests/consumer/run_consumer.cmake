@@ -24,4 +24,14 @@ step("${CMAKE_COMMAND}" -S "${SOURCE_DIR}/tests/consumer/analytic_only" -B "${WO
      -DCMAKE_DISABLE_FIND_PACKAGE_NLopt=ON -DCMAKE_DISABLE_FIND_PACKAGE_OpenMP=ON)
 step("${CMAKE_COMMAND}" --build "${WORK_DIR}/build-analytic")
 step("${WORK_DIR}/build-analytic/smear_analytic_consumer")
+# an unknown required component fails the configure and names them (CMake wraps the line)
+file(MAKE_DIRECTORY "${WORK_DIR}/unknown")
+file(WRITE "${WORK_DIR}/unknown/CMakeLists.txt"
+     "cmake_minimum_required(VERSION 3.20)\nproject(u LANGUAGES CXX)\nfind_package(smear REQUIRED COMPONENTS analytic geomodel)\n")
+execute_process(COMMAND "${CMAKE_COMMAND}" -S "${WORK_DIR}/unknown" -B "${WORK_DIR}/unknown/build"
+                ${generator_args} "-DCMAKE_PREFIX_PATH=${prefix}"
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc EQUAL 0 OR NOT err MATCHES "smear has no component \"geomodel\" \\(its components:")
+  message(FATAL_ERROR "an unknown required component: expected a failed configure naming it (${rc})\n${err}")
+endif()
 file(REMOVE_RECURSE "${WORK_DIR}")

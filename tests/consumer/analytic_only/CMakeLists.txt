@@ -5,7 +5,12 @@ cmake_minimum_required(VERSION 3.20)
 project(smear_analytic_consumer LANGUAGES CXX)
 # calibrate is optional here: with NLopt out of reach it is left out, not a failure of the
 # whole package (static libraries need NLopt; shared ones keep it private)
-find_package(smear REQUIRED COMPONENTS analytic OPTIONAL_COMPONENTS calibrate)
+# An unknown optional component is only not found (it failed the whole package; library
+# review); an unknown required one fails it, with the components' names in the message.
+find_package(smear REQUIRED COMPONENTS analytic OPTIONAL_COMPONENTS calibrate geomodel)
+if(smear_geomodel_FOUND OR NOT smear_FOUND)
+  message(FATAL_ERROR "an unknown optional component: expected smear_geomodel_FOUND false, smear found")
+endif()
 get_target_property(_analytic_type smear::analytic TYPE)
 if(_analytic_type STREQUAL "STATIC_LIBRARY" AND (smear_calibrate_FOUND OR TARGET smear::calibrate))
   message(FATAL_ERROR "optional calibrate without NLopt: expected smear_calibrate_FOUND false and no target")

@@ -83,6 +83,7 @@ class Column {
   }
   /// sgr_pct(a, b) through two cursors (one per window end), bit-identical to it.
   double sgr_pct(double a_m, double b_m, Cursor& at_a, Cursor& at_b) const {
+    if (base_.empty()) return 0.0;  // as the plain overload (it read vshale_[0]; library review)
     if (!(b_m > a_m)) return 100.0 * vshale_[layer_at(a_m, at_a)];
     return 100.0 * (shale_integral(b_m, at_b) - shale_integral(a_m, at_a)) / (b_m - a_m);
   }

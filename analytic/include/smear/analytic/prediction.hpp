@@ -132,6 +132,8 @@ struct Prediction {
 ///   [0, 1], throw >= 0, dip in (0, 90], stations >= 2, ρw > ρhc, k > 0, …): a programmer
 ///   error, since the CLI loader rejects such input first.
 /// Cost: O(beds · stations + layers · log layers); one allocation per output vector.
+/// Thread safety: a pure function of its arguments (no global or static state), so it may
+/// be called from any number of threads at once.
 Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibration& calibration);
 
 }  // namespace smear::analytic

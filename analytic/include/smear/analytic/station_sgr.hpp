@@ -14,6 +14,7 @@
 // tests/uncertainty_test.cpp (StationSgr.*) checks this against predict() on random models.
 #pragma once
 
+#include <cstddef>
 #include <span>
 #include <vector>
 

@@ -4,6 +4,7 @@
 // and SIGTERM are then forwarded to the running children, which are waited for.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <string>

@@ -5,6 +5,7 @@
 // so sums over them do not depend on the number of threads.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 

@@ -99,7 +99,8 @@ struct SimulationOptions {
   double rolling_resistance = 0.0;
   /// Verlet skin [m]; 0 = 0.5 · smallest radius at construction.
   double verlet_skin_m = 0.0;
-  /// OpenMP threads; 0 = omp_get_max_threads(). Results do not depend on it.
+  /// OpenMP threads; 0 = omp_get_max_threads(). Results do not depend on it. For runs
+  /// under 20,000 discs one thread is faster (default_threads below says which to use).
   int threads = 0;
   /// Seed of random_uniform().
   std::uint64_t seed = 1;
@@ -130,6 +131,12 @@ struct SimulationSummary {
   std::string one_line() const;
 };
 
+/// The engine. Thread safety: one Simulation is used by one thread at a time (every
+/// member, const or not, may touch its caches); separate Simulations share nothing and may
+/// be stepped at once from different threads. step() itself uses `threads` OpenMP threads.
+/// Errors: std::invalid_argument for a value outside its documented range (the message
+/// names it), std::out_of_range for a particle index, material or wall that does not
+/// exist, std::runtime_error for a checkpoint that cannot be written or read.
 class Simulation {
  public:
   /// Takes ownership of the particles. Throws std::invalid_argument for bad options, an
@@ -156,18 +163,21 @@ class Simulation {
   const ParticleState& state() const;
   /// Index of the particle with a given id (ParticleState::id), or SIZE_MAX if removed.
   std::size_t index_of(std::uint32_t id) const;
+  /// Set one particle's material, tag or velocity; std::out_of_range for an index or
+  /// material that does not exist, std::invalid_argument for a non-finite velocity.
   void set_material(std::size_t index, std::uint16_t material);
   void set_tag(std::size_t index, std::uint16_t tag);
   void set_velocity(std::size_t index, double vx, double vy);
   /// Adds a particle at rest (or with a velocity); returns its id. Contacts are found at
-  /// the next step.
+  /// the next step. std::out_of_range for a material that does not exist,
+  /// std::invalid_argument for a non-finite position or velocity or a radius ≤ 0.
   std::uint32_t add_particle(double x, double y, double radius, std::uint16_t material,
                              std::uint16_t tag, double vx = 0.0, double vy = 0.0);
   /// Removes every particle whose centre lies outside [x_lo, x_hi] × [y_lo, y_hi];
   /// returns how many were removed.
   std::size_t remove_outside(double x_lo, double x_hi, double y_lo, double y_hi);
   /// Multiplies every radius by `factor` (packing preparation by radius expansion);
-  /// masses, Love–Weber areas and dt follow.
+  /// masses, Love–Weber areas and dt follow. std::invalid_argument unless factor > 0 (finite).
   void scale_radii(double factor);
   /// Zeroes the cumulative displacement ux, uy of every particle.
   void reset_displacement();
@@ -180,9 +190,11 @@ class Simulation {
   // --- materials and walls ---------------------------------------------------------
   const MaterialTable& materials() const;
   /// Replaces material m's parameters (e.g. after settling). Stiffness/density changes
-  /// recompute dt.
+  /// recompute dt. std::out_of_range for a material that does not exist,
+  /// std::invalid_argument for parameters outside Material's ranges.
   void set_material_parameters(std::uint16_t m, const Material& material);
   const std::vector<Wall>& walls() const;
+  /// The wall functions throw std::out_of_range for a wall that does not exist.
   void set_wall_velocity(std::size_t wall, double vx, double vy);
   /// Moves a wall to a new segment (e.g. servo control by position).
   void set_wall_geometry(std::size_t wall, double x0, double y0, double x1, double y1);
@@ -194,10 +206,12 @@ class Simulation {
                         double v0x = 0.0, double v0y = 0.0);
   /// OpenMP threads from the next step on (0 = omp_get_max_threads()); results do not
   /// depend on it (e.g. a run resumed from a checkpoint on another machine).
+  /// std::invalid_argument outside [0, 256].
   void set_threads(int threads);
   /// Turns the Mohr–Coulomb regulation on or off from the next step on.
   void set_regulation(bool on);
   /// Porosity n0 used in the Love–Weber area Ap = π r²/(1 − n0) from now on.
+  /// std::invalid_argument unless 0 ≤ n0 < 0.9.
   void set_love_weber_porosity(double n0);
 
   /// A seeded random stream that lives in the checkpoint (for callers such as
@@ -206,7 +220,8 @@ class Simulation {
 
   // --- checkpoints (checkpoint.hpp) -----------------------------------------------
   /// Writes everything (particles, contact history, walls, options, time, step, rng) to a
-  /// binary file, atomically (temporary file + rename).
+  /// binary file, atomically (temporary file + rename). std::runtime_error naming the file
+  /// when it cannot be written.
   void save_checkpoint(const std::string& path) const;
   /// Restores a Simulation so that continuing it is bit-identical to never stopping.
   /// Throws std::runtime_error naming the file for an unreadable or corrupt checkpoint.
