@@ -473,10 +473,29 @@ TEST(Predict, LongGrowthColumnsMatchBedsByNameAndSummariseUnmatchedBeds) {
   int named = 0, summary = 0;
   for (const auto& n : p.notes) {
     named += n.find("hanging-wall clay bed 'hw only") != std::string::npos;
-    summary += n.find("5 more hanging-wall clay beds have no footwall layer") != std::string::npos;
+    summary += n.find("5 more hanging-wall clay beds have no footwall clay layer") != std::string::npos;
   }
   EXPECT_EQ(named, 5);
   EXPECT_EQ(summary, 1);
+}
+
+TEST(Predict, AHangingWallClayWhoseFootwallNamesakeIsSandIsNamed) {
+  // predict review: FW a sand, k clay, b sand; HW a sand, k sand, b clay, c sand. The HW
+  // clay "b" adds to CSP, but its footwall namesake is sand, so it is no source bed: it was
+  // not named anywhere. By name (columns of different length) and by position.
+  Stratigraphy s;
+  s.footwall = {bed("a", 10, Lithology::sand, 30, 0.1), bed("k", 5, Lithology::clay, 10, 0.8),
+                bed("b", 20, Lithology::sand, 30, 0.1)};
+  s.hanging_wall = {bed("a", 4, Lithology::sand, 30, 0.1), bed("k", 8, Lithology::sand, 30, 0.1),
+                    bed("b", 6, Lithology::clay, 10, 0.8), bed("c", 20, Lithology::sand, 30, 0.1)};
+  auto names_b = [](const Prediction& p) {
+    return std::any_of(p.notes.begin(), p.notes.end(), [](const std::string& n) {
+      return n.find("hanging-wall clay bed 'b' is not clay in the footwall: it adds to CSP") != std::string::npos;
+    });
+  };
+  EXPECT_TRUE(names_b(predict(s, fault(3, 70.0), {})));
+  s.hanging_wall.pop_back();  // same names in the same order: matched by position
+  EXPECT_TRUE(names_b(predict(s, fault(3, 70.0), {})));
 }
 
 TEST(Predict, ProgrammerErrorsThrow) {

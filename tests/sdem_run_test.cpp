@@ -169,6 +169,12 @@ TEST(SdemRun, AFaultTooFastForQuasiStaticFlowIsWarnedAbout) {
     ASSERT_EQ(run_case_quietly(tiny, dir), 0) << slurp(dir / "log");
     const std::string log = slurp(dir / "log");
     EXPECT_EQ(log.find("far above the quasi-static range") != std::string::npos, speed > 1) << log;
+    // and in result.json, for whoever reads the batch later (new-user review)
+    const auto notes = nlohmann::json::parse(slurp(dir / "out" / "result.json")).at("notes");
+    bool warned = false;
+    for (const auto& n : notes)
+      warned = warned || n.get<std::string>().rfind("warning: the fault zone's inertial number is", 0) == 0;
+    EXPECT_EQ(warned, speed > 1) << notes.dump();
   }
 }
 

@@ -386,25 +386,32 @@ Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibrat
     }
     out.beds.push_back(std::move(b));
   }
-  if (!by_position) {
+  {
     // one note per such bed up to a few, then one note for the rest (a 100,000-layer column
     // wrote 50,005 notes)
-    const LayerNameIndex fw_names(fw_layers);
+    const std::optional<LayerNameIndex> fw_names =
+        by_position ? std::nullopt : std::optional<LayerNameIndex>(std::in_place, fw_layers);
     constexpr std::size_t kNamed = 5;
     std::size_t unmatched = 0;
-    for (const auto& l : hw_layers) {
+    for (std::size_t h = 0; h < hw_layers.size(); ++h) {
+      const Layer& l = hw_layers[h];
       std::size_t j = 0;
-      if (l.lithology != Lithology::clay || fw_names.find(l.name, j) != nullptr) continue;
+      if (l.lithology != Lithology::clay) continue;
+      // a footwall layer of the same name that is not clay leaves it unmatched too (it was
+      // not named; predict review)
+      const Layer* in_fw = by_position ? &fw_layers[h] : fw_names->find(l.name, j);
+      if (in_fw != nullptr && in_fw->lithology == Lithology::clay) continue;
       if (++unmatched <= kNamed) {
         out.notes.push_back("hanging-wall clay bed '" + l.name +
-                            "' has no footwall layer of the same name: it adds to CSP but is "
-                            "not a smear source bed");
+                            (in_fw == nullptr ? "' has no footwall layer of the same name"
+                                              : "' is not clay in the footwall") +
+                            ": it adds to CSP but is not a smear source bed");
       }
     }
     if (unmatched > kNamed) {
       out.notes.push_back(std::to_string(unmatched - kNamed) +
-                          " more hanging-wall clay beds have no footwall layer of the same "
-                          "name: they add to CSP but are not smear source beds");
+                          " more hanging-wall clay beds have no footwall clay layer of the "
+                          "same name: they add to CSP but are not smear source beds");
     }
   }
   if (clay_beds == 0) {

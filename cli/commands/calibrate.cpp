@@ -682,8 +682,9 @@ void add_calibrate_command(CLI::App& root) {
   auto* r = cmd->add_subcommand("run", "Run the cases of a batch that have no result yet, each as "
                                        "`smear sdem run CASE --out BATCH/runs/<id>`");
   r->add_option("batch", run->batch, "batch directory (from `smear calibrate plan`)")->required();
-  r->add_option("--jobs,-j", run->jobs, "cases run at the same time")->check(whole_number_in(1, 256));
-  r->add_option("--shard", run->shard, "run only shard I of N (1-based, case i in shard i mod N + 1)");
+  r->add_option("--jobs,-j", run->jobs, "cases run at the same time (default 1)")->check(whole_number_in(1, 256));
+  r->add_option("--shard", run->shard, "run only shard I/N, e.g. 2/4 (1-based: case i is in shard i mod N + 1)")
+      ->type_name("I/N");
   r->add_option("--threads", run->threads,
                 "--threads and OMP_NUM_THREADS of each run (default: OMP_NUM_THREADS cores / jobs, "
                 "and sdem run's own rule, 1 thread below 20,000 discs)")

@@ -678,6 +678,12 @@ void add_sdem_commands(CLI::App& root) {
   bx->add_flag("--resume", b->resume,
                "reuse the tests a stopped run finished (kept in R.json.partial/ until R.json is "
                "written) and run the others");
+  bx->footer(
+      "Example:\n"
+      "  smear sdem biaxial --phi 25 --out R.json        # ~10 s: friction_angle_measured_deg ~ 24.8\n"
+      "  smear sdem biaxial --phi 25 --cohesion 2000 --confining 5000 --confining 10000 \\\n"
+      "                     --confining 20000 --out R.json   # envelope: phi and c fitted\n"
+      "Exit codes: 0 done, 2 bad input, 1 internal failure. R.json and the method: docs/sdem.md.");
   bx->callback([b] { run_biaxial_cmd(*b); });
 
   auto p = std::make_shared<PlotArgs>();

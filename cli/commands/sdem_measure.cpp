@@ -309,14 +309,15 @@ void add_sdem_measure(CLI::App& root) {
       ->required();
   cmd->add_option("--snapshot", o->snapshot, "Snapshot index K (snapshot-K-throw-*.vtp; default: the last)")
       ->check(whole_number_in(0, 1000000));
-  cmd->add_option("--stations", o->stations, "Stations between the cutoffs (CASE.json measurement.stations)")
+  cmd->add_option("--stations", o->stations, "Stations between the cutoffs (default: the run's, CASE.json measurement.stations)")
       ->check(whole_number_in(1, 1000));
-  cmd->add_option("--far-min", o->far_min, "Far-field window start, in Tc (measurement.far_min)")
+  cmd->add_option("--far-min", o->far_min, "Far-field window start, in Tc (default: the run's measurement.far_min)")
       ->check(number_in(0, 10));
-  cmd->add_option("--far-max", o->far_max, "Far-field window end, in Tc (measurement.far_max)")
+  cmd->add_option("--far-max", o->far_max, "Far-field window end, in Tc (default: the run's measurement.far_max)")
       ->check(number_in(0, 20, true));
   cmd->add_option("--trace-basement-face", o->trace_basement_face,
-                  "true or false: continue the trace down the basement face (measurement.trace_basement_face)")
+                  "true or false: continue the trace down the basement face (default: the run's "
+                  "measurement.trace_basement_face)")
       ->check(CLI::IsMember({"true", "false"}));
   cmd->add_option("--plot", o->plot, "Smear profile figure of the re-measurement (.png, .svg, .pdf)");
   cmd->callback([o] { measure_command(*o); });

@@ -376,6 +376,13 @@ void run_command(const RunOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw InputError(o.case_file + ": " + e.what());
   }
+  // What the run has to say goes to stderr and into result.json's "notes" (a batch read
+  // later showed none of it; new-user review): the case's notes, then the run's.
+  std::vector<std::string> notes = loaded.notes;
+  auto say = [&](const std::string& kind, const std::string& text) {
+    std::cerr << "smear sdem run: " << kind << ": " << text << "\n";
+    notes.push_back(kind == "note" ? text : kind + ": " + text);
+  };
   // The layers are rescaled to the settled height; far from box.height_m the user asked for
   // other thicknesses than the run used, so say it (×1.58 passed silently; helper qa).
   if (std::abs(result.layer_scale - 1.0) > 0.1) {
@@ -383,24 +390,34 @@ void run_command(const RunOptions& o) {
     for (const auto& l : config.layers) layers_sum += l.thickness_m;
     // the scale is settled height over the layers' sum, which need not be box.height_m
     // (the note named only the box; helper qa)
-    std::cerr << "smear sdem run: note: the packing settled to " << result.settled_height_m
-              << " m (box.height_m " << config.box_height_m << " m) and the layers sum to "
-              << layers_sum << " m, so every layer was scaled x" << result.layer_scale
-              << " (result.json: layer_scale); set particles.target_count, box.height_m or the "
-              << "layer thicknesses to match\n";
+    std::ostringstream text;
+    text << "the packing settled to " << result.settled_height_m << " m (box.height_m "
+         << config.box_height_m << " m) and the layers sum to " << layers_sum
+         << " m, so every layer was scaled x" << result.layer_scale
+         << " (result.json: layer_scale); set particles.target_count, box.height_m or the "
+         << "layer thicknesses to match";
+    say("note", text.str());
   }
   // Far from quasi-static the fault zone flows like a fluid and the snapshots miss their
   // throws (helper qa: fault.speed_m_s 10 gave I = 9 and snapshots at 2.2 for 2 cm).
   // (The tiny test preset runs at I = 0.045, dense flow, documented; above 0.1 the grains
   // flow collisionally.)
   if (result.inertial_number > 0.1) {
-    std::cerr << "smear sdem run: warning: the fault zone's inertial number is "
-              << format_value(result.inertial_number, 3)
-              << ", far above the quasi-static range (below about 1e-3, where paper and small "
-                 "run; docs/sdem-cases.md): the grains flow collisionally and the smear is not "
-                 "the quasi-static one; lower fault.speed_m_s\n";
+    say("warning", "the fault zone's inertial number is " + format_value(result.inertial_number, 3) +
+                       ", far above the quasi-static range (below about 1e-3, where paper and small "
+                       "run; docs/sdem-cases.md): the grains flow collisionally and the smear is not "
+                       "the quasi-static one; lower fault.speed_m_s");
   }
-  const auto doc = sdem_result_json(result, config, loaded.input);
+  // a partial trace is said here too (a note, so also with --quiet), not only in result.json
+  std::string partial_trace;
+  if (result.smear.status == sdem::SmearStatus::ok && result.smear.trace_coverage < 0.9)
+    partial_trace = "the fault trace reaches only " +
+                    std::to_string(static_cast<int>(std::floor(100.0 * result.smear.trace_coverage))) +
+                    " % of the height between the cutoffs, so Lf and the mean smear thickness "
+                    "describe the traced part (fault_trace_coverage in result.json)";
+  if (!partial_trace.empty()) notes.push_back(partial_trace);
+  auto doc = sdem_result_json(result, config, loaded.input);
+  doc["notes"] = notes;
   write_file_atomic((dir / "result.json").string(), doc.dump(2) + "\n");
   // the result first: a figure that cannot be drawn costs the figure, not the run (review)
   if (!o.no_pictures && !result.smear.profile.empty()) {
@@ -418,12 +435,8 @@ void run_command(const RunOptions& o) {
               << sdem::to_string(result.smear.status) << "), wall time " << hms(result.wall_time_s)
               << "\n";
   }
-  // a partial trace is said here too (a note, so also with --quiet), not only in result.json
-  if (result.smear.status == sdem::SmearStatus::ok && result.smear.trace_coverage < 0.9)
-    std::cerr << "smear sdem run: note: the fault trace reaches only "
-              << std::floor(100.0 * result.smear.trace_coverage)
-              << " % of the height between the cutoffs, so Lf and the mean smear thickness "
-                 "describe the traced part (fault_trace_coverage in result.json)\n";
+  // after the done line, as before
+  if (!partial_trace.empty()) std::cerr << "smear sdem run: note: " << partial_trace << "\n";
 }
 
 void add_sdem_run(CLI::App& root) {
@@ -441,8 +454,16 @@ void add_sdem_run(CLI::App& root) {
                 "from the beginning and removes an earlier run's checkpoint and results in DIR)");
   cmd->add_flag("--quiet", o->quiet, "No progress lines on stderr");
   cmd->add_flag("--no-pictures", o->no_pictures, "Write result.json and .vtp only (no PNG)");
-  cmd->add_option("--picture-width", o->picture_width_pt, "Width of the snapshot pictures [pt]")
+  cmd->add_option("--picture-width", o->picture_width_pt, "Width of the snapshot pictures [pt] (default 900)")
       ->check(number_in(200.0, 4000.0));  // finite too (NaN once meant no pictures, exit 0)
+  cmd->footer(
+      "Example:\n"
+      "  smear sdem run data/cases/tiny.json --out runs/tiny       # seconds (presets: docs/sdem-cases.md)\n"
+      "  smear sdem run data/cases/small.json --out runs/small     # minutes; Ctrl-C writes a checkpoint\n"
+      "  smear sdem run data/cases/small.json --out runs/small --resume   # goes on from it\n"
+      "Exit codes: 0 done, 2 bad input (message names file, JSON path and allowed range),\n"
+      "1 internal failure; stopped by a signal: that signal (130 for Ctrl-C in a shell).\n"
+      "CASE.json and the outputs: docs/sdem-cases.md.");
   cmd->callback([o] { run_command(*o); });
 }
 
