@@ -1,6 +1,11 @@
 // smear: the command-line front end. It parses, validates, calls the libraries and writes;
 // it owns the mapping of errors to exit codes (0 done, 2 bad input or usage, 1 internal).
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <csignal>
 #include <exception>
 #include <iostream>
 
@@ -18,6 +23,23 @@ const char* version_string() { return SMEAR_VERSION; }
 
 int main(int argc, char** argv) {
   using namespace smear::cli;
+  // Standard input, output and error open: with one closed, the next file opened gets its
+  // number and what is meant for stdout or stderr lands in it (a snapshot, a checkpoint;
+  // review). A closed stdout becomes /dev/full, so that printing a result still fails
+  // (exit 1, "standard output: write failed"); stdin and stderr become /dev/null.
+  for (int fd = 0; fd <= 2; ++fd) {
+    if (::fcntl(fd, F_GETFD) >= 0 || errno != EBADF) continue;
+    int opened = fd == 1 ? ::open("/dev/full", O_WRONLY) : -1;
+    if (opened < 0) opened = ::open("/dev/null", fd == 0 ? O_RDONLY : O_WRONLY);
+    if (opened >= 0 && opened != fd) {
+      ::dup2(opened, fd);
+      ::close(opened);
+    }
+  }
+  // A closed pipe is a write error that every command reports (exit 1, temporaries removed),
+  // not a silent death by SIGPIPE: `... 2>&1 | tee log` and Ctrl-C killed `sdem run` before
+  // it could write its checkpoint (review). Children get it back at its default.
+  ::signal(SIGPIPE, SIG_IGN);
   install_temporary_cleanup();  // a stop signal removes the outputs' temporaries
   CLI::App app{"smear: clay smear prediction along faults (Egholm et al., Mohr-Coulomb model)",
                "smear"};

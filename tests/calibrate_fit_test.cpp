@@ -346,7 +346,7 @@ TEST(CalibrateGrainFloor, RecoversKAndFloorFromExactData) {
   EXPECT_LT(origin.r2, s.r2);
 }
 
-TEST(CalibrateGrainFloor, NoisyDataStayCloseAndMatchTheNormalEquations) {
+TEST(CalibrateGrainFloor, NoisyDataStayCloseAndMatchTheUnboundedLeastSquares) {
   auto cases = floored_cases(2.0, 1.5);
   gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
   gsl_rng_set(rng, 5);

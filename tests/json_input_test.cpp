@@ -106,15 +106,20 @@ TEST(JsonInput, MissingWrongTypeAndNotJson) {
 TEST(JsonInput, NanAndInfinityAreNamedByPathWithWhatToWrite) {
   // Python's json.dump writes NaN and Infinity, which JSON does not have (predict review)
   for (const char* text : {R"({"layers":[{"t":1},{"t": NaN}]})", R"({"layers":[{"t":1},{"t":Infinity}]})",
-                           R"({"layers":[{"t":1},{"t":-Infinity}]})"}) {
+                           R"({"layers":[{"t":1},{"t":-Infinity}]})", "{\"layers\":[{\"t\":1},{\"t\":\tNaN}]}",
+                           R"({"layers":[{"t":1},{"t": nan}]})", R"({"layers":[{"t":1},{"t": -inf}]})"}) {
     const std::string e = error_of([&] { JsonNode::parse(text, "s.json"); });
     EXPECT_EQ(e.rfind("s.json: layers[1].t: not valid JSON: parse error", 0), 0u) << e;
     EXPECT_NE(e.find("(NaN and Infinity are not JSON numbers: give a finite number)"), std::string::npos) << e;
   }
-  // a structural error names no path (the parse stops past the value the path would name)
-  const std::string e = error_of([] { JsonNode::parse(R"({"a":1 "b":2})", "s.json"); });
-  EXPECT_EQ(e.rfind("s.json: not valid JSON: parse error", 0), 0u) << e;
-  EXPECT_EQ(e.find("NaN"), std::string::npos) << e;
+  // a structural error names no path (the parse stops past the value the path would name),
+  // and other words that fail as NaN does get no NaN hint (review)
+  for (const char* text : {R"({"a":1 "b":2})", R"({"a": None})", R"({"a": North})", R"({"name": "Lower Nile)",
+                           R"({"a": +1})"}) {
+    const std::string e = error_of([&] { JsonNode::parse(text, "s.json"); });
+    EXPECT_EQ(e.rfind("s.json: not valid JSON: parse error", 0), 0u) << e;
+    EXPECT_EQ(e.find("NaN and Infinity"), std::string::npos) << e;
+  }
 }
 
 TEST(JsonInput, EmptyArrayRejectedAndIntegerChecked) {

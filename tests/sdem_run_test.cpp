@@ -11,6 +11,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -200,6 +201,12 @@ TEST(SdemRun, AFaceOffRunAtFortyTwoCentimetresSaysItsTraceIsPartial) {
   for (const auto& on : r["fault_trace_on_face"]) EXPECT_FALSE(on.get<bool>());
   const std::string log = slurp(dir / "log");
   EXPECT_NE(log.find("note: the fault trace reaches only "), std::string::npos) << log;
+  auto has_partial_note = [](const nlohmann::json& doc) {
+    for (const auto& n : doc["notes"])
+      if (n.get<std::string>().rfind("the fault trace reaches only ", 0) == 0) return true;
+    return false;
+  };
+  EXPECT_TRUE(has_partial_note(r)) << r["notes"].dump();  // in result.json too
   // every snapshot reports its coverage too (0 where no smear was measured)
   for (const auto& snap : r["snapshots"]) EXPECT_TRUE(snap.contains("fault_trace_coverage"));
 
@@ -233,6 +240,10 @@ TEST(SdemRun, AFaceOffRunAtFortyTwoCentimetresSaysItsTraceIsPartial) {
   EXPECT_EQ(f["measurement"]["stations"], 10);
   EXPECT_EQ(f["profile"].size(), 10u);
   EXPECT_EQ(f["remeasured"]["run"]["measurement"]["trace_basement_face"], false);
+  // the run's partial-trace note is the run's, not this full re-measurement's (review)
+  EXPECT_TRUE(has_partial_note(m)) << m["notes"].dump();
+  EXPECT_FALSE(has_partial_note(f)) << f["notes"].dump();
+  EXPECT_TRUE(has_partial_note(f["remeasured"]["run"])) << f["remeasured"]["run"].dump();
   EXPECT_TRUE(fs::exists(png));
   EXPECT_NE(slurp(dir / "m2.log").find("the run measured in it: Lf"), std::string::npos);
 }
@@ -693,6 +704,10 @@ TEST(SdemRun, AStopRequestWritesACheckpointAndTheResumedRunIsTheUninterruptedOne
   // result and the final snapshot's particles agree bit for bit.
   auto config = quick_library_case();
   config.checkpoint_interval_s = 1e6;  // only the stop requests write checkpoints
+  // snapshots every 1 mm, closer than the 2 mm control throw: every control step is cut
+  // short to land on one, and a stop used to wait for the end of the run (review)
+  config.snapshot_throws_m.clear();
+  for (int mm = 0; mm <= 10; ++mm) config.snapshot_throws_m.push_back(0.001 * mm);
   auto final_state_hash = [](std::uint64_t& hash) {
     smear::sdem::SandboxCallbacks cb;
     cb.snapshot = [&hash](const smear::sdem::SandboxSnapshot& s) {
@@ -738,8 +753,12 @@ TEST(SdemRun, AStopRequestWritesACheckpointAndTheResumedRunIsTheUninterruptedOne
   } catch (const smear::sdem::SandboxStopped& e) {
     EXPECT_EQ(e.phase, "faulting");
     EXPECT_GE(e.throw_m, 0.004);
-    EXPECT_LT(e.throw_m, 0.01);
+    EXPECT_LT(e.throw_m, 0.008);
   }
+  // the checkpoint is the faulting stop's own, not the settling one's
+  EXPECT_EQ(driver_value(dir / "driver.txt", "phase"), "1");
+  EXPECT_NE(driver_value(dir / "driver.txt", "fault_steps"), "0");
+  EXPECT_EQ(driver_value(dir / "driver.txt", "saves"), "2");
   stop = false;
   const auto b = smear::sdem::run_sandbox(config, options, final_state_hash(hash_resumed));
   EXPECT_EQ(b.resumes, 2u);
@@ -752,15 +771,22 @@ TEST(SdemRun, AStopRequestWritesACheckpointAndTheResumedRunIsTheUninterruptedOne
   EXPECT_EQ(a.smear.fault_trace_length_m, b.smear.fault_trace_length_m);
   EXPECT_NE(hash_plain, 0u);
   EXPECT_EQ(hash_plain, hash_resumed);
+  ASSERT_EQ(a.snapshots.size(), b.snapshots.size());
+  for (std::size_t k = 0; k < a.snapshots.size(); ++k) {
+    EXPECT_EQ(a.snapshots[k].throw_m, b.snapshots[k].throw_m) << k;
+    EXPECT_EQ(a.snapshots[k].smear.thickness_mean_m, b.snapshots[k].smear.thickness_mean_m) << k;
+  }
 }
 
 TEST(SdemRun, ASignalStopsTheRunAtACheckpointAndSaysHowToGoOn) {
   // SIGINT to `smear sdem run`: it writes a checkpoint at its next control step, names the
-  // --resume command and dies of the signal (so a shell or batch runner sees it).
+  // --resume command and dies of the signal (so a shell or batch runner sees it); the
+  // command it names finishes the run as an uninterrupted one would.
   const fs::path root = scratch("signal-stop");
   auto doc = nlohmann::json::parse(slurp(kTiny));
   doc["fault"]["throw_m"] = 0.15;  // a faulting phase of seconds to stop in
   doc["snapshot_throws_m"] = {0.0, 0.15};
+  doc["checkpoint_interval_s"] = 1e6;  // the only checkpoint is the stop's
   fs::create_directories(root);
   const fs::path tiny = root / "tiny-long.json";
   std::ofstream(tiny) << doc.dump();
@@ -768,6 +794,8 @@ TEST(SdemRun, ASignalStopsTheRunAtACheckpointAndSaysHowToGoOn) {
   const fs::path log = root / "log";
   pid_t pid = fork();
   if (pid == 0) {
+    // as from a terminal: a test run as a script's `ctest &` would pass SIGINT on ignored
+    std::signal(SIGINT, SIG_DFL);
     std::freopen("/dev/null", "w", stdout);
     std::freopen(log.c_str(), "w", stderr);
     execl(kExe.c_str(), kExe.c_str(), "sdem", "run", tiny.c_str(), "--out", dir.c_str(), "--threads", "1",
@@ -785,13 +813,22 @@ TEST(SdemRun, ASignalStopsTheRunAtACheckpointAndSaysHowToGoOn) {
   EXPECT_EQ(WTERMSIG(status), SIGINT);
   const std::string err = slurp(log);
   EXPECT_NE(err.find("stopping at the next control step"), std::string::npos) << err;
-  EXPECT_NE(err.find("--out " + dir.string() + " --resume --threads 1 --no-pictures"), std::string::npos) << err;
-  EXPECT_TRUE(fs::exists(dir / "checkpoint" / "driver.txt"));
+  const std::string hint = "go on with: smear sdem run " + tiny.string() + " --out " + dir.string() +
+                           " --resume --threads 1 --no-pictures";
+  EXPECT_NE(err.find(hint), std::string::npos) << err;
+  EXPECT_EQ(driver_value(dir / "checkpoint" / "driver.txt", "phase"), "1");
   EXPECT_FALSE(fs::exists(dir / "result.json"));
-  // a fresh run into the same directory says what it removes
+  // the command it names
+  ASSERT_EQ(run(hint.substr(std::string("go on with: smear ").size()) + " --quiet", log), 0) << slurp(log);
+  const auto resumed = result_numbers(dir);
+  // a fresh run into the same directory says what it removes, and is the uninterrupted run
   ASSERT_EQ(run("sdem run " + tiny.string() + " --out " + dir.string() + " --threads 1 --no-pictures --quiet", log), 0)
       << slurp(log);
-  EXPECT_NE(slurp(log).find("holds an earlier run's checkpoint"), std::string::npos) << slurp(log);
+  EXPECT_NE(slurp(log).find("holds an earlier finished run; this run starts from the beginning and removes "
+                            "its checkpoint and results\n"),
+            std::string::npos)
+      << slurp(log);
+  EXPECT_EQ(resumed, result_numbers(dir));
 }
 
 TEST(SdemRun, ProgressComesInEveryPhaseFromTheWallClockWithAnHonestTimeLeft) {

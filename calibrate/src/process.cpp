@@ -27,6 +27,10 @@ namespace {
 std::atomic<int> g_stop_signal{0};
 std::atomic<unsigned> g_stop_count{0};  // how many stop signals arrived (each is forwarded)
 std::atomic<bool> g_handlers_installed{false};
+// After a timeout's SIGTERM a case has this long before SIGKILL [s]: `smear sdem run` first
+// finishes its control step and writes a checkpoint, which for the medium and paper presets
+// takes tens of seconds (it was 5 s: such a case was always killed mid-step; review).
+constexpr int kTermGraceS = 120;
 static_assert(std::atomic<int>::is_always_lock_free && std::atomic<unsigned>::is_always_lock_free);
 
 // C++ linkage, so that the anonymous namespace keeps it internal (an extern "C" name is one
@@ -121,20 +125,25 @@ ProcessResult run_process(const std::vector<std::string>& argv, const ProcessOpt
   }
   posix_spawnattr_t attr;
   posix_spawnattr_init(&attr);
+  // SIGPIPE at its default in every child: smear ignores it itself (cli/main.cpp), and an
+  // ignored disposition would be inherited by the runner program.
+  sigset_t defaults;
+  sigemptyset(&defaults);
+  sigaddset(&defaults, SIGPIPE);
+  short flags = POSIX_SPAWN_SETSIGDEF;
   if (options.own_process_group) {
     // Its own process group, SIGINT/SIGTERM at their defaults (an ignored disposition would be
     // inherited) and nothing blocked (a thread's mask would be inherited too).
-    sigset_t none, defaults;
+    sigset_t none;
     sigemptyset(&none);
-    sigemptyset(&defaults);
     sigaddset(&defaults, SIGINT);
     sigaddset(&defaults, SIGTERM);
     posix_spawnattr_setpgroup(&attr, 0);
     posix_spawnattr_setsigmask(&attr, &none);
-    posix_spawnattr_setsigdefault(&attr, &defaults);
-    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK |
-                                        POSIX_SPAWN_SETSIGDEF);
+    flags |= POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK;
   }
+  posix_spawnattr_setsigdefault(&attr, &defaults);
+  posix_spawnattr_setflags(&attr, flags);
   const auto t0 = Clock::now();
   pid_t pid = -1;
   const int rc = posix_spawn(&pid, argp[0], &actions, &attr, argp.data(), envp.data());
@@ -176,7 +185,7 @@ ProcessResult run_process(const std::vector<std::string>& argv, const ProcessOpt
         term_sent = true;
         term_time = Clock::now();
         result.timed_out = true;
-      } else if (term_sent && Clock::now() - term_time > std::chrono::seconds(5)) {
+      } else if (term_sent && Clock::now() - term_time > std::chrono::seconds(kTermGraceS)) {
         kill(target, SIGKILL);
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(50));

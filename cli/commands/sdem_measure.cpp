@@ -221,7 +221,16 @@ void measure_command(const MeasureOptions& o) {
       {"smear_thickness_min_m", run_value("smear_thickness_min_m")},
       {"continuous", run_value("continuous")},
       {"smear_status", run_value("smear_status")},
-      {"measurement", doc.contains("measurement") ? doc["measurement"] : nlohmann::json(nullptr)}};
+      {"measurement", doc.contains("measurement") ? doc["measurement"] : nlohmann::json(nullptr)},
+      {"notes", doc.contains("notes") ? doc["notes"] : nlohmann::json::array()}};
+  // the run's notes stay with the run; this measurement's coverage note replaces the run's
+  // (a full re-measured trace kept "the fault trace reaches only 72 %"; review)
+  nlohmann::json run_notes = doc.contains("notes") ? doc["notes"] : nlohmann::json::array();
+  nlohmann::json notes = nlohmann::json::array();
+  for (const auto& n : run_notes)
+    if (!n.is_string() || !is_partial_trace_note(n.get<std::string>())) notes.push_back(n);
+  if (const std::string partial = partial_trace_note(stats.smear); !partial.empty()) notes.push_back(partial);
+  doc["notes"] = notes;
   // the state's keys are the snapshot's (a non-final one: its throw, particles, statistics)
   doc.update(sdem_smear_json(stats.smear));
   doc["throw_m"] = stats.throw_m;

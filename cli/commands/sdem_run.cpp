@@ -11,10 +11,12 @@
 // that is then stopped. A checkpoint that cannot be resumed from is bad input (exit 2).
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -37,13 +39,27 @@ namespace {
 
 namespace fs = std::filesystem;
 
+constexpr double kDefaultPictureWidthPt = 900;
+
+/// `word` as one shell word: as it is when it holds only safe characters, else in single
+/// quotes (a path with spaces broke the resume command when pasted; review).
+std::string shell_word(const std::string& word) {
+  const bool safe = !word.empty() && std::all_of(word.begin(), word.end(), [](unsigned char ch) {
+    return std::isalnum(ch) || std::strchr("_./-+,:=@%", ch) != nullptr;
+  });
+  if (safe) return word;
+  std::string quoted = "'";
+  for (const char ch : word) quoted += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return quoted + "'";
+}
+
 struct RunOptions {
   std::string case_file, out;
   int threads = 0;
   bool resume = false;
   bool quiet = false;
   bool no_pictures = false;
-  double picture_width_pt = 900;
+  double picture_width_pt = kDefaultPictureWidthPt;
 };
 
 std::string hms(double s) {
@@ -232,10 +248,14 @@ void run_command(const RunOptions& o) {
   // leftovers of a killed run: the writers' temporaries (never a finished file)
   remove_files_matching(dir, is_writer_temporary);
   remove_files_matching(ckpt, is_writer_temporary);
-  if (!o.resume && fs::exists(ckpt / "driver.txt", ec))
-    std::cerr << "smear sdem run: note: " << dir.string() << " holds an earlier run's checkpoint; "
-              << "this run starts from the beginning and removes it and that run's results "
-              << "(--resume would have continued it)\n";
+  if (!o.resume && fs::exists(ckpt / "driver.txt", ec)) {
+    // a finished run has nothing to continue (the note said --resume would; review)
+    const bool finished = fs::exists(dir / "result.json", ec);
+    std::cerr << "smear sdem run: note: " << dir.string() << " holds an earlier "
+              << (finished ? "finished" : "unfinished") << " run; this run starts from the beginning "
+              << "and removes its checkpoint and results"
+              << (finished ? "" : " (--resume would have continued it)") << "\n";
+  }
   if (!o.resume) fs::remove_all(ckpt, ec);
   // a run from the beginning: nothing of an earlier run may look like its result
   if (!(o.resume && have_driver_state)) remove_files_matching(dir, is_previous_result);
@@ -250,10 +270,13 @@ void run_command(const RunOptions& o) {
   // 0: one thread for a small run, all cores for a large one (sdem::default_threads)
   run.threads = o.threads > 0 ? o.threads : sdem::default_threads(config.target_count);
   const bool tty = isatty(2) != 0;
+  static std::atomic<bool> stop_requested{false};  // set by the first stop signal (below)
   sdem::SandboxCallbacks cb;
   if (!o.quiet) {
     cb.progress = [&](const sdem::SandboxProgress& p) {
-      const std::string line = "smear sdem run: " + progress_text(p);
+      // a stop pending (a settling chunk of a large case lasts minutes) is shown (review)
+      const std::string line = "smear sdem run: " + progress_text(p) +
+                               (stop_requested.load() ? " [stopping at the next control step]" : "");
       std::cerr << (tty ? "\r" : "") << line << (tty ? "\033[K" : "\n") << std::flush;
       if (tty && p.phase == "done") std::cerr << "\n";
     };
@@ -346,15 +369,31 @@ void run_command(const RunOptions& o) {
 
   // A stop signal ends the run at its next control step, after a checkpoint, with the
   // command that goes on; a second signal ends it at once (checkpoints are periodic too).
-  static std::atomic<bool> stop_requested{false};
+  // (on a terminal the message first ends the progress line the signal interrupted)
   install_graceful_stop(&stop_requested,
-                        "\nsmear sdem run: stopping at the next control step, after writing a "
-                        "checkpoint (signal again to stop at once)\n");
+                        tty ? "\nsmear sdem run: stopping at the next control step, after writing a "
+                              "checkpoint (signal again to stop at once)\n"
+                            : "smear sdem run: stopping at the next control step, after writing a "
+                              "checkpoint (signal again to stop at once)\n");
   run.stop = &stop_requested;
-  if (const std::string ignored = ignored_stop_signals(); !ignored.empty() && !o.quiet)
-    std::cerr << "smear sdem run: note: " << ignored << " is ignored in this process (as in a "
-              << "script's background job or under nohup); stop the run with `kill "
-              << ::getpid() << "` (SIGTERM) and go on later with --resume\n";
+  if (const std::string ignored = ignored_stop_signals(); !ignored.empty() && !o.quiet) {
+    // the advice names a signal that is not ignored (SIGTERM itself may be; review)
+    std::string stop_with;
+    for (const auto& [name, command] : {std::pair{"SIGTERM", "kill "}, {"SIGINT", "kill -INT "},
+                                        {"SIGHUP", "kill -HUP "}})
+      if (ignored.find(name) == std::string::npos) {
+        stop_with = std::string("stop the run with `") + command + std::to_string(::getpid()) + "` (" + name +
+                    ") and go on later with --resume";
+        break;
+      }
+    std::cerr << "smear sdem run: note: " << ignored
+              << (ignored.find(',') == std::string::npos ? " is" : " are") << " ignored in this process (as in a "
+              << "script's background job or under nohup); "
+              << (stop_with.empty() ? "it can be stopped only at once (kill -KILL), losing the time since "
+                                      "its last periodic checkpoint"
+                                    : stop_with)
+              << "\n";
+  }
   sdem::SandboxResult result;
   try {
     result = sdem::run_sandbox(config, run, cb);
@@ -365,9 +404,13 @@ void run_command(const RunOptions& o) {
                     100 * config.target_throw_m);
     std::cerr << (tty && !o.quiet ? "\n" : "") << "smear sdem run: stopped while " << e.phase
               << reached << "; the checkpoint is in " << ckpt.string()
-              << "; go on with: smear sdem run " << o.case_file << " --out " << o.out << " --resume"
-              << (o.threads > 0 ? " --threads " + std::to_string(o.threads) : "")
-              << (o.no_pictures ? " --no-pictures" : "") << (o.quiet ? " --quiet" : "") << "\n";
+              << "; go on with: smear sdem run " << shell_word(o.case_file) << " --out " << shell_word(o.out)
+              << " --resume" << (o.threads > 0 ? " --threads " + std::to_string(o.threads) : "")
+              << (o.no_pictures ? " --no-pictures" : "") << (o.quiet ? " --quiet" : "")
+              << (o.picture_width_pt != kDefaultPictureWidthPt && !o.no_pictures
+                      ? " --picture-width " + format_value(o.picture_width_pt, 17)
+                      : "")
+              << "\n";
     die_of_signal(graceful_stop_signal());
   } catch (const sdem::SandboxCheckpointError& e) {
     throw InputError(std::string("--resume: ") + e.what() +
@@ -376,6 +419,7 @@ void run_command(const RunOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw InputError(o.case_file + ": " + e.what());
   }
+
   // What the run has to say goes to stderr and into result.json's "notes" (a batch read
   // later showed none of it; new-user review): the case's notes, then the run's.
   std::vector<std::string> notes = loaded.notes;
@@ -409,12 +453,7 @@ void run_command(const RunOptions& o) {
                        "the quasi-static one; lower fault.speed_m_s");
   }
   // a partial trace is said here too (a note, so also with --quiet), not only in result.json
-  std::string partial_trace;
-  if (result.smear.status == sdem::SmearStatus::ok && result.smear.trace_coverage < 0.9)
-    partial_trace = "the fault trace reaches only " +
-                    std::to_string(static_cast<int>(std::floor(100.0 * result.smear.trace_coverage))) +
-                    " % of the height between the cutoffs, so Lf and the mean smear thickness "
-                    "describe the traced part (fault_trace_coverage in result.json)";
+  const std::string partial_trace = partial_trace_note(result.smear);
   if (!partial_trace.empty()) notes.push_back(partial_trace);
   auto doc = sdem_result_json(result, config, loaded.input);
   doc["notes"] = notes;
@@ -437,6 +476,15 @@ void run_command(const RunOptions& o) {
   }
   // after the done line, as before
   if (!partial_trace.empty()) std::cerr << "smear sdem run: note: " << partial_trace << "\n";
+  // A signal after the last control step: the run finished and its result is written; it
+  // says so and then ends by the signal, so that a shell loop over cases stops too (it had
+  // promised a checkpoint and exited 0; review).
+  if (const int sig = graceful_stop_signal(); sig != 0) {
+    std::cerr << "smear sdem run: the stop signal came after the last control step: the run is "
+                 "finished and its result written\n";
+    std::cerr.flush();
+    die_of_signal(sig);
+  }
 }
 
 void add_sdem_run(CLI::App& root) {

@@ -184,13 +184,19 @@ JsonNode JsonNode::parse(std::string_view text, const std::string& file) {
                               true, false);
     const std::string where =
         finder.error_path.empty() || finder.error_path == "(root)" ? "" : finder.error_path + ": ";
-    const auto last = what.rfind("last read: '");
-    const std::string read = last == std::string::npos ? "" : what.substr(last + 12);
-    const auto token = read.find_last_of(" :[,");
-    const std::string tail = token == std::string::npos ? read : read.substr(token + 1);
-    const bool non_finite = tail.rfind("N", 0) == 0 || tail.rfind("I", 0) == 0 || tail.rfind("-I", 0) == 0;
-    // the path only for a non-finite number: a structural error is found past the value
-    // the SAX pass names last, so that path would point at the wrong value
+    // the word the parse stopped in, read from the text at the error's byte (the "last
+    // read" of the message holds a tab as <U+0009> and cannot tell NaN from None; review)
+    std::size_t at = std::min<std::size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
+    auto word_char = [](char ch) { return std::isalpha(static_cast<unsigned char>(ch)) != 0; };
+    std::size_t begin = at;
+    while (begin > 0 && word_char(text[begin - 1])) --begin;
+    if (begin > 0 && (text[begin - 1] == '-' || text[begin - 1] == '+')) --begin;
+    std::size_t end = at;
+    while (end < text.size() && word_char(text[end])) ++end;
+    std::string word(text.substr(begin, end - begin));
+    for (char& ch : word) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    if (!word.empty() && (word[0] == '-' || word[0] == '+')) word.erase(0, 1);
+    const bool non_finite = word == "nan" || word == "infinity" || word == "inf";
     throw InputError(file + ": " + (non_finite ? where : std::string()) + "not valid JSON: " +
                      (pos == std::string::npos ? what : what.substr(pos)) +
                      (non_finite ? " (NaN and Infinity are not JSON numbers: give a finite number)" : ""));

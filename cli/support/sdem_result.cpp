@@ -111,4 +111,17 @@ nlohmann::json sdem_result_json(const sdem::SandboxResult& r, const sdem::Sandbo
   return doc;
 }
 
+namespace {
+constexpr const char* kPartialTraceStart = "the fault trace reaches only ";
+}
+
+std::string partial_trace_note(const sdem::SmearMeasurement& m) {
+  if (m.status != sdem::SmearStatus::ok || !(m.trace_coverage < 0.9)) return "";
+  return kPartialTraceStart + std::to_string(static_cast<int>(std::floor(100.0 * m.trace_coverage))) +
+         " % of the height between the cutoffs, so Lf and the mean smear thickness describe the "
+         "traced part (fault_trace_coverage in result.json)";
+}
+
+bool is_partial_trace_note(const std::string& note) { return note.rfind(kPartialTraceStart, 0) == 0; }
+
 }  // namespace smear::cli

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "smear/sdem/sandbox.hpp"
 
@@ -18,6 +19,12 @@ nlohmann::json sdem_smear_json(const sdem::SmearMeasurement& m);
 
 /// result.json's "measurement" block: the options the smear was measured with.
 nlohmann::json sdem_measurement_options_json(const sdem::SmearMeasurementOptions& o);
+
+/// The note for a measured smear whose trace covers under 90 % of the height between the
+/// cutoffs (result.json "notes", sdem run's stderr), "" otherwise.
+std::string partial_trace_note(const sdem::SmearMeasurement& m);
+/// Whether a note of result.json "notes" is partial_trace_note's (whatever its percentage).
+bool is_partial_trace_note(const std::string& note);
 
 /// One snapshot's statistics as JSON (also used in result.json "snapshots").
 nlohmann::json sdem_snapshot_json(const sdem::SandboxSnapshotStats& s, const sdem::SandboxCase& c);

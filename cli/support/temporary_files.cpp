@@ -59,6 +59,9 @@ void install_graceful_stop(std::atomic<bool>* flag, const char* message) {
   struct sigaction sa {};
   sa.sa_handler = request_graceful_stop;
   sigemptyset(&sa.sa_mask);
+  // the run goes on after the first signal: a write or wait it interrupted is restarted
+  // (without it a progress line blocked on a full pipe failed with EINTR; review)
+  sa.sa_flags = SA_RESTART;
   for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
     if (ignored_at_start(sig)) continue;
     ::sigaction(sig, &sa, nullptr);

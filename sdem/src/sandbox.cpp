@@ -1031,17 +1031,15 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
     }
     last_checkpoint = Clock::now();
   };
-  auto maybe_checkpoint = [&] {
-    if (checkpoints &&
-        std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >= c.checkpoint_interval_s)
+  // Periodic checkpoints and stop requests come at the same points of the control loop, so
+  // the run resumed from a checkpoint written on a stop is the uninterrupted run; a stop
+  // right after a periodic checkpoint does not write it again (review).
+  auto checkpoint_or_stop = [&](const char* phase, double throw_m) {
+    const bool stop = run.stop != nullptr && run.stop->load();
+    if (checkpoints && (stop || std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >=
+                                    c.checkpoint_interval_s))
       save();
-  };
-  // A stop request is honoured where a periodic checkpoint could be taken, so the run
-  // resumed from the checkpoint written here is the uninterrupted run.
-  auto stop_if_asked = [&](const char* phase, double throw_m) {
-    if (run.stop == nullptr || !run.stop->load()) return;
-    save();
-    throw SandboxStopped(phase, throw_m, checkpoints);
+    if (stop) throw SandboxStopped(phase, throw_m, checkpoints);
   };
 
   // ---- 1. settling -------------------------------------------------------------
@@ -1083,8 +1081,7 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
       ++d.control_count;
       if (settled) break;
       report(false);
-      maybe_checkpoint();
-      stop_if_asked("settling", 0.0);
+      checkpoint_or_stop("settling", 0.0);
     }
     settling_cost_s = phase_cost_s();
     // layers by depth below the settled surface
@@ -1217,6 +1214,12 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
         ++snapshots_timed;
       }
       if (d.fault_steps >= total_fault_steps) break;
+      // Checkpoint (and stop) here, after the snapshots due at this throw: a snapshot reads
+      // the stresses of the last step, which a checkpoint does not carry, so none may be due
+      // on a resume. At the end of the loop body a snapshot is due whenever the step was cut
+      // short to land on one, which with snapshots closer than control_throw_m is every
+      // step, and a stop request then waited for the end of the run (review).
+      if (d.fault_steps > steps0) checkpoint_or_stop("faulting", throw_after(c, d.fault_steps, dt));
       std::uint64_t n = std::min(steps_per_control, total_fault_steps - d.fault_steps);
       if (d.next_snapshot < c.snapshot_throws_m.size()) {  // land exactly on the next snapshot
         const auto snap_step = std::uint64_t(std::ceil(
@@ -1277,13 +1280,6 @@ SandboxResult run_sandbox(const SandboxCase& c, const SandboxRunOptions& run,
       }
       particles_now = sim->state().size();
       report(false);
-      // never checkpoint where a snapshot is due next: it reads the stresses of the last
-      // step, which a checkpoint does not carry
-      const bool snapshot_due = d.next_snapshot < snapshots_due_at(c, throw_after(c, d.fault_steps, dt));
-      if (!snapshot_due && d.fault_steps < total_fault_steps) {
-        maybe_checkpoint();
-        stop_if_asked("faulting", slip * std::sin(dip));
-      }
     }
     d.phase = 2;
     d.rng = rng.s;

@@ -15,13 +15,15 @@ if(GENERATOR)
   set(generator_args -G "${GENERATOR}")
 endif()
 step("${CMAKE_COMMAND}" -S "${SOURCE_DIR}/tests/consumer" -B "${WORK_DIR}/build" ${generator_args}
-     -DCMAKE_BUILD_TYPE=Release "-DCMAKE_PREFIX_PATH=${prefix}")
+     -DCMAKE_BUILD_TYPE=Release "-DCMAKE_PREFIX_PATH=${prefix}"
+     -DCMAKE_DISABLE_FIND_PACKAGE_Eigen3=ON)  # all three libraries without Eigen (build-only)
 step("${CMAKE_COMMAND}" --build "${WORK_DIR}/build")
 step("${WORK_DIR}/build/smear_consumer")
 # the analytic library alone, with NLopt and OpenMP out of reach: configures, links, runs
 step("${CMAKE_COMMAND}" -S "${SOURCE_DIR}/tests/consumer/analytic_only" -B "${WORK_DIR}/build-analytic"
      ${generator_args} -DCMAKE_BUILD_TYPE=Release "-DCMAKE_PREFIX_PATH=${prefix}"
-     -DCMAKE_DISABLE_FIND_PACKAGE_NLopt=ON -DCMAKE_DISABLE_FIND_PACKAGE_OpenMP=ON)
+     -DCMAKE_DISABLE_FIND_PACKAGE_NLopt=ON -DCMAKE_DISABLE_FIND_PACKAGE_OpenMP=ON
+     -DCMAKE_DISABLE_FIND_PACKAGE_Eigen3=ON)  # Eigen is private to the build
 step("${CMAKE_COMMAND}" --build "${WORK_DIR}/build-analytic")
 step("${WORK_DIR}/build-analytic/smear_analytic_consumer")
 # an unknown required component fails the configure and names them (CMake wraps the line)

@@ -19,7 +19,9 @@ struct ProcessOptions {
   std::filesystem::path log_file;
   /// Environment variables set (or replaced) in the child; the rest is inherited.
   std::vector<std::pair<std::string, std::string>> environment;
-  /// Wall-clock limit [s]; the child gets SIGTERM, then SIGKILL 5 s later. 0: no limit.
+  /// Wall-clock limit [s]; the child gets SIGTERM, then SIGKILL 120 s later (time for a
+  /// `smear sdem run` to end its control step with a checkpoint). 0: no limit. The child
+  /// starts with SIGPIPE at its default action.
   double timeout_s = 0.0;
   /// Start the child in a process group of its own (process group id = its pid), with
   /// SIGINT and SIGTERM at their default actions and no signal blocked, so that a forwarded
