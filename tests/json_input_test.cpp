@@ -107,7 +107,8 @@ TEST(JsonInput, NanAndInfinityAreNamedByPathWithWhatToWrite) {
   // Python's json.dump writes NaN and Infinity, which JSON does not have (predict review)
   for (const char* text : {R"({"layers":[{"t":1},{"t": NaN}]})", R"({"layers":[{"t":1},{"t":Infinity}]})",
                            R"({"layers":[{"t":1},{"t":-Infinity}]})", "{\"layers\":[{\"t\":1},{\"t\":\tNaN}]}",
-                           R"({"layers":[{"t":1},{"t": nan}]})", R"({"layers":[{"t":1},{"t": -inf}]})"}) {
+                           R"({"layers":[{"t":1},{"t": nan}]})", R"({"layers":[{"t":1},{"t": -inf}]})",
+                           R"({"layers":[{"t":1},{"t": +Infinity}]})"}) {
     const std::string e = error_of([&] { JsonNode::parse(text, "s.json"); });
     EXPECT_EQ(e.rfind("s.json: layers[1].t: not valid JSON: parse error", 0), 0u) << e;
     EXPECT_NE(e.find("(NaN and Infinity are not JSON numbers: give a finite number)"), std::string::npos) << e;
@@ -115,7 +116,7 @@ TEST(JsonInput, NanAndInfinityAreNamedByPathWithWhatToWrite) {
   // a structural error names no path (the parse stops past the value the path would name),
   // and other words that fail as NaN does get no NaN hint (review)
   for (const char* text : {R"({"a":1 "b":2})", R"({"a": None})", R"({"a": North})", R"({"name": "Lower Nile)",
-                           R"({"a": +1})"}) {
+                           R"({"a": +1})", "{\"a\": \"nan\tx\"}", R"({"a": "Lower Inf)", "[1,2]Infinity"}) {
     const std::string e = error_of([&] { JsonNode::parse(text, "s.json"); });
     EXPECT_EQ(e.rfind("s.json: not valid JSON: parse error", 0), 0u) << e;
     EXPECT_EQ(e.find("NaN and Infinity"), std::string::npos) << e;

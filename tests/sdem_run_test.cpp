@@ -563,15 +563,22 @@ TEST(SdemRun, CorruptOrMismatchedCheckpointOnResumeExitsTwoNamingTheFile) {
   expect_refused("settled height huge", driver_edit("settled_height_m", "0x1p+60"), "settled_height_m");
   expect_refused("engine file outside", driver_edit("engine_file", "../../../x"), "engine_file");
   {
-    // a snapshot line: 19 statistics, then the layer count and 8 fault-dip values per layer
+    // a snapshot line: 19 statistics, then the layer count, 8 fault-dip values per layer and
+    // the trace coverage (driver version 4)
     std::string stats = "0x0p+0 10";
     for (int k = 0; k < 8; ++k) stats += " 0x0p+0";
     stats += " 0 0x0p+0 0x0p+0 0x0p+0 0 0x0p+0 0x0p+0 0x0p+0 0x0p+0";
     expect_refused("fault dips short of the layer count",
-                   driver_edit("snapshot", stats + " 3 0x1p+6 5 0x0p+0 0x0p+0"), "snapshot");
+                   driver_edit("snapshot", stats + " 3 0x1p+6 5 0x0p+0 0x0p+0 0x0p+0"), "snapshot");
     expect_refused("fault dip out of range",
-                   driver_edit("snapshot", stats + " 1 0x1.9p+7 5 0x0p+0 0x0p+0 0x1p+6 5 0x0p+0 0x0p+0"),
+                   driver_edit("snapshot", stats + " 1 0x1.9p+7 5 0x0p+0 0x0p+0 0x1p+6 5 0x0p+0 0x0p+0 0x0p+0"),
                    "fault dip");
+    expect_refused("no trace coverage",
+                   driver_edit("snapshot", stats + " 1 0x1p+6 5 0x0p+0 0x0p+0 0x1p+6 5 0x0p+0 0x0p+0"),
+                   "trace coverage");
+    expect_refused("trace coverage above 1",
+                   driver_edit("snapshot", stats + " 1 0x1p+6 5 0x0p+0 0x0p+0 0x1p+6 5 0x0p+0 0x0p+0 0x1p+1"),
+                   "trace coverage");
   }
   expect_refused("engine file renamed", driver_edit("engine_file", "engine-999.ckpt"), "engine_file");
   expect_refused("fault steps beyond the end", driver_edit("fault_steps", "99999999"), "driver.txt");
@@ -759,6 +766,26 @@ TEST(SdemRun, AStopRequestWritesACheckpointAndTheResumedRunIsTheUninterruptedOne
   EXPECT_EQ(driver_value(dir / "driver.txt", "phase"), "1");
   EXPECT_NE(driver_value(dir / "driver.txt", "fault_steps"), "0");
   EXPECT_EQ(driver_value(dir / "driver.txt", "saves"), "2");
+  // each snapshot's line ends with its trace coverage, which the resume reads back: a
+  // resumed run reported 0 for the snapshots before the stop (review). Set the first
+  // snapshot's to 0.5 (re-summed) and find it in the resumed result.
+  {
+    std::istringstream in(slurp(dir / "driver.txt"));
+    std::string text;
+    bool edited = false;
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("checksum ", 0) == 0) continue;
+      if (!edited && line.rfind("snapshot ", 0) == 0) {
+        line = line.substr(0, line.rfind(' ')) + " 0x1p-1";
+        edited = true;
+      }
+      text += line + "\n";
+    }
+    ASSERT_TRUE(edited);
+    char sum[40];
+    std::snprintf(sum, sizeof sum, "checksum %016llx\n", static_cast<unsigned long long>(smear::test::fnv1a(text)));
+    std::ofstream(dir / "driver.txt", std::ios::trunc) << text << sum;
+  }
   stop = false;
   const auto b = smear::sdem::run_sandbox(config, options, final_state_hash(hash_resumed));
   EXPECT_EQ(b.resumes, 2u);
@@ -772,6 +799,7 @@ TEST(SdemRun, AStopRequestWritesACheckpointAndTheResumedRunIsTheUninterruptedOne
   EXPECT_NE(hash_plain, 0u);
   EXPECT_EQ(hash_plain, hash_resumed);
   ASSERT_EQ(a.snapshots.size(), b.snapshots.size());
+  EXPECT_EQ(b.snapshots[0].smear.trace_coverage, 0.5);
   for (std::size_t k = 0; k < a.snapshots.size(); ++k) {
     EXPECT_EQ(a.snapshots[k].throw_m, b.snapshots[k].throw_m) << k;
     EXPECT_EQ(a.snapshots[k].smear.thickness_mean_m, b.snapshots[k].smear.thickness_mean_m) << k;
@@ -790,7 +818,7 @@ TEST(SdemRun, ASignalStopsTheRunAtACheckpointAndSaysHowToGoOn) {
   fs::create_directories(root);
   const fs::path tiny = root / "tiny-long.json";
   std::ofstream(tiny) << doc.dump();
-  const fs::path dir = root / "out";
+  const fs::path dir = root / "out dir";  // a space: the printed command quotes it
   const fs::path log = root / "log";
   pid_t pid = fork();
   if (pid == 0) {
@@ -813,8 +841,8 @@ TEST(SdemRun, ASignalStopsTheRunAtACheckpointAndSaysHowToGoOn) {
   EXPECT_EQ(WTERMSIG(status), SIGINT);
   const std::string err = slurp(log);
   EXPECT_NE(err.find("stopping at the next control step"), std::string::npos) << err;
-  const std::string hint = "go on with: smear sdem run " + tiny.string() + " --out " + dir.string() +
-                           " --resume --threads 1 --no-pictures";
+  const std::string hint = "go on with: smear sdem run " + tiny.string() + " --out '" + dir.string() +
+                           "' --resume --threads 1 --no-pictures";
   EXPECT_NE(err.find(hint), std::string::npos) << err;
   EXPECT_EQ(driver_value(dir / "checkpoint" / "driver.txt", "phase"), "1");
   EXPECT_FALSE(fs::exists(dir / "result.json"));
@@ -822,7 +850,7 @@ TEST(SdemRun, ASignalStopsTheRunAtACheckpointAndSaysHowToGoOn) {
   ASSERT_EQ(run(hint.substr(std::string("go on with: smear ").size()) + " --quiet", log), 0) << slurp(log);
   const auto resumed = result_numbers(dir);
   // a fresh run into the same directory says what it removes, and is the uninterrupted run
-  ASSERT_EQ(run("sdem run " + tiny.string() + " --out " + dir.string() + " --threads 1 --no-pictures --quiet", log), 0)
+  ASSERT_EQ(run("sdem run " + tiny.string() + " --out '" + dir.string() + "' --threads 1 --no-pictures --quiet", log), 0)
       << slurp(log);
   EXPECT_NE(slurp(log).find("holds an earlier finished run; this run starts from the beginning and removes "
                             "its checkpoint and results\n"),

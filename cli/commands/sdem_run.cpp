@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -43,7 +44,9 @@ constexpr double kDefaultPictureWidthPt = 900;
 
 /// `word` as one shell word: as it is when it holds only safe characters, else in single
 /// quotes (a path with spaces broke the resume command when pasted; review).
-std::string shell_word(const std::string& word) {
+std::string shell_word(std::string word) {
+  // a relative path that starts with '-' would read as an option, quoted or not
+  if (!word.empty() && word[0] == '-') word = "./" + word;
   const bool safe = !word.empty() && std::all_of(word.begin(), word.end(), [](unsigned char ch) {
     return std::isalnum(ch) || std::strchr("_./-+,:=@%", ch) != nullptr;
   });
@@ -51,6 +54,13 @@ std::string shell_word(const std::string& word) {
   std::string quoted = "'";
   for (const char ch : word) quoted += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
   return quoted + "'";
+}
+
+/// The shortest text that reads back as `v` (600.1, not 600.10000000000002).
+std::string shortest_text(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 
 struct RunOptions {
@@ -276,7 +286,7 @@ void run_command(const RunOptions& o) {
     cb.progress = [&](const sdem::SandboxProgress& p) {
       // a stop pending (a settling chunk of a large case lasts minutes) is shown (review)
       const std::string line = "smear sdem run: " + progress_text(p) +
-                               (stop_requested.load() ? " [stopping at the next control step]" : "");
+                               (stop_requested.load() && p.phase != "done" ? " [stopping at the next control step]" : "");
       std::cerr << (tty ? "\r" : "") << line << (tty ? "\033[K" : "\n") << std::flush;
       if (tty && p.phase == "done") std::cerr << "\n";
     };
@@ -408,7 +418,7 @@ void run_command(const RunOptions& o) {
               << " --resume" << (o.threads > 0 ? " --threads " + std::to_string(o.threads) : "")
               << (o.no_pictures ? " --no-pictures" : "") << (o.quiet ? " --quiet" : "")
               << (o.picture_width_pt != kDefaultPictureWidthPt && !o.no_pictures
-                      ? " --picture-width " + format_value(o.picture_width_pt, 17)
+                      ? " --picture-width " + shortest_text(o.picture_width_pt)
                       : "")
               << "\n";
     die_of_signal(graceful_stop_signal());

@@ -188,15 +188,19 @@ JsonNode JsonNode::parse(std::string_view text, const std::string& file) {
     // read" of the message holds a tab as <U+0009> and cannot tell NaN from None; review)
     std::size_t at = std::min<std::size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
     auto word_char = [](char ch) { return std::isalpha(static_cast<unsigned char>(ch)) != 0; };
+    if (at < text.size() && (text[at] == '-' || text[at] == '+')) ++at;  // "+Infinity" fails at the sign
     std::size_t begin = at;
     while (begin > 0 && word_char(text[begin - 1])) --begin;
-    if (begin > 0 && (text[begin - 1] == '-' || text[begin - 1] == '+')) --begin;
     std::size_t end = at;
     while (end < text.size() && word_char(text[end])) ++end;
     std::string word(text.substr(begin, end - begin));
     for (char& ch : word) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-    if (!word.empty() && (word[0] == '-' || word[0] == '+')) word.erase(0, 1);
-    const bool non_finite = word == "nan" || word == "infinity" || word == "inf";
+    // only where a value was expected: not inside a string ("invalid string: ..."), nor after
+    // the document ("expected end of input"; review)
+    const bool at_a_value = (what.find("invalid literal") != std::string::npos ||
+                             what.find("invalid number") != std::string::npos) &&
+                            what.find("expected end of input") == std::string::npos;
+    const bool non_finite = at_a_value && (word == "nan" || word == "infinity" || word == "inf");
     throw InputError(file + ": " + (non_finite ? where : std::string()) + "not valid JSON: " +
                      (pos == std::string::npos ? what : what.substr(pos)) +
                      (non_finite ? " (NaN and Infinity are not JSON numbers: give a finite number)" : ""));

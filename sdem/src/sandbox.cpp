@@ -89,7 +89,9 @@ struct DriverState {
 // Version 3 adds case_seed and a closing "checksum" line (FNV-1a of the text before it): a
 // one-bit flip in a hex float still parsed and was resumed with changed results, and the
 // driver and engine files of a run with another seed were taken for this run's (helper qa).
-constexpr int kDriverVersion = 3;
+// Version 4 adds each snapshot's fault_trace_coverage at the end of its line (a resumed run
+// reported 0 for a snapshot taken before the stop, the uninterrupted one 1; review).
+constexpr int kDriverVersion = 4;
 /// The driver's sediment stream starts from the case's seed.
 constexpr std::uint64_t kSedimentSeedMix = 0x5EDD1A7E5EDD1A7EULL;
 /// Settling steps in chunks of this much simulated time (checkpoints come between them).
@@ -187,7 +189,7 @@ void write_driver_state(const DriverState& d, const std::string& path) {
     for (std::size_t l = 0; l < dip_layers; ++l)
       for (const auto* fd : {&s.fault_dips[l], &s.active_fault_dips[l]})
         o << ' ' << hexd(fd->dip_deg) << ' ' << fd->rows << ' ' << hexd(fd->y_top_m) << ' ' << hexd(fd->y_base_m);
-    o << "\n";
+    o << ' ' << hexd(s.smear.trace_coverage) << "\n";
   }
   o << "case_seed " << d.case_seed << "\nend\n";
   const std::string body = o.str();
@@ -210,15 +212,21 @@ void write_driver_state(const DriverState& d, const std::string& path) {
 /// Reads one "snapshot ..." line (its words after the key): 15 numbers, 19 with the
 /// normalised pressures, or those 19, a layer count L and 8 numbers per layer (the fault
 /// dips along the displacement trace, then along the velocity trace: dip, rows, top,
-/// base). Files from before the pressures have 15, from before the dips 19.
-SandboxSnapshotStats parse_snapshot_line(const std::vector<std::string>& w,
+/// base), and from driver version 4 on the smear's trace coverage last. Files from before
+/// the pressures have 15, from before the dips 19.
+SandboxSnapshotStats parse_snapshot_line(const std::vector<std::string>& w, int version,
                                          const std::function<void(const std::string&)>& bad) {
   std::uint64_t dip_layers = 0;
+  const bool with_coverage = version >= 4;
   const bool with_dips = w.size() > 20;
-  if ((w.size() != 16 && w.size() != 20 && !with_dips) ||
-      (with_dips && (!parse_u64(w[20], dip_layers) || dip_layers > 1000 || w.size() != 21 + 8 * dip_layers)))
+  if (with_coverage ? (w.size() < 22 || !parse_u64(w[20], dip_layers) || dip_layers > 1000 ||
+                       w.size() != 22 + 8 * dip_layers)
+                    : ((w.size() != 16 && w.size() != 20 && !with_dips) ||
+                       (with_dips && (!parse_u64(w[20], dip_layers) || dip_layers > 1000 ||
+                                      w.size() != 21 + 8 * dip_layers))))
     bad("snapshot: " + std::to_string(w.size() - 1) +
-        " values, expected 15, 19, or 19 and a layer count L followed by 8 L fault-dip values");
+        (with_coverage ? " values, expected 19, a layer count L, 8 L fault-dip values and the trace coverage"
+                       : " values, expected 15, 19, or 19 and a layer count L followed by 8 L fault-dip values"));
   SandboxSnapshotStats s;
   auto real = [&](std::size_t k, double& out) {
     if (!parse_finite(w[k], out))
@@ -267,6 +275,12 @@ SandboxSnapshotStats parse_snapshot_line(const std::vector<std::string>& w,
       if (fd.dip_deg < 0 || fd.dip_deg >= 180) bad("snapshot: fault dip " + w[k] + " is outside [0, 180)");
       list->push_back(fd);
     }
+  if (with_coverage) {
+    const std::size_t k = 21 + 8 * dip_layers;
+    real(k, s.smear.trace_coverage);
+    if (s.smear.trace_coverage < 0 || s.smear.trace_coverage > 1)
+      bad("snapshot: trace coverage " + w[k] + " is outside [0, 1]");
+  }
   return s;
 }
 
@@ -357,7 +371,7 @@ bool read_driver_state(const std::string& path, const SandboxCase& c, DriverStat
       continue;
     }
     if (key == "snapshot") {
-      d.snapshots.push_back(parse_snapshot_line(w, bad_line));
+      d.snapshots.push_back(parse_snapshot_line(w, d.version, bad_line));
       continue;
     }
     if (w.size() != 2) bad_line(key + ": expected one value, found " + std::to_string(w.size() - 1));
