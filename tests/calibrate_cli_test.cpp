@@ -121,6 +121,22 @@ TEST_F(CalibrateCli, DegenerateTablesExitTwo) {
   EXPECT_EQ(r.code, 2);
 }
 
+TEST_F(CalibrateCli, BytesThatAreNotUtf8InAnIdOrANoteAreReplacedNotAnInternalError) {
+  // fuzz review: a Latin-1 id (or --note) failed the JSON write after the whole fit with
+  // "internal error ... invalid UTF-8 byte" (exit 1); now the bytes become U+FFFD
+  std::string rows = exact_rows(1.3), csv_text = "id," + std::string(kHeader);
+  std::istringstream in(rows);
+  int n = 0;
+  for (std::string line; std::getline(in, line);)
+    csv_text += (n++ == 0 ? std::string("caf\xe9\xff") : "c" + std::to_string(n)) + "," + line + "\n";
+  const std::string csv = write("latin1.csv", csv_text);
+  const auto r = run("calibrate fit --table '" + csv + "' --out '" + path("cal.json") + "' --note 'd\xe9j\xe0' --bootstrap 0");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(slurp(path("cal.json")));
+  EXPECT_EQ(j["cases"][0]["id"], "caf\xef\xbf\xbd\xef\xbf\xbd");  // two U+FFFD
+  EXPECT_EQ(j["provenance"]["user_notes"][0], "d\xef\xbf\xbdj\xef\xbf\xbd");
+}
+
 TEST_F(CalibrateCli, TableFitWritesACalibrationThatPredictReads) {
   const std::string csv = write("cases.csv", std::string("# exact Eq. 5 data, k = 1.3\n") +
                                                  kHeader + exact_rows(1.3));

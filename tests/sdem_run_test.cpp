@@ -406,6 +406,18 @@ TEST(SdemRun, BadCaseFileExitsTwoNamingPathAndRange) {
   auto d4 = tiny;
   d4["snapshot_throws_m"] = {0, 0.2};
   check(d4, "snapshot_throws_m[1]: 0.2 is outside [0, 0.05]");
+  // in range one by one, nonsense together (fuzz review: these ran, exit 0, garbage or forever)
+  auto d5 = tiny;
+  d5["engine"]["normal_stiffness_pa"] = 1;  // tiny's column needs 20·3000·9.81·0.3 = 176,580 Pa
+  check(d5, "engine.normal_stiffness_pa: 1 Pa is too soft for the column");
+  check(d5, "it must be at least 20·density·g·height = 176580 Pa");
+  auto d6 = tiny;
+  d6["particles"]["density_kg_m3"] = 1e-300;
+  check(d6, "particles.density_kg_m3: with these discs the time step is");
+  check(d6, "steps, more than 1e10");
+  auto d7 = tiny;
+  d7["measurement"] = {{"far_min", 2}};
+  check(d7, "measurement.far_min: 2 is not below the default far_max 2: allowed [0, 2)");
   EXPECT_EQ(run("sdem run /nonexistent/case.json --out " + (dir / "o").string(), dir / "log"), 2);
 }
 

@@ -113,7 +113,7 @@ void run_plan(const PlanOptions& o) {
   std::vector<std::pair<std::string, std::string>> documents;
   for (const auto& c : plan.cases) {
     const ojson doc = make_case_document(sweep, c);
-    const std::string text = doc.dump(2) + "\n";
+    const std::string text = json_text(doc);
     load_sdem_case(JsonNode::parse(text, "cases/" + c.id + ".json"));
     documents.emplace_back(c.id, text);
   }
@@ -151,7 +151,7 @@ void run_plan(const PlanOptions& o) {
   const std::string exe = cal::self_executable().string();
   write_file_atomic(layout.sbatch().string(), make_sbatch(m, layout, exe, sweep.slurm));
   fs::permissions(layout.sbatch(), fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add, ec);
-  write_file_atomic(layout.manifest().string(), manifest_to_json(m).dump(2) + "\n");
+  write_file_atomic(layout.manifest().string(), json_text(manifest_to_json(m)));
 
   std::cout << "planned " << plan.cases.size() << " cases of batch \"" << m.name << "\" from "
             << (m.preset.empty() ? m.base_case_file : "preset " + m.preset) << " into " << o.out
@@ -592,7 +592,7 @@ void run_fit(const FitCliOptions& o) {
   // calibration.json goes to a temporary first and into place after the figure, so a failure
   // of either leaves neither.
   AtomicOutput json_out(o.out);
-  json_out.write(doc.dump(2) + "\n");
+  json_out.write(json_text(doc));
   // The CSV copies of what was fitted (--write-cases, --write-profiles): into place with
   // calibration.json, and none of them without it.
   std::vector<std::unique_ptr<AtomicOutput>> tables_out;

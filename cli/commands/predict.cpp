@@ -59,7 +59,7 @@ void run_predict(const PredictOptions& o) {
   nlohmann::ordered_json doc = prediction_to_json(prediction, fault);
   // Issue 6: with --samples, p10_/p50_/p90_ keys and probability_continuous.
   const auto distribution = add_probabilistic_keys(o.extras, model, calibration, prediction, doc);
-  const std::string json = doc.dump(2) + "\n";  // as prediction_json_text
+  const std::string json = json_text(doc);  // as prediction_json_text
   // Both outputs go to temporary files first and are renamed into place together.
   std::optional<AtomicOutput> json_out, csv_out;
   auto write_tmp = [](AtomicOutput& out, const std::string& path, const std::string& text) {

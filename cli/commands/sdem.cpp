@@ -224,7 +224,7 @@ void run_settle(const SettleArgs& a) {
   if (!a.from.empty()) j["from"] = a.from;
   j["input"] = nlohmann::json::parse(JsonNode::load_file(a.config).raw().dump());
   if (!a.from.empty()) j["input_used"] = "settling only: packing, material and engine are the state's (--from)";
-  write_file_atomic(dir + "/settle.json", j.dump(2) + "\n");
+  write_file_atomic(dir + "/settle.json", json_text(j));
   if (!sum.settled) std::cerr << "sdem settle: warning: not static within max_time_s\n";
 }
 
@@ -305,7 +305,7 @@ class KeptTests {
       if (!fs::is_regular_file(dir_ / kMarker, ec))
         write_file_atomic((dir_ / kMarker).string(), "made by smear sdem biaxial: finished tests of a run, for --resume\n");
       write_file_atomic(file_of(key).string(),
-                        nlohmann::json({{"key", key}, {"result", biaxial_run_state(r)}}).dump() + "\n");
+                        json_text(nlohmann::json({{"key", key}, {"result", biaxial_run_state(r)}}), -1));
     } catch (const std::exception& e) {
       std::cerr << "sdem biaxial: note: cannot keep the finished test in " << dir_.string() << " ("
                 << e.what() << "): the run goes on, but --resume will not find it\n";

@@ -247,7 +247,7 @@ void measure_command(const MeasureOptions& o) {
   for_plot.throw_m = stats.throw_m;
   for_plot.smear = stats.smear;
   AtomicOutput json_out(o.out);
-  json_out.write(doc.dump(2) + "\n");
+  json_out.write(json_text(doc));
   // the figure writes itself into place (as calibrate fit's); removed again if the result fails
   const bool plotted = !o.plot.empty() && !stats.smear.profile.empty();
   if (plotted) figures::figure_library().sandbox_profile_plot(for_plot, o.plot);

@@ -467,7 +467,7 @@ void run_command(const RunOptions& o) {
   if (!partial_trace.empty()) notes.push_back(partial_trace);
   auto doc = sdem_result_json(result, config, loaded.input);
   doc["notes"] = notes;
-  write_file_atomic((dir / "result.json").string(), doc.dump(2) + "\n");
+  write_file_atomic((dir / "result.json").string(), json_text(doc));
   // the result first: a figure that cannot be drawn costs the figure, not the run (review)
   if (!o.no_pictures && !result.smear.profile.empty()) {
     try {

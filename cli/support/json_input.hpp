@@ -40,6 +40,14 @@ class OutputError : public std::runtime_error {
 /// `v` with `significant_digits` significant digits (%g style), as messages show numbers.
 std::string format_value(double v, int significant_digits = 6);
 
+/// An output document as text, `indent` spaces per level, ending in a newline. Bytes that
+/// are not UTF-8 (a file name, a CSV id or a --note given in Latin-1) become U+FFFD instead
+/// of failing the write as an internal error (exit 1 after the whole fit; fuzz review).
+template <class Json>
+std::string json_text(const Json& doc, int indent = 2) {
+  return doc.dump(indent, ' ', false, Json::error_handler_t::replace) + "\n";
+}
+
 /// A closed/open numeric interval used to validate numbers, printed as "[0, 90)".
 struct Range {
   double lo = -1e308;

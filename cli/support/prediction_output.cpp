@@ -1,4 +1,5 @@
 #include "support/prediction_output.hpp"
+#include "support/json_input.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -85,7 +86,7 @@ nlohmann::ordered_json prediction_to_json(const analytic::Prediction& p,
 }
 
 std::string prediction_json_text(const analytic::Prediction& p, const analytic::Fault& fault) {
-  return prediction_to_json(p, fault).dump(2) + "\n";
+  return json_text(prediction_to_json(p, fault));
 }
 
 std::string stations_csv_text(const analytic::Prediction& p,

@@ -245,6 +245,39 @@ LoadedSdemCase load_sdem_case(const JsonNode& root) {
           "], or 0 to derive it");
     }
   }
+  // The column's weight must not squeeze the discs through each other (as for sdem settle,
+  // sdem_config.cpp): kn = 1 Pa ran to the end with exit 0 and a throw of 1,584 m for 5 cm,
+  // 1e-300 wrote null numbers (fuzz review). Refused below kn = 20·ρ·g·H.
+  {
+    constexpr double kG = 9.81;
+    const double kn_min = 20.0 * c.density_kg_m3 * kG * c.box_height_m;
+    if (c.normal_stiffness_pa < kn_min) {
+      const bool given = root.has("engine") && root.at("engine").has("normal_stiffness_pa");
+      const JsonNode at = given ? root.at("engine").at("normal_stiffness_pa") : root.at("particles").at("density_kg_m3");
+      at.fail(std::string(given ? "" : "the default engine.normal_stiffness_pa ") +
+              format_value(c.normal_stiffness_pa) + " Pa is too soft for the column: its weight would press the discs " +
+              format_value(0.1 * kn_min / c.normal_stiffness_pa, 3) +
+              " radii into each other at the base; it must be at least 20·density·g·height = " +
+              format_value(kn_min) + " Pa (box.height_m " + format_value(c.box_height_m, 3) + " m)");
+    }
+  }
+  // A run of absurdly many steps (density 1e-300: a time step of 1e-150 s, "settling: 0.000 s
+  // simulated" forever, deaf to a stop; fuzz review) is refused up front, as sdem settle's.
+  {
+    constexpr double kMaxRunSteps = 1e10;
+    const double dt = c.engine.time_step_s > 0 ? c.engine.time_step_s
+                                               : c.engine.time_step_safety * sdem::stability_time_step_limit_s(c);
+    const double fault_time_s =
+        c.target_throw_m / std::sin(c.fault_dip_deg * 3.14159265358979323846 / 180.0) / c.fault_speed_m_s;
+    const double steps = (c.settling_max_time_s + fault_time_s) / dt;
+    if (!(steps <= kMaxRunSteps))
+      root.at("particles").at("density_kg_m3")
+          .fail("with these discs the time step is " + format_value(dt) + " s, and settling.max_time_s " +
+                format_value(c.settling_max_time_s) + " s plus the faulting (" + format_value(fault_time_s) +
+                " s) take " + format_value(steps, 3) +
+                " steps, more than 1e10: use a larger density_kg_m3, engine.density_scaling or radius_min_m, "
+                "or a smaller engine.normal_stiffness_pa");
+  }
   // A settling cap below the time the column needs is honoured, but said (the tiny preset's
   // 1 s cut its 1.97 s: at throw 0 the clay carried 0.2–0.3 of lithostatic; found by helper qa).
   if (const double needed = sdem::settling_time_needed_s(c); needed > c.settling_max_time_s) {
@@ -260,6 +293,12 @@ LoadedSdemCase load_sdem_case(const JsonNode& root) {
     c.measurement.stations =
         std::size_t(m->integer_or("stations", static_cast<long long>(c.measurement.stations), 1, 1000));
     c.measurement.far_min = m->number_or("far_min", c.measurement.far_min, Range::closed(0, 10));
+    // far_min must stay below the default far_max too (checked only when far_max was given;
+    // far_min 2 ran with an empty far field; fuzz review)
+    if (!m->has("far_max") && !(c.measurement.far_min < c.measurement.far_max))
+      m->at("far_min").fail(format_value(c.measurement.far_min) + " is not below the default far_max " +
+                            format_value(c.measurement.far_max) + ": allowed [0, " +
+                            format_value(c.measurement.far_max) + "), or give far_max as well");
     c.measurement.far_max =
         m->number_or("far_max", c.measurement.far_max, Range::open_closed(c.measurement.far_min, 20));
     c.measurement.trace_footwall_face =

@@ -424,7 +424,7 @@ std::string biaxial_result_json(const sdem::BiaxialOptions& o,
                     "each run's own is in runs[]");
   out["notes"] = notes;
   out["resumed_tests"] = resumed_tests;
-  return out.dump(2) + "\n";
+  return json_text(out);
 }
 
 BiaxialCurves load_biaxial_curves(const std::string& path) {
