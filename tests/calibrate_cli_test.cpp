@@ -677,6 +677,27 @@ TEST_F(CalibrateCli, PlanRefusesAnEmptyOrExistingFileOut) {
   EXPECT_EQ(run("calibrate run ''").code, 2);
 }
 
+TEST_F(CalibrateCli, PlanErrorsInTheBaseCaseOrALongListNameTheSweepKey) {
+  // fuzz review: "base_case": "" read ": cannot open file for reading", a missing base case
+  // named only that file, and 10,001 values "a sweep list"
+  struct Bad {
+    std::string sweep, expect;
+  };
+  std::string many = "[";
+  for (int i = 0; i <= 10000; ++i) many += (i ? "," : "") + std::to_string(1 + 1e-4 * i);
+  many += "]";
+  for (const Bad& b : std::vector<Bad>{
+           {R"({"base_case": "", "phi_clay_deg": [5]})", "sweep.json: base_case: is empty"},
+           {R"({"base_case": "nope.json", "phi_clay_deg": [5]})", "sweep.json: base_case: "},
+           {R"({"preset": "paper", "phi_clay_deg": )" + many + "}", "phi_clay_deg: 10001 values: at most 10000 per list"}}) {
+    const std::string sweep = write("sweep.json", b.sweep);
+    const auto r = run("calibrate plan '" + sweep + "' --out '" + path("b") + "'");
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find(b.expect), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(path("b"))) << b.expect;
+  }
+}
+
 TEST_F(CalibrateCli, RunChecksTimeoutAndRunnerUpFront) {
   const std::string sweep = write("sweep.json", R"({"preset": "paper", "phi_clay_deg": [5, 15],
       "clay_thickness_m": []})");

@@ -1,6 +1,7 @@
 #include "smear/calibrate/sweep.hpp"
 
 #include <algorithm>
+#include <utility>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -64,9 +65,10 @@ SweepPlan plan_sweep(const BaseCase& base, const SweepSpec& spec) {
   // were merged anyway, and now a grid's size is known before it is built (a 1.35-million
   // case grid used to be merged pair by pair, minutes, before the limit refused it; helper qa).
   constexpr std::size_t kMaxValues = 10000, kMaxCases = 100000;
-  for (const auto* v : {&spec.phi_clay_deg, &spec.clay_thickness_m, &spec.phi_sand_deg, &spec.throw_m})
-    if (v->size() > kMaxValues)
-      return bad("a sweep list", static_cast<double>(v->size()), "values: at most 10000 per list");
+  for (const auto& [name, v] : {std::pair{"phi_clay_deg", &spec.phi_clay_deg}, {"clay_thickness_m", &spec.clay_thickness_m},
+                                 {"phi_sand_deg", &spec.phi_sand_deg}, {"throw_m", &spec.throw_m}})
+    if (v->size() > kMaxValues)  // the list is named (it said "a sweep list"; fuzz review)
+      return bad(name, static_cast<double>(v->size()), "values: at most 10000 per list");
   auto distinct = [](const std::vector<double>& v) {
     std::vector<double> out;
     for (double x : v) {

@@ -137,11 +137,19 @@ SweepInput load_sweep_file(const std::string& path, const DataDirs& dirs) {
     }
   } else {
     fs::path p = root.string("base_case");
+    if (p.empty()) root.at("base_case").fail("is empty: give the path of a case file (data/cases/*.json)");
     if (p.is_relative()) p = fs::path(path).parent_path() / p;
     in.base_case_file = p.lexically_normal().string();
   }
   // The base must be a valid case (the sandbox's loader checks it), then we edit its JSON.
-  const LoadedSdemCase loaded = load_sdem_case_file(in.base_case_file);
+  // Its errors name the sweep's key too (they named only the base file; fuzz review).
+  const LoadedSdemCase loaded = [&] {
+    try {
+      return load_sdem_case_file(in.base_case_file);
+    } catch (const InputError& e) {
+      throw InputError(path + ": " + (has_case ? "base_case" : "preset") + ": " + e.what());
+    }
+  }();
   in.base_case = read_ordered(in.base_case_file);
 
   const ojson& layers = in.base_case.at("layers");
