@@ -141,6 +141,17 @@ TEST(SdemCase, AThrowFarBeyondTheColumnIsNoted) {
   EXPECT_NE(l.notes[0].find("fault.throw_m = 1 m is 3.33 times box.height_m = 0.3 m"), std::string::npos) << l.notes[0];
 }
 
+TEST(SdemCase, ACaseWithoutASourceBedIsNoted) {
+  // all sand, no marker: the run measures no smear, said before it runs (fuzz review)
+  const auto l = load_sdem_case(JsonNode::parse(
+      replaced(kMinimal, R"("lithology": "clay", "thickness_m": 0.1, "friction_angle_deg": 5)",
+               R"("lithology": "sand", "thickness_m": 0.1, "friction_angle_deg": 5)"),
+      "c.json"));
+  ASSERT_EQ(l.notes.size(), 1u);
+  EXPECT_NE(l.notes[0].find("no layer is clay or \"marker\": true, so the run has no source bed"), std::string::npos)
+      << l.notes[0];
+}
+
 TEST(SdemCase, EachStreakKeyHasItsOwnDefault) {
   // A block with only spacing_m was refused ("streaks.thickness_m: required key is missing").
   const std::string base = replaced(kMinimal, "\"fault\":", "\"streaks\": STREAKS, \"fault\":");

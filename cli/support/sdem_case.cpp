@@ -158,6 +158,12 @@ LoadedSdemCase load_sdem_case(const JsonNode& root) {
   }
   if (markers > 1)
     root.at("layers").fail("at most one layer may be the source bed (clay or \"marker\": true)");
+  // a run without a source bed measures no smear: say so before it runs, not only in its
+  // smear_status at the end (fuzz review)
+  if (markers == 0)
+    out.notes.push_back("no layer is clay or \"marker\": true, so the run has no source bed and "
+                        "measures no smear (smear_status no_source_bed); mark the layer to follow "
+                        "with \"marker\": true");
   const double sum = c.layers_thickness_m();
   if (std::abs(sum - c.box_height_m) > 0.01 * c.box_height_m) {
     std::ostringstream msg;
