@@ -137,6 +137,24 @@ TEST_F(CalibrateCli, BytesThatAreNotUtf8InAnIdOrANoteAreReplacedNotAnInternalErr
   EXPECT_EQ(j["provenance"]["user_notes"][0], "d\xef\xbf\xbdj\xef\xbf\xbd");
 }
 
+TEST_F(CalibrateCli, ARepeatedCaseIdIsWarnedAbout) {
+  // a row pasted twice fitted as two cases without a word (fuzz review)
+  std::string rows = exact_rows(1.3), text = "id," + std::string(kHeader);
+  std::istringstream in(rows);
+  int n = 0;
+  std::string last;
+  for (std::string line; std::getline(in, line);) text += (last = "c" + std::to_string(n++) + "," + line) + "\n";
+  const auto clean = run("calibrate fit --table '" + write("clean.csv", text) + "' --out '" + path("a.json") +
+                         "' --bootstrap 0");
+  ASSERT_EQ(clean.code, 0) << clean.err;
+  EXPECT_EQ(clean.err.find("appears more than once"), std::string::npos) << clean.err;
+  const auto twice = run("calibrate fit --table '" + write("twice.csv", text + last + "\n") + "' --out '" +
+                         path("b.json") + "' --bootstrap 0");
+  ASSERT_EQ(twice.code, 0) << twice.err;
+  EXPECT_NE(twice.err.find("warning: 1 case id appears more than once, first \"c9\" (2 times)"), std::string::npos)
+      << twice.err;
+}
+
 TEST_F(CalibrateCli, TableFitWritesACalibrationThatPredictReads) {
   const std::string csv = write("cases.csv", std::string("# exact Eq. 5 data, k = 1.3\n") +
                                                  kHeader + exact_rows(1.3));

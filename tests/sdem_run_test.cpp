@@ -418,6 +418,9 @@ TEST(SdemRun, BadCaseFileExitsTwoNamingPathAndRange) {
   auto d7 = tiny;
   d7["measurement"] = {{"far_min", 2}};
   check(d7, "measurement.far_min: 2 is not below the default far_max 2: allowed [0, 2)");
+  auto d8 = tiny;
+  d8["engine"]["time_step_s"] = -1;  // said "outside [0, inf]"
+  check(d8, "engine.time_step_s: -1 s is negative: give 0 to derive the step");
   EXPECT_EQ(run("sdem run /nonexistent/case.json --out " + (dir / "o").string(), dir / "log"), 2);
 }
 

@@ -426,6 +426,21 @@ void run_fit(const FitCliOptions& o) {
     }
     provenance["inputs"] = inputs;
     provenance["source"] = o.tables.size() > 1 ? "tables" : "table";
+    // the same id twice fits as two cases: said, since it is most often a table given twice
+    // or a row pasted twice (it fitted silently; fuzz review)
+    {
+      std::map<std::string, int> count;
+      for (const auto& c : cases)
+        if (!c.id.empty()) ++count[c.id];
+      int repeated = 0;
+      std::string first;
+      for (const auto& [id, n] : count)
+        if (n > 1 && repeated++ == 0) first = "\"" + id + "\" (" + std::to_string(n) + " times)";
+      if (repeated > 0)
+        std::cerr << "smear calibrate fit: warning: " << repeated << " case id" << (repeated > 1 ? "s appear" : " appears")
+                  << " more than once, first " << first
+                  << ": each row counts as a case of its own (a table given twice?)\n";
+    }
     if (!o.profile_tables.empty()) {
       ojson profile_inputs = ojson::array();
       std::map<std::string, std::string> id_file;  // a profile id -> the file it came from

@@ -24,6 +24,12 @@ void read_engine(const JsonNode& e, SandboxCase& c) {
                 "rolling_resistance"});
   auto& o = c.engine;
   o.time_step_safety = e.number_or("time_step_safety", o.time_step_safety, Range::open_closed(0, 1));
+  // a negative step said "outside [0, inf]"; its real range (against the stability limit)
+  // is checked once the whole case is read (fuzz review)
+  if (e.has("time_step_s") && e.at("time_step_s").raw().is_number() && e.at("time_step_s").raw().get<double>() < 0)
+    e.at("time_step_s").fail(format_value(e.at("time_step_s").raw().get<double>()) +
+                             " s is negative: give 0 to derive the step (time_step_safety · sqrt(m_min/kn)) "
+                             "or a step in [1e-4, 1] · sqrt(m_min/kn) of the lightest disc");
   o.time_step_s = e.number_or("time_step_s", o.time_step_s, Range::non_negative());
   o.density_scaling = e.number_or("density_scaling", o.density_scaling, Range::closed(1, 1e6));
   c.normal_stiffness_pa =
