@@ -72,16 +72,19 @@ nlohmann::json result_numbers(const fs::path& dir) {
   return j;
 }
 
-/// Starts `smear args` as a child process (stdout/stderr to /dev/null); returns its pid.
-pid_t spawn(const std::vector<std::string>& args) {
+/// Starts `smear args` as a child process (stdout to /dev/null, stderr to `stderr_path`),
+/// with SIGINT at its default as from a terminal (a test run as a script's `ctest &` would
+/// pass it on ignored); returns its pid.
+pid_t spawn(const std::vector<std::string>& args, const std::string& stderr_path = "/dev/null") {
   pid_t pid = fork();
   if (pid == 0) {
     std::vector<char*> argv;
     argv.push_back(const_cast<char*>(kExe.c_str()));
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
+    std::signal(SIGINT, SIG_DFL);
     std::freopen("/dev/null", "w", stdout);
-    std::freopen("/dev/null", "w", stderr);
+    std::freopen(stderr_path.c_str(), "w", stderr);
     execv(kExe.c_str(), argv.data());
     _exit(127);
   }
@@ -442,6 +445,15 @@ std::string driver_value(const fs::path& driver, const std::string& key) {
   return "";
 }
 
+/// driver.txt text `body` with its closing checksum line (FNV-1a of the text before it, as
+/// the engine writes it; a wrong one when `right` is false).
+std::string with_driver_checksum(const std::string& body, bool right = true) {
+  const std::uint64_t h = smear::test::fnv1a(body);
+  char line[40];
+  std::snprintf(line, sizeof line, "checksum %016llx\n", static_cast<unsigned long long>(right ? h : h ^ 1));
+  return body + line;
+}
+
 /// driver.txt with the line of `key` replaced by "key value" (removed for an empty value,
 /// added before "end" when there is none), and its closing checksum line recomputed (FNV-1a
 /// of the text before it) unless `resum` is false: the checks behind the checksum are what
@@ -462,13 +474,7 @@ void set_driver_value(const fs::path& driver, const std::string& key, const std:
       out += line + "\n";
     }
   }
-  if (had_sum) {
-    const std::uint64_t h = smear::test::fnv1a(out);
-    char line[40];
-    std::snprintf(line, sizeof line, "checksum %016llx\n", static_cast<unsigned long long>(resum ? h : h ^ 1));
-    out += line;
-  }
-  std::ofstream(driver, std::ios::trunc) << out;
+  std::ofstream(driver, std::ios::trunc) << (had_sum ? with_driver_checksum(out, resum) : out);
 }
 
 void touch(const fs::path& p, const std::string& text = "x") { std::ofstream(p) << text; }
@@ -797,9 +803,7 @@ TEST(SdemRun, AStopRequestWritesACheckpointAndTheResumedRunIsTheUninterruptedOne
       text += line + "\n";
     }
     ASSERT_TRUE(edited);
-    char sum[40];
-    std::snprintf(sum, sizeof sum, "checksum %016llx\n", static_cast<unsigned long long>(smear::test::fnv1a(text)));
-    std::ofstream(dir / "driver.txt", std::ios::trunc) << text << sum;
+    std::ofstream(dir / "driver.txt", std::ios::trunc) << with_driver_checksum(text);
   }
   stop = false;
   const auto b = smear::sdem::run_sandbox(config, options, final_state_hash(hash_resumed));
@@ -835,16 +839,8 @@ TEST(SdemRun, ASignalStopsTheRunAtACheckpointAndSaysHowToGoOn) {
   std::ofstream(tiny) << doc.dump();
   const fs::path dir = root / "out dir";  // a space: the printed command quotes it
   const fs::path log = root / "log";
-  pid_t pid = fork();
-  if (pid == 0) {
-    // as from a terminal: a test run as a script's `ctest &` would pass SIGINT on ignored
-    std::signal(SIGINT, SIG_DFL);
-    std::freopen("/dev/null", "w", stdout);
-    std::freopen(log.c_str(), "w", stderr);
-    execl(kExe.c_str(), kExe.c_str(), "sdem", "run", tiny.c_str(), "--out", dir.c_str(), "--threads", "1",
-          "--no-pictures", static_cast<char*>(nullptr));
-    _exit(127);
-  }
+  const pid_t pid =
+      spawn({"sdem", "run", tiny.string(), "--out", dir.string(), "--threads", "1", "--no-pictures"}, log.string());
   ASSERT_GT(pid, 0);
   // wait until faulting has begun (the first snapshot, at throw 0, is written)
   for (int i = 0; i < 3000 && !fs::exists(dir / "snapshot-0-throw-00.0cm.vtp"); ++i)

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string_view>
+#include <unordered_set>
 #include <utility>
 
 #if defined(__SSE2__)
@@ -540,12 +541,10 @@ Prediction predict(const Stratigraphy& strat, const Fault& fault, const Calibrat
     out.notes.push_back("fault dip_deg = " + fmt(*fault.dip_deg) +
                         " is a dip of under 1.6 deg: if it was given in radians it is " +
                         fmt(*fault.dip_deg / kDegToRad) + " deg (angles are in degrees)");
-  std::vector<std::string> radian_like;
+  std::unordered_set<std::string> radian_like;  // one note per layer name (a set: 10^5 layers)
   for (const auto* wall : {&fw_layers, &hw_layers})
     for (const auto& l : *wall)
-      if (l.friction_angle_deg > 0.0 && l.friction_angle_deg <= kHalfPi &&
-          std::find(radian_like.begin(), radian_like.end(), l.name) == radian_like.end()) {
-        radian_like.push_back(l.name);
+      if (l.friction_angle_deg > 0.0 && l.friction_angle_deg <= kHalfPi && radian_like.insert(l.name).second) {
         out.notes.push_back("layer '" + l.name + "': friction_angle_deg = " + fmt(l.friction_angle_deg) +
                             " is under 1.6 deg: if it was given in radians it is " +
                             fmt(l.friction_angle_deg / kDegToRad) + " deg (angles are in degrees)");

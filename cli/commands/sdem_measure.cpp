@@ -225,9 +225,8 @@ void measure_command(const MeasureOptions& o) {
       {"notes", doc.contains("notes") ? doc["notes"] : nlohmann::json::array()}};
   // the run's notes stay with the run; this measurement's coverage note replaces the run's
   // (a full re-measured trace kept "the fault trace reaches only 72 %"; review)
-  nlohmann::json run_notes = doc.contains("notes") ? doc["notes"] : nlohmann::json::array();
   nlohmann::json notes = nlohmann::json::array();
-  for (const auto& n : run_notes)
+  for (const auto& n : original["notes"])
     if (!n.is_string() || !is_partial_trace_note(n.get<std::string>())) notes.push_back(n);
   if (const std::string partial = partial_trace_note(stats.smear); !partial.empty()) notes.push_back(partial);
   doc["notes"] = notes;

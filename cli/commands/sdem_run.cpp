@@ -380,11 +380,10 @@ void run_command(const RunOptions& o) {
   // A stop signal ends the run at its next control step, after a checkpoint, with the
   // command that goes on; a second signal ends it at once (checkpoints are periodic too).
   // (on a terminal the message first ends the progress line the signal interrupted)
-  install_graceful_stop(&stop_requested,
-                        tty ? "\nsmear sdem run: stopping at the next control step, after writing a "
-                              "checkpoint (signal again to stop at once)\n"
-                            : "smear sdem run: stopping at the next control step, after writing a "
-                              "checkpoint (signal again to stop at once)\n");
+  static const char kStopMessage[] =
+      "\nsmear sdem run: stopping at the next control step, after writing a checkpoint (signal "
+      "again to stop at once)\n";
+  install_graceful_stop(&stop_requested, tty ? kStopMessage : kStopMessage + 1);
   run.stop = &stop_requested;
   if (const std::string ignored = ignored_stop_signals(); !ignored.empty() && !o.quiet) {
     // the advice names a signal that is not ignored (SIGTERM itself may be; review)

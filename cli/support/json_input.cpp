@@ -166,6 +166,17 @@ JsonNode JsonNode::load_file(const std::string& file) {
   return parse(read_input_text(file, "JSON"), file);
 }
 
+namespace {
+/// The JSON path of the value a parse of `text` stops at ("(root)" at the top), found by a
+/// SAX pass: for the error messages of a document that did not parse.
+std::string error_path_of(std::string_view text) {
+  DuplicateKeyFinder finder;
+  nlohmann::json::sax_parse(text.begin(), text.end(), &finder, nlohmann::json::input_format_t::json, true,
+                            false);
+  return finder.error_path;
+}
+}  // namespace
+
 JsonNode JsonNode::parse(std::string_view text, const std::string& file) {
   // The parser would stop at a NUL byte and ignore what follows it (found by helper qa).
   if (const auto nul = text.find('\0'); nul != std::string_view::npos) {
@@ -177,15 +188,10 @@ JsonNode JsonNode::parse(std::string_view text, const std::string& file) {
   } catch (const nlohmann::json::parse_error& e) {
     std::string what = e.what();
     auto pos = what.find("parse error");
-    // NaN/Infinity, which Python's json.dump writes: the JSON path of the value (the SAX
-    // pass) and what to write instead (predict review)
-    DuplicateKeyFinder finder;
-    nlohmann::json::sax_parse(text.begin(), text.end(), &finder, nlohmann::json::input_format_t::json,
-                              true, false);
-    const std::string where =
-        finder.error_path.empty() || finder.error_path == "(root)" ? "" : finder.error_path + ": ";
-    // the word the parse stopped in, read from the text at the error's byte (the "last
-    // read" of the message holds a tab as <U+0009> and cannot tell NaN from None; review)
+    // NaN/Infinity, which Python's json.dump writes: the JSON path of the value (below) and
+    // what to write instead (predict review). The word the parse stopped in is read from the
+    // text at the error's byte (the "last read" of the message holds a tab as <U+0009> and
+    // cannot tell NaN from None; review).
     std::size_t at = std::min<std::size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
     auto word_char = [](char ch) { return std::isalpha(static_cast<unsigned char>(ch)) != 0; };
     if (at < text.size() && (text[at] == '-' || text[at] == '+')) ++at;  // "+Infinity" fails at the sign
@@ -201,7 +207,14 @@ JsonNode JsonNode::parse(std::string_view text, const std::string& file) {
                              what.find("invalid number") != std::string::npos) &&
                             what.find("expected end of input") == std::string::npos;
     const bool non_finite = at_a_value && (word == "nan" || word == "infinity" || word == "inf");
-    throw InputError(file + ": " + (non_finite ? where : std::string()) + "not valid JSON: " +
+    // the path only for a non-finite number: a structural error is found past the value the
+    // SAX pass names last, which would point at the wrong value (and costs a second pass)
+    std::string where;
+    if (non_finite) {
+      const std::string path = error_path_of(text);
+      if (!path.empty() && path != "(root)") where = path + ": ";
+    }
+    throw InputError(file + ": " + where + "not valid JSON: " +
                      (pos == std::string::npos ? what : what.substr(pos)) +
                      (non_finite ? " (NaN and Infinity are not JSON numbers: give a finite number)" : ""));
   } catch (const nlohmann::json::exception& e) {
@@ -209,10 +222,8 @@ JsonNode JsonNode::parse(std::string_view text, const std::string& file) {
     // SAX pass names the JSON path of the value.
     const std::string_view what = e.what();
     const auto pos = what.find("] ");
-    DuplicateKeyFinder finder;
-    nlohmann::json::sax_parse(text.begin(), text.end(), &finder,
-                              nlohmann::json::input_format_t::json, true, false);
-    const std::string where = finder.error_path.empty() ? "" : finder.error_path + ": ";
+    const std::string path = error_path_of(text);
+    const std::string where = path.empty() ? "" : path + ": ";
     throw InputError(file + ": " + where + "not valid JSON: " +
                      std::string(pos == std::string_view::npos ? what : what.substr(pos + 2)) +
                      " (numbers must be finite doubles, |x| < 1.8e308)");

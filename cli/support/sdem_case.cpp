@@ -257,21 +257,15 @@ LoadedSdemCase load_sdem_case(const JsonNode& root) {
           "], or 0 to derive it");
     }
   }
-  // The column's weight must not squeeze the discs through each other (as for sdem settle,
-  // sdem_config.cpp): kn = 1 Pa ran to the end with exit 0 and a throw of 1,584 m for 5 cm,
-  // 1e-300 wrote null numbers (fuzz review). Refused below kn = 20·ρ·g·H.
+  // The column's weight must not squeeze the discs through each other (as for sdem settle):
+  // kn = 1 Pa ran to the end with exit 0 and a throw of 1,584 m for 5 cm, 1e-300 wrote null
+  // numbers (fuzz review). The sandbox runs at g = 9.81 m/s² (sandbox.cpp).
   {
-    constexpr double kG = 9.81;
-    const double kn_min = 20.0 * c.density_kg_m3 * kG * c.box_height_m;
-    if (c.normal_stiffness_pa < kn_min) {
-      const bool given = root.has("engine") && root.at("engine").has("normal_stiffness_pa");
-      const JsonNode at = given ? root.at("engine").at("normal_stiffness_pa") : root.at("particles").at("density_kg_m3");
-      at.fail(std::string(given ? "" : "the default engine.normal_stiffness_pa ") +
-              format_value(c.normal_stiffness_pa) + " Pa is too soft for the column: its weight would press the discs " +
-              format_value(0.1 * kn_min / c.normal_stiffness_pa, 3) +
-              " radii into each other at the base; it must be at least 20·density·g·height = " +
-              format_value(kn_min) + " Pa (box.height_m " + format_value(c.box_height_m, 3) + " m)");
-    }
+    const bool given = root.has("engine") && root.at("engine").has("normal_stiffness_pa");
+    require_column_stiffness(given ? root.at("engine").at("normal_stiffness_pa") : root.at("particles").at("density_kg_m3"),
+                             given ? "" : "the default engine.normal_stiffness_pa ", c.normal_stiffness_pa,
+                             c.density_kg_m3, 9.81, c.box_height_m,
+                             "box.height_m " + format_value(c.box_height_m, 3) + " m");
   }
   // A run of absurdly many steps (density 1e-300: a time step of 1e-150 s, "settling: 0.000 s
   // simulated" forever, deaf to a stop; fuzz review) is refused up front, as sdem settle's.

@@ -133,26 +133,29 @@ SettleConfig load_settle_config(const JsonNode& root) {
   }
   c.settling = read_settling_block(root);
   if (auto e = root.find("engine")) read_engine_options(*e, c.engine);
-  // The column's own weight must not squeeze the discs through each other: at the base a
-  // contact of a disc of radius r carries about ρ·g·H·2r, an overlap of 2ρgH/kn radii. With
-  // kn = 1 Pa every disc fell through the floor (y ≈ −20 m, reported as porosity 0; helper
-  // qa). Refused above a tenth of a radius: kn ≥ 20·ρ·g·H.
-  const double g = std::hypot(c.engine.gravity_x, c.engine.gravity_y);
-  const double kn_min = 20.0 * c.material.density_kg_m3 * g * column_height_m;
-  if (c.material.normal_stiffness_pa < kn_min) {
-    const bool given = root.has("material") && root.at("material").has("normal_stiffness_pa");
-    const JsonNode at = given ? root.at("material").at("normal_stiffness_pa")
-                        : c.packing.target_count > 0 ? root.at("particles").at("target_count")
-                                                     : root.at("box").at("height_m");
-    at.fail(std::string(given ? "" : "the default material.normal_stiffness_pa ") +
-            format_value(c.material.normal_stiffness_pa) +
-            " Pa is too soft for the column: its weight would press the discs " +
-            format_value(0.1 * kn_min / c.material.normal_stiffness_pa, 3) +
-            " radii into each other at the base; it must be at least 20·density·g·height = " +
-            format_value(kn_min) + " Pa (column height " + format_value(column_height_m, 3) +
-            " m" + (c.packing.target_count > 0 ? ", from particles.target_count)" : ")"));
-  }
+  // The column's own weight must not squeeze the discs through each other. With kn = 1 Pa
+  // every disc fell through the floor (y ≈ −20 m, reported as porosity 0; helper qa).
+  const bool given = root.has("material") && root.at("material").has("normal_stiffness_pa");
+  require_column_stiffness(given ? root.at("material").at("normal_stiffness_pa")
+                           : c.packing.target_count > 0 ? root.at("particles").at("target_count")
+                                                        : root.at("box").at("height_m"),
+                           given ? "" : "the default material.normal_stiffness_pa ",
+                           c.material.normal_stiffness_pa, c.material.density_kg_m3,
+                           std::hypot(c.engine.gravity_x, c.engine.gravity_y), column_height_m,
+                           "column height " + format_value(column_height_m, 3) + " m" +
+                               (c.packing.target_count > 0 ? ", from particles.target_count" : ""));
   return c;
+}
+
+void require_column_stiffness(const JsonNode& at, const std::string& default_name, double kn_pa,
+                              double density_kg_m3, double g, double column_height_m,
+                              const std::string& height_source) {
+  const double kn_min = 20.0 * density_kg_m3 * g * column_height_m;
+  if (!(kn_pa < kn_min)) return;
+  at.fail(default_name + format_value(kn_pa) + " Pa is too soft for the column: its weight would press the discs " +
+          format_value(0.1 * kn_min / kn_pa, 3) +
+          " radii into each other at the base; it must be at least 20·density·g·height = " +
+          format_value(kn_min) + " Pa (" + height_source + ")");
 }
 
 nlohmann::json biaxial_settings_json(const sdem::BiaxialOptions& o) {

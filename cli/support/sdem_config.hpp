@@ -38,6 +38,16 @@ struct SettleConfig {
 SettleConfig load_settle_config(const std::string& path);
 /// The same for a parsed document (errors name root.file()).
 SettleConfig load_settle_config(const JsonNode& root);
+
+/// Refuses, at `at`, a contact stiffness `kn_pa` too soft for a column of height
+/// `column_height_m` of discs of density `density_kg_m3` under gravity `g` [m/s²]: at the
+/// base a contact of a disc of radius r carries about ρ·g·H·2r, an overlap of 2ρgH/kn
+/// radii, so kn < 20·ρ·g·H (a tenth of a radius) is refused. `default_name` is prefixed to
+/// the value when kn is a default (e.g. "the default material.normal_stiffness_pa ", or
+/// ""), `height_source` says where H came from (the message's closing parenthesis).
+void require_column_stiffness(const JsonNode& at, const std::string& default_name, double kn_pa,
+                              double density_kg_m3, double g, double column_height_m,
+                              const std::string& height_source);
 /// Only the "settling" block of CONFIG.json (settle --from: the state brings the rest);
 /// the other blocks may be absent and are not read.
 sdem::SettleOptions load_settling_block(const std::string& path);

@@ -89,8 +89,7 @@ void install_temporary_cleanup() {
   sa.sa_flags = SA_RESETHAND;
   for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
     // nohup ignores SIGHUP, `cmd &` in a script SIGINT: keep that (helper review)
-    struct sigaction before {};
-    if (::sigaction(sig, nullptr, &before) == 0 && before.sa_handler == SIG_IGN) continue;
+    if (ignored_at_start(sig)) continue;
     ::sigaction(sig, &sa, nullptr);
   }
 }
